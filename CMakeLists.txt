@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.22)
+project(ftimu VERSION 0.1.0 LANGUAGES CXX)
+
+# Release is what ships and what the benchmarks measure.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FTIMU_SANITIZE_ADDRESS "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FTIMU_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
+option(FTIMU_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+if(FTIMU_SANITIZE_ADDRESS AND FTIMU_SANITIZE_THREAD)
+  message(FATAL_ERROR "ASan and TSan cannot be combined; pick one")
+endif()
+if(FTIMU_SANITIZE_ADDRESS)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(FTIMU_SANITIZED=1)
+endif()
+if(FTIMU_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  add_compile_definitions(FTIMU_SANITIZED=1)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+# Strict warnings on our own code only (third-party headers come in as SYSTEM).
+add_library(ftimu_warnings INTERFACE)
+target_compile_options(ftimu_warnings INTERFACE -Wall -Wextra -Werror -Wpedantic -Wshadow)
+
+# A layer's static library from the sources under src/<layer>/ (globbed, so a new
+# file needs no edit here).
+function(ftimu_layer name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  add_library(${name} STATIC ${sources} ${CMAKE_SOURCE_DIR}/src/layer_anchor.cpp)
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_compile_definitions(${name} PRIVATE FTIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ftimu_warnings)
+endfunction()
+
+# Layer 1, core: pure (no I/O, no threads, no allocation on the step path).
+ftimu_layer(ftimu_core core)
+target_link_libraries(ftimu_core PUBLIC Eigen3::Eigen)
+
+# Layer 2, sim: flights, sensor-error models, fault injection.
+ftimu_layer(ftimu_sim sim)
+target_link_libraries(ftimu_sim PUBLIC ftimu_core)
+
+# Layer 3, io: files, YAML, sockets, serial ports.
+ftimu_layer(ftimu_io io)
+target_link_libraries(ftimu_io PUBLIC ftimu_core ftimu_sim yaml-cpp ZLIB::ZLIB Boost::boost
+                      spdlog::spdlog Threads::Threads)
+
+# The umbrella library `ftimu` that applications link.
+add_library(ftimu INTERFACE)
+target_link_libraries(ftimu INTERFACE ftimu_core ftimu_sim ftimu_io)
+
+# Layer 4, apps: every tools/<name>/ with a main.cpp is one executable <name>.
+file(GLOB FTIMU_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*)
+foreach(dir ${FTIMU_TOOL_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/main.cpp)
+    get_filename_component(tool ${dir} NAME)
+    file(GLOB tool_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    add_executable(${tool} ${tool_sources})
+    target_link_libraries(${tool} PRIVATE ftimu ftimu_warnings)
+    install(TARGETS ${tool} RUNTIME DESTINATION bin)
+  endif()
+endforeach()
+
+if(FTIMU_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB FTIMU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(ftimu_tests ${FTIMU_TEST_SOURCES})
+  target_link_libraries(ftimu_tests PRIVATE ftimu Catch2::Catch2 ftimu_warnings)
+  target_compile_definitions(ftimu_tests PRIVATE
+    FTIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FTIMU_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(ftimu_tests
+    PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}")
+endif()

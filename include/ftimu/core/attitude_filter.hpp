@@ -1,0 +1,159 @@
+// The per-IMU attitude UKF of the paper (section III, eqs. 3-4): state = attitude
+// quaternion q (body to NED) and gyro bias b; gyro as the process input;
+// accelerometer C_BE(q)·g and magnetometer C_BE(q)·M_E as outputs.
+//
+// Choices the paper leaves open (READING.md), and why:
+// - Error-state on the manifold: P is the covariance of [δθ, δb], δθ a body-frame
+//   rotation vector (q_true = q̂ ⊗ Exp(δθ)); the quaternion is never averaged or
+//   corrected additively, so it stays unit at every step.
+// - The accelerometer output is compared as a direction: the measured specific
+//   force is scaled to |g| before fusion, so its magnitude (which says nothing
+//   about attitude, eq. 4 holding only without acceleration) cannot inflate the
+//   innovation; instead the departure of ‖a‖ from g lowers the trust (raises R).
+// - The magnetometer is fused for heading only: the measurement is the heading
+//   error of the tilt-compensated field against M_E, h(X_i) the earth-frame yaw
+//   of X_i relative to the mean. A disturbed field can then turn the heading but
+//   never tilt roll and pitch. Trust falls with the field's norm and dip departing
+//   from M_E; beyond a limit the sample is not fused at all.
+// - The accelerometer is low-passed in a quasi-inertial frame before fusion: the
+//   filter carries a gyro-only strapdown attitude q_g; each specific force is
+//   rotated into q_g's frame, low-passed there (two cascaded first-order stages,
+//   time constant accel_filter_time_constant), and rotated back into the current
+//   body frame. Gravity is constant in that frame and passes with no lag, while
+//   linear acceleration, which averages out over a manoeuvre in an inertial frame
+//   but not in the body frame, is attenuated at 40 dB/decade (the idea of VQF,
+//   Laidig & Seel 2023, expressed as a measurement prefilter for the UKF).
+// - Both outputs share one sigma-point set (one joint 4-D update), which is the
+//   same as two sequential updates for a linear-Gaussian model at half the cost.
+// - Outlier-robust: when an innovation's NIS exceeds its χ² gate the noise is
+//   inflated until it sits on the gate, so a shock bends the estimate, not breaks it.
+#pragma once
+
+#include <cstdint>
+
+#include "ftimu/core/filter_config.hpp"
+#include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/ukf.hpp"
+
+namespace ftimu {
+
+struct AttitudeState {
+  Quat q = Quat::Identity();  // body to NED
+  Vec3 b = Vec3::Zero();      // gyro bias, rad/s (measured = true + b)
+};
+
+struct AttitudeManifold {
+  using State = AttitudeState;
+  static constexpr int kDim = 6;
+  static State plus(const State& x, const VecM<6>& d) {
+    State out;
+    out.q = (x.q * quat_exp(d.head<3>())).normalized();
+    out.b = x.b + d.tail<3>();
+    return out;
+  }
+  static VecM<6> minus(const State& a, const State& b) {
+    VecM<6> d;
+    d.head<3>() = quat_log(b.q.conjugate() * a.q);
+    d.tail<3>() = a.b - b.b;
+    return d;
+  }
+};
+
+using AttitudeUkf = UnscentedKalmanFilter<AttitudeManifold>;
+
+// Why the magnetometer sample of a step was or was not fused.
+enum class MagUse : std::uint8_t {
+  kAbsent,     // no new magnetometer sample in this row
+  kFused,      // fused (possibly with reduced trust)
+  kRejected,   // norm or dip too far from M_E: not fused
+  kRelearned,  // the reference M_E was replaced by the current field, then fused
+  kLearned,    // first magnetometer sample: heading aligned and M_E learned
+};
+
+// Everything one step yields. The predicted outputs and innovations are those
+// of the a-priori state: what a fault monitor compares against (eqs. 30-35).
+struct AttitudeEstimate {
+  std::int64_t t_ns = 0;
+  bool initialized = false;
+  Quat q = Quat::Identity();  // a-posteriori attitude, body to NED
+  Vec3 bias = Vec3::Zero();   // a-posteriori gyro bias, rad/s
+  Vec3 rate = Vec3::Zero();   // measured gyro − bias, rad/s
+  Vec3 euler = Vec3::Zero();  // roll, pitch, yaw of q, rad
+
+  Vec3 accel_predicted = Vec3::Zero();  // C_BE(q⁻)·g, m/s² (specific force, reads −g down)
+  Vec3 mag_predicted = Vec3::Zero();    // C_BE(q⁻)·M_E, magnetometer units
+  Vec3 mag_reference = Vec3::Zero();    // M_E in NED, magnetometer units (zero until learned)
+  double accel_nis = 0.0;       // NIS of the accelerometer direction (3 dof)
+  double heading_residual = 0.0;  // rad, magnetometer heading innovation
+  double heading_nis = 0.0;     // NIS of the heading (1 dof)
+  double accel_noise_scale = 1.0;  // R / R_nominal actually used (1: full trust)
+  double mag_noise_scale = 1.0;
+  MagUse mag_use = MagUse::kAbsent;
+  double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
+};
+
+// Counters over the filter's life (cumulative, never reset by re-initialisation).
+struct AttitudeFilterCounters {
+  std::uint32_t initialisations = 0;   // first start and every re-initialisation
+  std::uint32_t gaps = 0;              // sample gaps longer than max_sample_gap
+  std::uint32_t out_of_order = 0;      // samples with t ≤ previous t (dropped)
+  std::uint32_t bad_samples = 0;       // non-finite gyro (dropped)
+  std::uint32_t mag_rejected = 0;
+  std::uint32_t mag_relearned = 0;
+  std::uint32_t accel_gated = 0;       // accelerometer innovations beyond the gate
+  UkfHealth ukf;
+};
+
+class AttitudeFilter {
+ public:
+  explicit AttitudeFilter(const FilterConfig& config = {});
+
+  // New tunings take effect from the next step; the state is kept.
+  void set_config(const FilterConfig& config);
+  const FilterConfig& config() const { return config_; }
+
+  // One sample: predict to its time with the gyro, then fuse accelerometer and
+  // magnetometer. Initialises on the first sample and after a long gap.
+  const AttitudeEstimate& step(const ImuSample& sample);
+
+  // The same step in its three parts, for callers that inspect the innovation
+  // before it is applied: predict() → innovation() → update().
+  // predict() returns false when the sample was consumed otherwise (first sample,
+  // re-initialisation after a gap, or out of order): then skip the other two.
+  bool predict(const ImuSample& sample);
+  void innovation(const ImuSample& sample);  // fills the innovation fields of estimate()
+  void update();
+
+  const AttitudeEstimate& estimate() const { return est_; }
+  const AttitudeFilterCounters& counters() const;
+  const AttitudeUkf& ukf() const { return ukf_; }
+  bool initialized() const { return est_.initialized; }
+
+  // Start from a known state (tests, hot restarts).
+  void reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference);
+
+ private:
+  void initialise(const ImuSample& s, bool keep_bias);
+  void learn_mag_reference(const ImuSample& s);
+  void finish();  // fills the a-posteriori fields of est_
+
+  FilterConfig config_;
+  AttitudeUkf ukf_;
+  AttitudeEstimate est_;
+  mutable AttitudeFilterCounters counters_;
+  std::int64_t last_t_ns_ = 0;
+  Vec3 last_gyro_ = Vec3::Zero();
+  double dt_ = 0.0;
+  double mag_disturbed_s_ = 0.0;
+  Quat strapdown_ = Quat::Identity();  // q_g: gyro-only attitude, frame of the accel prefilter
+  Vec3 accel_lp1_ = Vec3::Zero();      // prefilter stages, in q_g's frame, m/s²
+  Vec3 accel_lp2_ = Vec3::Zero();  // how long the field has been rejected without a break
+  bool mag_learned_ = false;
+
+  // The pending innovation between innovation() and update().
+  Innovation<6, 4> inn4_;
+  Innovation<6, 3> inn3_;
+  int pending_ = 0;  // 0 none, 3 accelerometer only, 4 accelerometer + heading
+};
+
+}  // namespace ftimu

@@ -1,0 +1,26 @@
+// The whole ftimu configuration: one struct per section of config/ftimu.yaml.
+// Pure core code: defaults live in the section structs, range checks in their
+// validate(); the YAML layer (io/config_loader) only maps text onto these.
+//
+// Adding a section `foo:`: declare `struct FooConfig` with defaults and
+// `validate(const FooConfig&, prefix)` in core, add `FooConfig foo;` here, call its
+// validate in validate(const Config&), bind it in io/config_loader.cpp, and
+// document every key in config/ftimu.yaml.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ftimu/core/filter_config.hpp"
+
+namespace ftimu {
+
+struct Config {
+  FilterConfig filter;  // section `filter:`
+};
+
+// Every range and cross-field problem of every section; key paths are rooted at
+// the top of the file (e.g. "filter.unscented.alpha").
+std::vector<ConfigIssue> validate(const Config& config);
+
+}  // namespace ftimu

@@ -1,0 +1,115 @@
+// Rotations under the conventions of CONVENTIONS.md: Hamilton quaternion, scalar
+// first, body (FRD) to earth (NED): v_E = q ⊗ v_B ⊗ q*. The paper's C_BE(q)
+// (eq. 1, earth to body) is therefore R(q)ᵀ.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace ftimu {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Quat = Eigen::Quaterniond;
+
+inline constexpr double kStandardGravity = 9.80665;  // m/s²
+inline constexpr double kPi = 3.14159265358979323846;
+
+// R(q): body to earth.
+inline Mat3 body_to_earth(const Quat& q) { return q.toRotationMatrix(); }
+// C_BE(q) of the paper's eq. 1: earth to body.
+inline Mat3 earth_to_body(const Quat& q) { return q.toRotationMatrix().transpose(); }
+
+// Exponential map: rotation vector (axis × angle, rad) to unit quaternion.
+// Sigma-point spreads and per-sample rotations are small angles, where the Taylor
+// series is exact to double precision and several times cheaper than sin/cos:
+// below θ = 0.5 rad the first omitted terms are < 1e-12.
+inline Quat quat_exp(const Vec3& v) {
+  const double t2 = v.squaredNorm();
+  double w;
+  double s;  // sin(θ/2)/θ
+  if (t2 < 0.25) {
+    w = 1.0 + t2 * (-1.0 / 8.0 + t2 * (1.0 / 384.0 + t2 * (-1.0 / 46080.0 + t2 * (1.0 / 10321920.0))));
+    s = 0.5 + t2 * (-1.0 / 48.0 + t2 * (1.0 / 3840.0 + t2 * (-1.0 / 645120.0 + t2 * (1.0 / 185794560.0))));
+  } else {
+    const double angle = std::sqrt(t2);
+    w = std::cos(0.5 * angle);
+    s = std::sin(0.5 * angle) / angle;
+  }
+  return Quat(w, s * v.x(), s * v.y(), s * v.z());
+}
+
+// Logarithmic map: unit quaternion to rotation vector with angle in [0, π].
+// For small angles θ/sin(θ/2)·… comes from the series of atan(x)/x, x = |v|/w,
+// exact to double precision for x < 0.05 (θ < 5.7°); otherwise atan2.
+inline Vec3 quat_log(const Quat& q_in) {
+  // q and −q are the same rotation; take the short way round.
+  const double sign = q_in.w() < 0.0 ? -1.0 : 1.0;
+  const double w = sign * q_in.w();
+  const Vec3 v = sign * q_in.vec();
+  const double s2 = v.squaredNorm();
+  if (s2 < 0.0025 * w * w) {
+    const double x2 = s2 / (w * w);
+    // 2·atan(x)/x ÷ w, with atan(x)/x = 1 − x²/3 + x⁴/5 − x⁶/7 + x⁸/9 − x¹⁰/11
+    const double k = 2.0 / w * (1.0 + x2 * (-1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (-1.0 / 7.0 + x2 * (1.0 / 9.0 - x2 / 11.0)))));
+    return v * k;
+  }
+  const double sin_half = std::sqrt(s2);
+  const double angle = 2.0 * std::atan2(sin_half, w);
+  return v * (angle / sin_half);
+}
+
+// The same rotation with a non-negative scalar part (q and −q are equal rotations).
+inline Quat canonical(const Quat& q) {
+  return q.w() < 0.0 ? Quat(-q.w(), -q.x(), -q.y(), -q.z()) : q;
+}
+
+// Angle of the rotation that takes a onto b, rad in [0, π].
+inline double angle_between(const Quat& a, const Quat& b) {
+  return quat_log(a.conjugate() * b).norm();
+}
+
+// Euler ZYX: R = Rz(yaw) · Ry(pitch) · Rx(roll). Returned as (roll, pitch, yaw).
+inline Vec3 euler_zyx(const Quat& q) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  const double sinp = std::clamp(2.0 * (w * y - z * x), -1.0, 1.0);
+  const double pitch = std::asin(sinp);
+  const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+  return {roll, pitch, yaw};
+}
+
+inline Quat quat_from_euler_zyx(double roll, double pitch, double yaw) {
+  const Quat qz(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+  const Quat qy(Eigen::AngleAxisd(pitch, Vec3::UnitY()));
+  const Quat qx(Eigen::AngleAxisd(roll, Vec3::UnitX()));
+  return (qz * qy * qx).normalized();
+}
+
+// Wrap an angle to (−π, π].
+inline double wrap_pi(double a) { return a - 2.0 * kPi * std::ceil((a - kPi) / (2.0 * kPi)); }
+
+// Attitude from one specific-force and one magnetic reading (TRIAD): roll and
+// pitch from the accelerometer (it reads −g, so body "down" is −a/|a|), heading
+// from the magnetometer's horizontal part (magnetic north), then turned by the
+// declination to true north. Needs a and m not parallel.
+inline Quat attitude_from_accel_mag(const Vec3& accel, const Vec3& mag, double declination_rad) {
+  const Vec3 down = -accel.normalized();
+  const Vec3 east = down.cross(mag).normalized();
+  const Vec3 north = east.cross(down);
+  Mat3 r;  // rows: earth axes in body coordinates, so r maps body to earth
+  r.row(0) = north.transpose();
+  r.row(1) = east.transpose();
+  r.row(2) = down.transpose();
+  const Quat q_mag(r);
+  return (Quat(Eigen::AngleAxisd(declination_rad, Vec3::UnitZ())) * q_mag).normalized();
+}
+
+// Attitude from the accelerometer alone: roll and pitch, heading zero.
+inline Quat attitude_from_accel(const Vec3& accel) {
+  const Vec3 down_body = -accel.normalized();  // earth down in body coordinates
+  // Minimal rotation taking body-frame `down_body` onto earth z, as body to earth.
+  return canonical(Quat::FromTwoVectors(down_body, Vec3::UnitZ()));
+}
+
+}  // namespace ftimu

@@ -1,0 +1,30 @@
+// Loads config/ftimu.yaml-style files into ftimu::Config. Every problem (syntax,
+// unknown or duplicate key, wrong type, out of range) is collected and thrown as
+// one ConfigError; nothing else escapes. A tool's `--check-config` is:
+//
+//   try { io::load_config(path); } catch (const io::ConfigError& e) {
+//     std::cerr << e.what() << '\n';
+//     return io::ConfigError::exit_code;
+//   }
+#pragma once
+
+#include <string>
+
+#include "ftimu/core/config.hpp"
+#include "ftimu/io/yaml_config.hpp"
+
+namespace ftimu::io {
+
+Config load_config(const std::string& path);
+// `name` stands in for the file name in diagnostics.
+Config load_config_text(const std::string& text, const std::string& name);
+Config load_config(const YamlDocument& doc);
+
+// The bindings, one per section struct: the keys of a section are the field names.
+// Exposed so that a tool can bind a section on its own, and tests can inspect
+// Binder::absent_keys().
+void bind(MapBinder& section, UnscentedConfig& config);
+void bind(MapBinder& section, FilterConfig& config);
+void bind(MapBinder& root, Config& config);
+
+}  // namespace ftimu::io

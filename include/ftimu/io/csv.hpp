@@ -1,0 +1,126 @@
+// CSV files of CONVENTIONS.md: IMU logs, truth/reference attitude, replay output.
+// Reading accepts plain `.csv` and gzip `.csv.gz` (zlib reads both). Writing goes
+// to a temporary file that is renamed into place by commit(), so a failed or
+// interrupted run never leaves a half-written file that looks complete.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ftimu/core/imu_sample.hpp"
+
+namespace ftimu::io {
+
+// A bad input file: what() is "FILE:LINE: message" (LINE omitted when 0).
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, std::size_t line, const std::string& message);
+  const std::string& file() const { return file_; }
+  std::size_t line() const { return line_; }
+
+ private:
+  std::string file_;
+  std::size_t line_;
+};
+
+// Reads a CSV file line by line and splits it into numeric fields.
+class CsvReader {
+ public:
+  explicit CsvReader(const std::string& path);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::vector<std::string>& header() const { return header_; }
+  // Index of a header column, or throws InputError naming the file.
+  std::size_t column(const std::string& name) const;
+  // Requires the header to begin with exactly these names.
+  void require_prefix(const std::vector<std::string>& names) const;
+  // Next data row as numbers (`nan` allowed); false at end of file. Empty lines are skipped.
+  bool next(std::vector<double>& fields);
+  std::size_t line() const { return line_; }
+  const std::string& path() const { return path_; }
+  [[noreturn]] void fail(const std::string& message) const;
+
+ private:
+  bool read_line(std::string& out);
+  std::string path_;
+  void* gz_ = nullptr;  // gzFile
+  std::size_t line_ = 0;
+  std::vector<std::string> header_;
+  std::string buffer_;
+};
+
+// An IMU log: header `t,ax,ay,az,gx,gy,gz,mx,my,mz[,...]`. Checks what the
+// conventions demand: finite t strictly increasing, no NaN accelerometer or gyro.
+class ImuLogReader {
+ public:
+  explicit ImuLogReader(const std::string& path);
+  // Next sample; false at end of file. Throws InputError on a bad row.
+  bool next(ImuSample& sample, double& t_seconds);
+  const std::string& path() const { return csv_.path(); }
+
+ private:
+  CsvReader csv_;
+  std::vector<double> row_;
+  std::optional<double> last_t_;
+};
+
+struct AttitudeRow {
+  double t = 0.0;
+  Quat q = Quat::Identity();  // body to NED; NaN components where tracking was lost
+  std::vector<double> extra;  // the columns after qz, in file order
+};
+
+// Truth or reference attitude: header `t,qw,qx,qy,qz[,...]`.
+std::vector<AttitudeRow> read_attitude_log(const std::string& path,
+                                           std::vector<std::string>* extra_names = nullptr);
+
+// Whole IMU log in memory (for replay and evaluation tools, not for the hot path).
+std::vector<ImuSample> read_imu_log(const std::string& path, std::vector<double>* t_seconds = nullptr);
+
+// Writes CSV atomically: rows go to PATH.tmp.PID, commit() renames onto PATH.
+// Destroyed without commit(): the temporary file is removed. `.gz` paths are gzipped.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  // One row; each value printed with `%.*g` (`nan` for NaN) at the given precision.
+  void row(const double* values, std::size_t count, int precision = 9);
+  void row(const std::vector<double>& values, int precision = 9) {
+    row(values.data(), values.size(), precision);
+  }
+  // Raw text for one whole line (without the newline).
+  void line(const std::string& text);
+  void commit();
+
+ private:
+  void write(const char* data, std::size_t size);
+  std::string path_;
+  std::string tmp_path_;
+  bool gzip_ = false;
+  void* gz_ = nullptr;  // gzFile when gzip_
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+  std::string scratch_;
+};
+
+// Writes an IMU log in the conventions' format (NaN magnetometer when !mag_valid).
+class ImuLogWriter {
+ public:
+  explicit ImuLogWriter(const std::string& path);
+  void write(const ImuSample& sample);
+  void commit() { csv_.commit(); }
+
+ private:
+  CsvWriter csv_;
+};
+
+}  // namespace ftimu::io

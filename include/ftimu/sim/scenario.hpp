@@ -1,0 +1,58 @@
+// A simulation scenario: everything that decides the output files. With the same
+// Scenario (seed included) the simulator produces the same samples bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftimu/sim/fault.hpp"
+#include "ftimu/sim/imu_model.hpp"
+#include "ftimu/sim/profile.hpp"
+#include "ftimu/sim/vehicle.hpp"
+
+namespace ftimu::sim {
+
+inline constexpr int kMaxImus = 3;
+
+struct Scenario {
+  std::uint64_t seed = 1;
+  int imus = 2;            // 2 or 3 (1 allowed for tests of a single filter)
+  double rate = 200.0;     // Hz, all units, synchronised
+  double duration = -1.0;  // s; < 0: the profile's nominal duration
+  ProfileSpec profile;
+  EarthParams earth;
+  VehicleParams vehicle;
+  WindParams wind;
+  VibrationParams vibration;
+  ImuParams imu;  // the same part on every unit; the units differ by their draws
+  std::vector<FaultSpec> faults;
+};
+
+// Replaces the "profile default" markers (negative duration, jitter, gust) by
+// the profile's values, so that the echoed scenario states every number.
+Scenario resolve(Scenario s);
+
+// A problem with one field, `path` as in YAML: "imu.accel_lpf", "faults[1].value".
+struct ScenarioIssue {
+  std::string path;
+  std::string message;
+};
+// Checks ranges and consistency (of a resolved or unresolved scenario).
+std::vector<ScenarioIssue> validate(const Scenario& s);
+
+// One numeric parameter, for the YAML reader and writer and for validation: the
+// single list of names, units and ranges. `count` is 1 (double) or 3 (Vec3).
+struct ParamField {
+  const char* name;
+  double* value;
+  int count;
+  double min, max;
+  const char* unit;
+};
+std::vector<ParamField> earth_fields(EarthParams& p);
+std::vector<ParamField> vehicle_fields(VehicleParams& p);
+std::vector<ParamField> vibration_fields(VibrationParams& p);
+std::vector<ParamField> imu_fields(ImuParams& p);
+
+}  // namespace ftimu::sim

@@ -1,0 +1,305 @@
+#include "ftimu/core/attitude_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftimu {
+namespace {
+
+// Below this fraction of g the accelerometer carries no usable direction (free fall,
+// or a sensor reading zero): the step is gyro-only.
+constexpr double kMinAccelFraction = 0.2;
+
+Vec3 gravity_specific_force(double g) { return Vec3(0.0, 0.0, -g); }
+
+double heading_of(const Vec3& v_earth) { return std::atan2(v_earth.y(), v_earth.x()); }
+
+double dip_of(const Vec3& v_earth) { return std::asin(std::clamp(v_earth.z() / v_earth.norm(), -1.0, 1.0)); }
+
+// χ²-gate: inflate the noise so that an outlier's NIS sits on the gate.
+double gate_factor(double nis, double gate) { return nis > gate ? nis / gate : 1.0; }
+
+}  // namespace
+
+AttitudeFilter::AttitudeFilter(const FilterConfig& config) : ukf_(config.unscented) { set_config(config); }
+
+void AttitudeFilter::set_config(const FilterConfig& config) {
+  config_ = config;
+  ukf_.set_config(config.unscented);
+}
+
+const AttitudeFilterCounters& AttitudeFilter::counters() const {
+  counters_.ukf = ukf_.health();
+  return counters_;
+}
+
+void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference) {
+  AttitudeState x;
+  x.q = q.normalized();
+  x.b = bias;
+  AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
+  P.topLeftCorner<3, 3>().diagonal().setConstant(config_.initial_tilt_sigma * config_.initial_tilt_sigma);
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(config_.initial_bias_sigma * config_.initial_bias_sigma);
+  ukf_.reset(x, P);
+  est_ = AttitudeEstimate{};
+  est_.initialized = true;
+  est_.t_ns = t_ns;
+  est_.mag_reference = mag_reference;
+  mag_learned_ = mag_reference.squaredNorm() > 0.0;
+  last_t_ns_ = t_ns;
+  last_gyro_.setZero();
+  est_.q = x.q;
+  est_.bias = bias;
+  est_.euler = euler_zyx(x.q);
+}
+
+void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
+  const double g = config_.gravity;
+  if (!s.accel.allFinite() || s.accel.norm() < kMinAccelFraction * g) return;  // wait for a usable sample
+  const bool use_mag = s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0 &&
+                       s.accel.normalized().cross(s.mag.normalized()).norm() > 0.1;
+  AttitudeState x;
+  x.q = use_mag ? attitude_from_accel_mag(s.accel, s.mag, config_.declination)
+                : attitude_from_accel(s.accel);
+  x.b = keep_bias && est_.initialized ? ukf_.state().b : Vec3::Zero();
+  // Initial uncertainty is tilt vs heading in the earth frame; P is body-frame.
+  const Mat3 R = body_to_earth(x.q);
+  Mat3 P_earth = Mat3::Zero();
+  const double heading_sigma = use_mag ? config_.initial_heading_sigma : kPi;
+  P_earth.diagonal() << config_.initial_tilt_sigma * config_.initial_tilt_sigma,
+      config_.initial_tilt_sigma * config_.initial_tilt_sigma, heading_sigma * heading_sigma;
+  AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
+  P.topLeftCorner<3, 3>() = R.transpose() * P_earth * R;
+  const double bias_sigma = keep_bias && est_.initialized
+                                ? std::sqrt(ukf_.covariance().bottomRightCorner<3, 3>().trace() / 3.0)
+                                : config_.initial_bias_sigma;
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_sigma * bias_sigma);
+  ukf_.reset(x, P);
+  ++counters_.initialisations;
+  est_.initialized = true;
+  mag_learned_ = use_mag;
+  mag_disturbed_s_ = 0.0;
+  est_.mag_reference = use_mag ? Vec3(R * s.mag) : Vec3::Zero();
+  est_.mag_use = use_mag ? MagUse::kLearned : MagUse::kAbsent;
+  est_.accel_predicted = R.transpose() * gravity_specific_force(g);
+  strapdown_ = x.q;
+  accel_lp1_ = accel_lp2_ = R * s.accel;
+  est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
+  est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
+  last_t_ns_ = s.t_ns;
+  last_gyro_ = s.gyro;
+  finish();
+}
+
+// First magnetometer sample after an accelerometer-only start: turn the heading so
+// that the tilt-compensated field points to magnetic north (+ declination), then
+// take that field as M_E.
+void AttitudeFilter::learn_mag_reference(const ImuSample& s) {
+  AttitudeState x = ukf_.state();
+  const Vec3 m_earth = body_to_earth(x.q) * s.mag;
+  const double turn = wrap_pi(config_.declination - heading_of(m_earth));
+  x.q = (Quat(Eigen::AngleAxisd(turn, Vec3::UnitZ())) * x.q).normalized();
+  ukf_.set_state(x);
+  est_.mag_reference = body_to_earth(x.q) * s.mag;
+  mag_learned_ = true;
+  mag_disturbed_s_ = 0.0;
+}
+
+bool AttitudeFilter::predict(const ImuSample& s) {
+  pending_ = 0;
+  if (!est_.initialized) {
+    initialise(s, false);
+    return false;
+  }
+  if (!s.gyro.allFinite()) {  // a corrupted sample must not poison the state
+    ++counters_.bad_samples;
+    return false;
+  }
+  const double dt = ns_to_seconds(s.t_ns - last_t_ns_);
+  if (dt <= 0.0) {
+    ++counters_.out_of_order;
+    return false;
+  }
+  if (dt > config_.max_sample_gap) {
+    ++counters_.gaps;
+    initialise(s, true);
+    return false;
+  }
+  dt_ = dt;
+  // A sampled gyro reports the rate averaged over the interval that ends at its
+  // timestamp (its internal low-pass and decimation), so this sample's rate is held
+  // over (t_prev, t]; eq. 3 is integrated exactly for that rate by the exponential map.
+  const Vec3 omega = s.gyro;
+  const double decay = std::exp(-dt / config_.gyro_bias_time_constant);
+  auto process = [&](const AttitudeState& x) {
+    AttitudeState out;
+    out.q = (x.q * quat_exp((omega - x.b) * dt)).normalized();
+    out.b = x.b * decay;
+    return out;
+  };
+  AttitudeUkf::Cov Q = AttitudeUkf::Cov::Zero();
+  Q.topLeftCorner<3, 3>().diagonal().setConstant(config_.gyro_noise_density * config_.gyro_noise_density * dt);
+  Q.bottomRightCorner<3, 3>().diagonal().setConstant(config_.gyro_bias_random_walk *
+                                                     config_.gyro_bias_random_walk * dt);
+  ukf_.predict(process, Q);
+  strapdown_ = (strapdown_ * quat_exp((omega - ukf_.state().b) * dt)).normalized();
+  last_t_ns_ = s.t_ns;
+  last_gyro_ = s.gyro;
+  const Mat3 Rt = earth_to_body(ukf_.state().q);
+  est_.accel_predicted = Rt * gravity_specific_force(config_.gravity);
+  est_.mag_predicted = Rt * est_.mag_reference;
+  return true;
+}
+
+void AttitudeFilter::innovation(const ImuSample& s) {
+  pending_ = 0;
+  est_.mag_use = MagUse::kAbsent;
+  est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
+  est_.accel_noise_scale = est_.mag_noise_scale = 1.0;
+  const double g = config_.gravity;
+  const double accel_norm = s.accel.norm();
+  if (!s.accel.allFinite() || accel_norm < kMinAccelFraction * g) return;  // gyro-only step
+
+  const Quat q_prior = ukf_.state().q;
+  const Mat3 R_prior = body_to_earth(q_prior);
+  const double rate = 1.0 / dt_;
+
+  // Accelerometer: direction of the specific force (see header), trust falling with
+  // |‖a‖ − g|.
+  Vec3 accel_used = s.accel;
+  if (config_.accel_filter_time_constant > 0.0) {
+    const double k = 1.0 - std::exp(-dt_ / config_.accel_filter_time_constant);
+    accel_lp1_ += k * (body_to_earth(strapdown_) * s.accel - accel_lp1_);
+    accel_lp2_ += k * (accel_lp1_ - accel_lp2_);
+    accel_used = earth_to_body(strapdown_) * accel_lp2_;
+  }
+  const double accel_dev = std::abs(accel_norm - g) / g;
+  const double accel_scale = 1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
+  const double accel_var = config_.accel_noise_density * config_.accel_noise_density * rate * accel_scale;
+  const double used_norm = accel_used.norm();
+  if (used_norm < kMinAccelFraction * g) return;
+  const Vec3 accel_dir = accel_used * (g / used_norm);
+  const Vec3 f_earth = gravity_specific_force(g);
+
+  // Magnetometer: decide whether this sample may be fused.
+  double mag_var = 0.0;
+  double heading_error = 0.0;
+  if (s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0) {
+    if (!mag_learned_) {
+      learn_mag_reference(s);
+      est_.mag_use = MagUse::kLearned;
+    } else {
+      const Vec3& ref = est_.mag_reference;
+      const Vec3 m_earth = R_prior * s.mag;
+      const double norm_dev = std::abs(s.mag.norm() - ref.norm()) / ref.norm();
+      const double dip_dev = std::abs(dip_of(m_earth) - dip_of(ref));
+      const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
+      if (disturbed) {
+        mag_disturbed_s_ += dt_;
+        est_.mag_use = MagUse::kRejected;
+        ++counters_.mag_rejected;
+        if (config_.mag_relearn_after > 0.0 && mag_disturbed_s_ >= config_.mag_relearn_after) {
+          // A field that has stayed away from M_E this long is the new normal
+          // (another site, a changed airframe): adopt it at the current heading.
+          est_.mag_reference = m_earth;
+          mag_disturbed_s_ = 0.0;
+          est_.mag_use = MagUse::kRelearned;
+          ++counters_.mag_relearned;
+        }
+      } else {
+        mag_disturbed_s_ = 0.0;
+        est_.mag_use = MagUse::kFused;
+      }
+      if (est_.mag_use == MagUse::kFused || est_.mag_use == MagUse::kRelearned) {
+        const Vec3 m_now = R_prior * s.mag;
+        const Vec3 ref_now = est_.mag_reference;
+        const double nd = std::abs(s.mag.norm() - ref_now.norm()) / ref_now.norm();
+        const double dd = std::abs(dip_of(m_now) - dip_of(ref_now));
+        const double mag_scale = 1.0 + (nd / config_.mag_norm_tolerance) * (nd / config_.mag_norm_tolerance) +
+                                 (dd / config_.mag_dip_tolerance) * (dd / config_.mag_dip_tolerance);
+        // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
+        const double cos_dip = std::max(std::cos(dip_of(ref_now)), 0.05);
+        mag_var = config_.mag_noise_density * config_.mag_noise_density * rate * mag_scale / (cos_dip * cos_dip);
+        heading_error = wrap_pi(heading_of(ref_now) - heading_of(m_now));
+        est_.mag_noise_scale = mag_scale;
+      }
+    }
+  }
+
+  if (mag_var > 0.0) {
+    // Joint accelerometer-direction + heading update from one sigma-point set.
+    const Quat q_prior_conj = q_prior.conjugate();
+    const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
+    auto h = [&](const AttitudeState& x) {
+      VecM<4> y;
+      y.head<3>() = earth_to_body(x.q) * f_earth;
+      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·Log(x⁻* ⊗ X_i).
+      y(3) = up_in_body.dot(quat_log(q_prior_conj * x.q));
+      return y;
+    };
+    auto residual = [](const VecM<4>& a, const VecM<4>& b) {
+      VecM<4> d = a - b;
+      d(3) = wrap_pi(d(3));
+      return d;
+    };
+    VecM<4> y;
+    y << accel_dir, heading_error;
+    MatRC<4, 4> R = MatRC<4, 4>::Zero();
+    R.diagonal() << accel_var, accel_var, accel_var, mag_var;
+    inn4_ = ukf_.innovation<4>(h, y, R, residual);
+    const Eigen::LLT<Mat3> Sa(inn4_.S.topLeftCorner<3, 3>());
+    const Vec3 va = inn4_.residual.head<3>();
+    est_.accel_nis = va.dot(Sa.solve(va));
+    est_.heading_residual = inn4_.residual(3);
+    est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
+    const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+    const double fm = gate_factor(est_.heading_nis, config_.mag_gate);
+    if (fa > 1.0 || fm > 1.0) {
+      if (fa > 1.0) ++counters_.accel_gated;
+      R.diagonal() << fa * accel_var, fa * accel_var, fa * accel_var, fm * mag_var;
+      inn4_.set_noise(R);
+    }
+    est_.accel_noise_scale = accel_scale * fa;
+    est_.mag_noise_scale *= fm;
+    pending_ = 4;
+  } else {
+    auto h = [&](const AttitudeState& x) { return VecM<3>(earth_to_body(x.q) * f_earth); };
+    const Mat3 R = Mat3::Identity() * accel_var;
+    inn3_ = ukf_.innovation<3>(h, accel_dir, R);
+    est_.accel_nis = inn3_.nis;
+    const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+    if (fa > 1.0) {
+      ++counters_.accel_gated;
+      inn3_.set_noise(R * fa);
+    }
+    est_.accel_noise_scale = accel_scale * fa;
+    pending_ = 3;
+  }
+}
+
+void AttitudeFilter::update() {
+  if (pending_ == 4) ukf_.update(inn4_);
+  if (pending_ == 3) ukf_.update(inn3_);
+  pending_ = 0;
+  finish();
+}
+
+void AttitudeFilter::finish() {
+  const AttitudeState& x = ukf_.state();
+  est_.t_ns = last_t_ns_;
+  est_.q = canonical(x.q);
+  est_.bias = x.b;
+  est_.rate = last_gyro_ - x.b;
+  est_.euler = euler_zyx(x.q);
+  est_.attitude_sigma = std::sqrt(ukf_.covariance().topLeftCorner<3, 3>().trace());
+}
+
+const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s) {
+  if (predict(s)) {
+    innovation(s);
+    update();
+  }
+  return est_;
+}
+
+}  // namespace ftimu

@@ -1,0 +1,15 @@
+#include "ftimu/core/config.hpp"
+
+namespace ftimu {
+
+std::vector<ConfigIssue> validate(const Config& config) {
+  std::vector<ConfigIssue> issues;
+  // One append per section; the prefix is the section's key in the YAML file.
+  auto append = [&issues](std::vector<ConfigIssue> more) {
+    issues.insert(issues.end(), more.begin(), more.end());
+  };
+  append(validate(config.filter, "filter"));
+  return issues;
+}
+
+}  // namespace ftimu

@@ -1,0 +1,293 @@
+#include "ftimu/io/csv.hpp"
+
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace ftimu::io {
+namespace {
+
+std::string locate(const std::string& file, std::size_t line, const std::string& message) {
+  return line > 0 ? file + ":" + std::to_string(line) + ": " + message : file + ": " + message;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', start);
+    std::string field =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.pop_back();
+    while (!field.empty() && field.front() == ' ') field.erase(field.begin());
+    out.push_back(std::move(field));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+InputError::InputError(std::string file, std::size_t line, const std::string& message)
+    : std::runtime_error(locate(file, line, message)), file_(std::move(file)), line_(line) {}
+
+CsvReader::CsvReader(const std::string& path) : path_(path) {
+  gz_ = gzopen(path.c_str(), "rb");
+  if (gz_ == nullptr)
+    throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::string first;
+  if (!read_line(first)) fail("empty file: no header row");
+  header_ = split(first);
+}
+
+CsvReader::~CsvReader() {
+  if (gz_ != nullptr) gzclose(static_cast<gzFile>(gz_));
+}
+
+void CsvReader::fail(const std::string& message) const {
+  throw InputError(path_, line_, message);
+}
+
+bool CsvReader::read_line(std::string& out) {
+  out.clear();
+  auto* gz = static_cast<gzFile>(gz_);
+  char chunk[4096];
+  while (true) {
+    if (gzgets(gz, chunk, sizeof chunk) == nullptr) {
+      int err = 0;
+      const char* msg = gzerror(gz, &err);
+      if (err != Z_OK && err != Z_STREAM_END) fail(std::string("read error: ") + msg);
+      if (out.empty()) return false;
+      ++line_;
+      return true;  // last line without a newline
+    }
+    out += chunk;
+    if (!out.empty() && out.back() == '\n') {
+      out.pop_back();
+      if (!out.empty() && out.back() == '\r') out.pop_back();
+      ++line_;
+      return true;
+    }
+  }
+}
+
+std::size_t CsvReader::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  throw InputError(path_, 1, "header has no column '" + name + "'");
+}
+
+void CsvReader::require_prefix(const std::vector<std::string>& names) const {
+  std::string expected;
+  for (const auto& n : names) expected += (expected.empty() ? "" : ",") + n;
+  bool ok = header_.size() >= names.size();
+  for (std::size_t i = 0; ok && i < names.size(); ++i) ok = header_[i] == names[i];
+  if (!ok) throw InputError(path_, 1, "bad header: expected it to begin '" + expected + "'");
+}
+
+bool CsvReader::next(std::vector<double>& fields) {
+  while (read_line(buffer_)) {
+    if (buffer_.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::vector<std::string> parts = split(buffer_);
+    if (parts.size() < header_.size())
+      fail("truncated line: " + std::to_string(parts.size()) + " fields, header has " +
+           std::to_string(header_.size()));
+    fields.resize(parts.size());
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const char* begin = parts[i].c_str();
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(begin, &end);
+      if (parts[i].empty() || end == begin || *end != '\0') {
+        if (i < header_.size())
+          fail("column '" + header_[i] + "': not a number: '" + parts[i] + "'");
+        fields[i] = std::nan("");  // columns past the header are ignored anyway
+        continue;
+      }
+      fields[i] = v;
+    }
+    return true;
+  }
+  return false;
+}
+
+ImuLogReader::ImuLogReader(const std::string& path) : csv_(path) {
+  csv_.require_prefix({"t", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"});
+}
+
+bool ImuLogReader::next(ImuSample& sample, double& t_seconds) {
+  if (!csv_.next(row_)) return false;
+  static const char* const kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
+  for (int i = 0; i < 7; ++i)
+    if (!std::isfinite(row_[i])) csv_.fail(std::string("column '") + kNames[i] + "' is not finite");
+  const double t = row_[0];
+  if (last_t_ && t <= *last_t_)
+    csv_.fail("time does not increase: t=" + std::to_string(t) +
+              " after t=" + std::to_string(*last_t_));
+  last_t_ = t;
+  t_seconds = t;
+  sample.t_ns = seconds_to_ns(t);
+  sample.accel = Vec3(row_[1], row_[2], row_[3]);
+  sample.gyro = Vec3(row_[4], row_[5], row_[6]);
+  const Vec3 m(row_[7], row_[8], row_[9]);
+  sample.mag_valid = m.allFinite();
+  if (!sample.mag_valid && !(std::isnan(m.x()) && std::isnan(m.y()) && std::isnan(m.z())))
+    csv_.fail("magnetometer row is partly nan or infinite: use nan in all three columns");
+  sample.mag = sample.mag_valid ? m : Vec3::Zero();
+  return true;
+}
+
+std::vector<ImuSample> read_imu_log(const std::string& path, std::vector<double>* t_seconds) {
+  ImuLogReader reader(path);
+  std::vector<ImuSample> out;
+  ImuSample s;
+  double t = 0.0;
+  while (reader.next(s, t)) {
+    out.push_back(s);
+    if (t_seconds) t_seconds->push_back(t);
+  }
+  return out;
+}
+
+std::vector<AttitudeRow> read_attitude_log(const std::string& path,
+                                           std::vector<std::string>* extra_names) {
+  CsvReader csv(path);
+  csv.require_prefix({"t", "qw", "qx", "qy", "qz"});
+  if (extra_names) extra_names->assign(csv.header().begin() + 5, csv.header().end());
+  std::vector<AttitudeRow> rows;
+  std::vector<double> f;
+  while (csv.next(f)) {
+    AttitudeRow r;
+    r.t = f[0];
+    if (!std::isfinite(r.t)) csv.fail("column 't' is not finite");
+    r.q = Quat(f[1], f[2], f[3], f[4]);
+    if (r.q.coeffs().allFinite()) {
+      const double n = r.q.norm();
+      if (std::abs(n - 1.0) > 1e-3)
+        csv.fail("quaternion is not unit (norm " + std::to_string(n) + ")");
+      r.q.normalize();
+    }
+    r.extra.assign(f.begin() + 5, f.begin() + static_cast<long>(csv.header().size()));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
+    : path_(path), gzip_(ends_with(path, ".gz")) {
+  tmp_path_ = path + ".tmp." + std::to_string(::getpid());
+  if (gzip_) {
+    gz_ = gzopen(tmp_path_.c_str(), "wb6");
+    if (gz_ == nullptr)
+      throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
+  } else {
+    file_ = std::fopen(tmp_path_.c_str(), "wb");
+    if (file_ == nullptr)
+      throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
+  }
+  std::string h;
+  for (const auto& name : header) h += (h.empty() ? "" : ",") + name;
+  if (!header.empty()) line(h);  // no header: JSON Lines and other plain text
+}
+
+CsvWriter::~CsvWriter() {
+  if (committed_) return;
+  if (gz_ != nullptr) gzclose(static_cast<gzFile>(gz_));
+  if (file_ != nullptr) std::fclose(file_);
+  std::remove(tmp_path_.c_str());
+}
+
+void CsvWriter::write(const char* data, std::size_t size) {
+  bool ok;
+  if (gzip_) {
+    ok = gzwrite(static_cast<gzFile>(gz_), data, static_cast<unsigned>(size)) ==
+         static_cast<int>(size);
+  } else {
+    ok = std::fwrite(data, 1, size, file_) == size;
+  }
+  if (!ok) throw InputError(path_, 0, "write failed (disk full?)");
+}
+
+void CsvWriter::line(const std::string& text) {
+  write(text.data(), text.size());
+  write("\n", 1);
+}
+
+void CsvWriter::row(const double* values, std::size_t count, int precision) {
+  scratch_.clear();
+  char buf[40];
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i) scratch_ += ',';
+    if (std::isnan(values[i])) {
+      scratch_ += "nan";
+    } else {
+      const int n = std::snprintf(buf, sizeof buf, "%.*g", precision, values[i]);
+      scratch_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  scratch_ += '\n';
+  write(scratch_.data(), scratch_.size());
+}
+
+void CsvWriter::commit() {
+  if (committed_) return;
+  bool ok = true;
+  if (gzip_) {
+    ok = gzclose(static_cast<gzFile>(gz_)) == Z_OK;
+    gz_ = nullptr;
+  } else {
+    ok = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+    ok = (std::fclose(file_) == 0) && ok;
+    file_ = nullptr;
+  }
+  if (!ok || std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    std::remove(tmp_path_.c_str());
+    committed_ = true;
+    throw InputError(path_, 0, "cannot finish writing (disk full?)");
+  }
+  committed_ = true;
+}
+
+ImuLogWriter::ImuLogWriter(const std::string& path)
+    : csv_(path, {"t", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"}) {}
+
+void ImuLogWriter::write(const ImuSample& s) {
+  const double nan = std::nan("");
+  const double v[10] = {ns_to_seconds(s.t_ns),
+                        s.accel.x(),
+                        s.accel.y(),
+                        s.accel.z(),
+                        s.gyro.x(),
+                        s.gyro.y(),
+                        s.gyro.z(),
+                        s.mag_valid ? s.mag.x() : nan,
+                        s.mag_valid ? s.mag.y() : nan,
+                        s.mag_valid ? s.mag.z() : nan};
+  // t keeps microseconds exactly; the rest 9 significant digits.
+  char tbuf[32];
+  std::snprintf(tbuf, sizeof tbuf, "%.6f", v[0]);
+  std::string text = tbuf;
+  char buf[40];
+  for (int i = 1; i < 10; ++i) {
+    if (std::isnan(v[i])) {
+      text += ",nan";
+    } else {
+      std::snprintf(buf, sizeof buf, ",%.9g", v[i]);
+      text += buf;
+    }
+  }
+  csv_.line(text);
+}
+
+}  // namespace ftimu::io

@@ -1,0 +1,172 @@
+// Output datagram: layout as documented in docs/PROTOCOL.md, round trip and
+// every decode error.
+#include <zlib.h>
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "ftimu/core/datagram.hpp"
+
+using namespace ftimu;
+
+namespace {
+
+using Buffer = std::array<std::uint8_t, Datagram::kSize>;
+
+Datagram sample_datagram() {
+  Datagram d;
+  d.sequence = 0xA1B2C3D4u;
+  d.status = Datagram::SystemStatus::degraded;
+  d.source = Datagram::Source::imu2;
+  d.faulty_mask = 0b001;
+  d.imu_count = 3;
+  d.sample_time_ns = 1'234'567'890'123LL;
+  d.publish_time_ns = 1'234'568'000'000LL;
+  d.q = {0.9238795325112867, 0.0, 0.0, 0.3826834323650898};  // 45° yaw
+  d.euler = {0.01, -0.02, 0.7853981633974483};
+  d.rates = {0.1, -0.2, 0.3};
+  d.specific_force = {0.05, -0.04, -9.80665};
+  d.accel_state = Datagram::AutomatonState::fault_on_imu_1;
+  d.gyro_state = Datagram::AutomatonState::alert;
+  d.mag_state = Datagram::AutomatonState::undecidable;
+  d.link_state = Datagram::AutomatonState::fault_on_imu_3;
+  d.reset_counter = 2;
+  d.delta_q_reset = {0.99, 0.01, -0.02, 0.1};
+  d.imu[0] = {true, false, 1000, 3, 17, 2, 5'000'000};
+  d.imu[1] = {true, true, 1001, 0, 0, 0, 1'000'000};
+  d.imu[2] = {true, true, 999, 1, 4, 1, -1};
+  return d;
+}
+
+Buffer encoded(const Datagram& d) {
+  Buffer b{};
+  encode(d, b);
+  return b;
+}
+
+void refresh_crc(Buffer& b) {
+  le::put_u32(&b[Datagram::kCrcOffset],
+              crc32_ieee(std::span<const std::uint8_t>(b.data(), Datagram::kCrcOffset)));
+}
+
+DatagramError error_of(std::span<const std::uint8_t> bytes) {
+  DatagramError e = DatagramError::none;
+  CHECK_FALSE(decode_datagram(bytes, &e));
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("CRC-32 has check value 0xCBF43926 and agrees with zlib", "[datagram]") {
+  const std::string s = "123456789";
+  const auto* p = reinterpret_cast<const std::uint8_t*>(s.data());
+  CHECK(crc32_ieee(std::span<const std::uint8_t>(p, s.size())) == 0xCBF43926u);
+  const Buffer b = encoded(sample_datagram());
+  CHECK(crc32_ieee(std::span<const std::uint8_t>(b.data(), Datagram::kCrcOffset)) ==
+        ::crc32(0L, b.data(), static_cast<uInt>(Datagram::kCrcOffset)));
+}
+
+TEST_CASE("datagram round trip preserves every field", "[datagram]") {
+  const Datagram d = sample_datagram();
+  const Buffer b = encoded(d);
+  DatagramError e = DatagramError::bad_crc;
+  const auto back = decode_datagram(b, &e);
+  REQUIRE(back);
+  CHECK(e == DatagramError::none);
+  CHECK(*back == d);
+}
+
+TEST_CASE("datagram bytes sit at the offsets documented in PROTOCOL.md", "[datagram]") {
+  const Buffer b = encoded(sample_datagram());
+  CHECK(std::memcmp(b.data(), "FTIM", 4) == 0);
+  CHECK(b[4] == 0x01);  // version 1, little-endian
+  CHECK(b[5] == 0x00);
+  CHECK(b[6] == 0x08);  // size 264 = 0x0108
+  CHECK(b[7] == 0x01);
+  CHECK(b[8] == 0xD4);  // sequence LSB first
+  CHECK(b[11] == 0xA1);
+  CHECK(b[12] == 1);  // degraded
+  CHECK(b[13] == 2);  // IMU 2
+  CHECK(b[14] == 0b001);
+  CHECK(b[15] == 3);
+  CHECK(le::get_i64(&b[16]) == 1'234'567'890'123LL);
+  CHECK(le::get_i64(&b[24]) == 1'234'568'000'000LL);
+  CHECK(le::get_f64(&b[32]) == 0.9238795325112867);  // q w
+  CHECK(le::get_f64(&b[56]) == 0.3826834323650898);  // q z
+  CHECK(le::get_f64(&b[80]) == 0.7853981633974483);  // yaw
+  CHECK(le::get_f64(&b[88]) == 0.1);                 // p
+  CHECK(le::get_f64(&b[128]) == -9.80665);           // specific force z
+  CHECK(b[136] == 2);                                // accel: fault on IMU 1
+  CHECK(b[137] == 1);                                // gyro: alert
+  CHECK(b[138] == 5);                                // mag: undecidable
+  CHECK(b[139] == 4);                                // link: fault on IMU 3
+  CHECK(le::get_u32(&b[140]) == 2);                  // reset counter
+  CHECK(le::get_f64(&b[144]) == 0.99);               // delta q w
+  // IMU 1 record at 176, IMU 3 record at 232.
+  CHECK(b[176] == 1);
+  CHECK(b[177] == 0);
+  CHECK(le::get_u32(&b[180]) == 1000);
+  CHECK(le::get_u32(&b[184]) == 3);
+  CHECK(le::get_u32(&b[188]) == 17);
+  CHECK(le::get_u32(&b[192]) == 2);
+  CHECK(le::get_i64(&b[196]) == 5'000'000);
+  CHECK(le::get_i64(&b[252]) == -1);
+  // 1.0 as float64 little-endian: 00 00 00 00 00 00 F0 3F.
+  const Buffer unit = encoded(Datagram{});
+  CHECK(unit[38] == 0xF0);
+  CHECK(unit[39] == 0x3F);
+}
+
+TEST_CASE("decode rejects a wrong magic", "[datagram]") {
+  Buffer b = encoded(sample_datagram());
+  b[0] = 'X';
+  refresh_crc(b);
+  CHECK(error_of(b) == DatagramError::bad_magic);
+}
+
+TEST_CASE("decode rejects an unsupported version", "[datagram]") {
+  Buffer b = encoded(sample_datagram());
+  le::put_u16(&b[4], 2);
+  refresh_crc(b);
+  CHECK(error_of(b) == DatagramError::unsupported_version);
+}
+
+TEST_CASE("decode rejects a wrong size: short, long, or size field", "[datagram]") {
+  const Buffer b = encoded(sample_datagram());
+  CHECK(error_of(std::span<const std::uint8_t>(b.data(), 4)) == DatagramError::bad_size);
+  CHECK(error_of(std::span<const std::uint8_t>(b.data(), Datagram::kSize - 1)) ==
+        DatagramError::bad_size);
+  std::array<std::uint8_t, Datagram::kSize + 1> longer{};
+  std::copy(b.begin(), b.end(), longer.begin());
+  CHECK(error_of(longer) == DatagramError::bad_size);
+  Buffer c = b;
+  le::put_u16(&c[6], 263);
+  refresh_crc(c);
+  CHECK(error_of(c) == DatagramError::bad_size);
+}
+
+TEST_CASE("decode rejects any single corrupted bit by CRC", "[datagram]") {
+  const Buffer good = encoded(sample_datagram());
+  // Past the header (so the error is not reported as magic/version/size).
+  for (std::size_t i = 8; i < Datagram::kSize; i += 13) {
+    Buffer b = good;
+    b[i] ^= static_cast<std::uint8_t>(1u << (i % 8));
+    INFO("byte " << i);
+    CHECK(error_of(b) == DatagramError::bad_crc);
+  }
+}
+
+TEST_CASE("decode rejects out-of-range enumerations and flags", "[datagram]") {
+  for (const std::size_t at :
+       {std::size_t{12}, std::size_t{13}, std::size_t{14}, std::size_t{15}, std::size_t{136},
+        std::size_t{139}, std::size_t{176}, std::size_t{233}}) {
+    Buffer b = encoded(sample_datagram());
+    b[at] = 0xEE;
+    refresh_crc(b);
+    INFO("byte " << at);
+    CHECK(error_of(b) == DatagramError::bad_field);
+  }
+}

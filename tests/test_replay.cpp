@@ -1,0 +1,132 @@
+#include <catch2/catch.hpp>
+
+#include "ftimu/io/csv.hpp"
+#include "ftimu/io/replay.hpp"
+#include "synthetic_imu.hpp"
+#include "temp_dir.hpp"
+
+using namespace ftimu;
+
+namespace {
+
+const char* kHeader = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";
+
+std::string good_log(int rows) {
+  test::StaticImu imu;
+  std::string text = kHeader;
+  char line[256];
+  for (int i = 0; i < rows; ++i) {
+    const ImuSample s = imu.sample(i);
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", ns_to_seconds(s.t_ns),
+                  s.accel.x(), s.accel.y(), s.accel.z(), s.gyro.x(), s.gyro.y(), s.gyro.z(), s.mag.x(), s.mag.y(),
+                  s.mag.z());
+    text += line;
+  }
+  return text;
+}
+
+io::ReplayOptions options_for(const test::TempDir& dir, const std::string& imu) {
+  io::ReplayOptions o;
+  o.imu_paths = {imu};
+  o.out_path = dir.file("out.csv");
+  o.events_path = dir.file("events.jsonl");
+  return o;
+}
+
+// Runs a replay expected to fail; returns the message and checks nothing was left behind.
+std::string replay_error(const test::TempDir& dir, const std::string& imu) {
+  const std::size_t before = dir.entries();
+  try {
+    io::run_replay(options_for(dir, imu));
+  } catch (const io::InputError& e) {
+    CHECK(dir.entries() == before);  // no output, not even a temporary file
+    return e.what();
+  }
+  FAIL("replay accepted bad input");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("replay of a good log writes one row per sample with the contract's columns", "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv", good_log(400));
+  io::run_replay(options_for(dir, imu));
+  io::CsvReader out(dir.file("out.csv"));
+  out.require_prefix({"t", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r", "faulty"});
+  std::vector<double> row;
+  int rows = 0;
+  while (out.next(row)) ++rows;
+  CHECK(rows == 400);
+  CHECK(test::slurp(dir.file("events.jsonl")).empty());
+}
+
+TEST_CASE("replay is byte-identical run to run and reads gzip", "[replay]") {
+  test::TempDir dir;
+  const std::string text = good_log(300);
+  const std::string plain = dir.write("imu1.csv", text);
+  {
+    io::CsvWriter gz(dir.file("imu1.csv.gz"), {});
+    gz.line(text.substr(0, text.size() - 1));
+    gz.commit();
+  }
+  auto o = options_for(dir, plain);
+  io::run_replay(o);
+  const std::string first = test::slurp(o.out_path);
+  io::run_replay(o);
+  CHECK(test::slurp(o.out_path) == first);
+  o.imu_paths = {dir.file("imu1.csv.gz")};
+  io::run_replay(o);
+  CHECK(test::slurp(o.out_path) == first);
+}
+
+TEST_CASE("replay names the file when it is missing", "[replay][errors]") {
+  test::TempDir dir;
+  const std::string msg = replay_error(dir, dir.file("absent.csv"));
+  CHECK_THAT(msg, Catch::Contains("absent.csv: cannot open"));
+}
+
+TEST_CASE("replay rejects a bad header naming line 1", "[replay][errors]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv", "t,ax,ay,az,gx,gy,gz,mx,my\n0,0,0,-9.8,0,0,0,1,0\n");
+  CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:1: bad header"));
+}
+
+TEST_CASE("replay rejects time that does not increase, naming the line", "[replay][errors]") {
+  test::TempDir dir;
+  std::string text = good_log(5);
+  text += "0.001000,0,0,-9.8,0,0,0,0.2,0,0.4\n";  // line 7: goes back in time
+  const std::string imu = dir.write("imu1.csv", text);
+  CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:7: time does not increase"));
+}
+
+TEST_CASE("replay rejects a NaN gyro, naming line and column", "[replay][errors]") {
+  test::TempDir dir;
+  std::string text = good_log(3);
+  text += "0.100000,0,0,-9.8,0,nan,0,0.2,0,0.4\n";  // line 5
+  const std::string imu = dir.write("imu1.csv", text);
+  CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:5: column 'gy' is not finite"));
+}
+
+TEST_CASE("replay rejects a truncated line, naming it", "[replay][errors]") {
+  test::TempDir dir;
+  std::string text = good_log(4);
+  text += "0.100000,0,0,-9.8,0,0";  // line 6, cut off mid-row
+  const std::string imu = dir.write("imu1.csv", text);
+  CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:6: truncated line"));
+}
+
+TEST_CASE("replay accepts nan magnetometer rows and extra columns", "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv",
+                                    "t,ax,ay,az,gx,gy,gz,mx,my,mz,temp\n"
+                                    "0.000,0,0,-9.8,0,0,0,0.2,0,0.4,25\n"
+                                    "0.005,0,0,-9.8,0,0,0,nan,nan,nan,25\n"
+                                    "0.010,0,0,-9.8,0,0,0,0.2,0,0.4,25\n");
+  io::run_replay(options_for(dir, imu));
+  io::CsvReader out(dir.file("out.csv"));
+  std::vector<double> row;
+  int rows = 0;
+  while (out.next(row)) ++rows;
+  CHECK(rows == 3);
+}

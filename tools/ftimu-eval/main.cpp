@@ -1,0 +1,102 @@
+// ftimu-eval: accuracy of the single-IMU attitude filter on the recorded data
+// (BROAD trials and the PX4 flight), as a markdown table.
+//   ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ftimu/io/csv.hpp"
+#include "ftimu/io/evaluation.hpp"
+
+namespace {
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+}
+
+int main(int argc, char** argv) {
+  std::string data = ftimu::io::default_data_dir();
+  std::string error_csv, error_trial;
+  std::vector<std::string> sets;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ftimu-eval: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--data") data = value();
+    else if (a == "--error-csv") error_csv = value();
+    else if (a == "--trial") error_trial = value();
+    else if (a == "--set") sets.push_back(value());
+    else {
+      std::fprintf(stderr, "usage: ftimu-eval [--data DIR] [--error-csv FILE --trial NAME]\n");
+      return 2;
+    }
+  }
+  try {
+    ftimu::FilterConfig config;
+    for (const std::string& kv : sets) {
+      const auto eq = kv.find('=');
+      const std::string k = kv.substr(0, eq);
+      const double v = std::stod(kv.substr(eq + 1));
+      double* field = k == "gyro_noise_density" ? &config.gyro_noise_density
+                    : k == "gyro_bias_random_walk" ? &config.gyro_bias_random_walk
+                    : k == "accel_noise_density" ? &config.accel_noise_density
+                    : k == "accel_filter_time_constant" ? &config.accel_filter_time_constant
+                    : k == "accel_norm_tolerance" ? &config.accel_norm_tolerance
+                    : k == "accel_gate" ? &config.accel_gate
+                    : k == "mag_noise_density" ? &config.mag_noise_density
+                    : k == "mag_norm_tolerance" ? &config.mag_norm_tolerance
+                    : k == "mag_dip_tolerance" ? &config.mag_dip_tolerance
+                    : k == "mag_reject_norm" ? &config.mag_reject_norm
+                    : k == "mag_reject_dip" ? &config.mag_reject_dip
+                    : k == "mag_gate" ? &config.mag_gate
+                    : k == "mag_relearn_after" ? &config.mag_relearn_after
+                    : k == "alpha" ? &config.unscented.alpha : nullptr;
+      if (!field) { std::fprintf(stderr, "unknown %s\n", k.c_str()); return 2; }
+      *field = v;
+    }
+    std::printf("| BROAD trial | duration [s] | RMSE total [°] | RMSE inclination [°] | max [°] |\n");
+    std::printf("|---|---:|---:|---:|---:|\n");
+    double sum = 0.0, worst = 0.0;
+    int n = 0;
+    for (const std::string& dir : ftimu::io::broad_trials(data + "/broad")) {
+      std::vector<ftimu::AttitudeEstimate> trace;
+      const ftimu::io::TrialResult r = ftimu::io::evaluate_broad_trial(dir, config, &trace);
+      std::printf("| %s | %.0f | %.2f | %.2f | %.1f |\n", r.name.c_str(), r.duration_s, r.error.rmse_rad * kDeg,
+                  r.error.inclination_rmse_rad * kDeg, r.error.max_rad * kDeg);
+      sum += r.error.rmse_rad * kDeg;
+      worst = std::max(worst, r.error.rmse_rad * kDeg);
+      ++n;
+      if (!error_csv.empty() && r.name.find(error_trial) != std::string::npos) {
+        ftimu::io::CsvWriter w(error_csv, {"t", "error_deg", "roll", "pitch", "yaw", "roll_ref", "pitch_ref",
+                                           "yaw_ref", "bx", "by", "bz", "mag_use", "accel_scale", "mag_scale",
+                                           "accel_nis", "heading_nis"});
+        for (std::size_t k = 0; k < r.t.size(); ++k) {
+          const ftimu::AttitudeEstimate& e = trace[k];
+          const ftimu::Vec3 ref = r.truth[k].coeffs().allFinite() ? ftimu::euler_zyx(r.truth[k]) : ftimu::Vec3::Constant(NAN);
+          w.row({r.t[k], r.error_all[k] * kDeg, e.euler.x() * kDeg, e.euler.y() * kDeg, e.euler.z() * kDeg,
+                 ref.x() * kDeg, ref.y() * kDeg, ref.z() * kDeg, e.bias.x(), e.bias.y(), e.bias.z(),
+                 double(e.mag_use), e.accel_noise_scale, e.mag_noise_scale, e.accel_nis, e.heading_nis}, 6);
+        }
+        w.commit();
+      }
+    }
+    std::printf("| **mean** | | **%.2f** | | (worst trial %.2f) |\n\n", n ? sum / n : NAN, worst);
+    const ftimu::io::ReferenceFlightResult px4 =
+        ftimu::io::evaluate_reference_flight(data + "/px4-auav-x21", config);
+    std::printf("| PX4 flight (vs autopilot estimate) | rows | roll RMS [°] | pitch RMS [°] | heading RMS [°] |\n");
+    std::printf("|---|---:|---:|---:|---:|\n");
+    std::printf("| px4-auav-x21 (%.0f s) | %zu | %.2f | %.2f | %.2f |\n", px4.duration_s, px4.rows,
+                px4.rms.roll * kDeg, px4.rms.pitch * kDeg, px4.rms.heading * kDeg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftimu-eval: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

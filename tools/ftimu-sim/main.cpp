@@ -1,0 +1,214 @@
+// ftimu-sim: simulated quadrotor flight with 1–3 faulty-able IMUs, written as the
+// IMU logs of CONVENTIONS.md plus a truth file and the resolved scenario.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ftimu/io/csv.hpp"
+#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/sim/flight.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ftimu-sim [--scenario FILE.yaml] [--profile paper|aggressive|hover|setpoints]\n"
+    "                 [--imus 1-3] [--rate HZ] [--duration S] [--seed N]\n"
+    "                 [--fault \"imu=2,sensor=gyro,axis=x,type=bias,t=10,value=1.74\"]...\n"
+    "                 [--gzip] --out DIR\n"
+    "Writes DIR/imu1.csv .. imuN.csv (.csv.gz with --gzip), DIR/truth.csv and\n"
+    "DIR/scenario.yaml (the resolved scenario: --scenario it to reproduce the files).\n"
+    "Options given on the command line override the scenario file; --fault adds a fault.\n"
+    "Fault keys: imu, sensor (accel|gyro|mag|link), axis (x|y|z|all), type (bias|drift|\n"
+    "sawtooth|zero|frozen|noise|spikes|dropout|stall), t, t_end, value, period, rate,\n"
+    "probability, duration. Units: accel g, gyro rad/s, mag |M_E|; slopes per second.\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double to_double(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size())
+    throw UsageError(opt + ": '" + v + "' is not a number");
+  return d;
+}
+
+std::uint64_t to_u64(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const unsigned long long u = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || v[0] == '-' || end != v.c_str() + v.size()) {
+    throw UsageError(opt + ": '" + v + "' is not a non-negative integer");
+  }
+  return u;
+}
+
+void write_truth(ftimu::io::CsvWriter& w, const ftimu::sim::TruthState& t) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+                ftimu::ns_to_seconds(t.t_ns), t.q.w(), t.q.x(), t.q.y(), t.q.z(), t.euler.x(),
+                t.euler.y(), t.euler.z(), t.rates.x(), t.rates.y(), t.rates.z());
+  w.line(buf);
+}
+
+class Progress {
+ public:
+  explicit Progress(std::int64_t total) : total_(total), on_(::isatty(2) && total > 20000) {}
+  void update(std::int64_t k) {
+    if (!on_) return;
+    const int pct = static_cast<int>(100 * k / total_);
+    if (pct == last_) return;
+    last_ = pct;
+    char bar[41];
+    for (int i = 0; i < 40; ++i) bar[i] = i < pct * 40 / 100 ? '#' : ' ';
+    bar[40] = '\0';
+    std::fprintf(stderr, "\rftimu-sim [%s] %3d%%", bar, pct);
+    if (pct == 100) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::int64_t total_;
+  bool on_;
+  int last_ = -1;
+};
+
+int run(int argc, char** argv) {
+  ftimu::sim::Scenario scenario;
+  std::string out_dir, scenario_file, profile;
+  std::vector<ftimu::sim::FaultSpec> faults;
+  bool gzip = false;
+  int imus = -1;
+  double rate = -1.0, duration = -1.0;
+  bool have_seed = false;
+  std::uint64_t seed = 0;
+
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--scenario") {
+      scenario_file = value();
+    } else if (a == "--profile") {
+      profile = value();
+      if (!ftimu::sim::profile_kind_from_string(profile)) {
+        throw UsageError("--profile: '" + profile +
+                         "' is not paper, aggressive, hover or setpoints");
+      }
+    } else if (a == "--imus") {
+      const double d = to_double(a, value());
+      if (d != 1 && d != 2 && d != 3) throw UsageError("--imus must be 1, 2 or 3");
+      imus = static_cast<int>(d);
+    } else if (a == "--rate") {
+      rate = to_double(a, value());
+      if (!(rate >= 1.0 && rate <= 10000.0)) throw UsageError("--rate must be in [1, 10000] Hz");
+    } else if (a == "--duration") {
+      duration = to_double(a, value());
+      if (!(duration > 0.0 && duration <= 86400.0))
+        throw UsageError("--duration must be in (0, 86400] s");
+    } else if (a == "--seed") {
+      seed = to_u64(a, value());
+      have_seed = true;
+    } else if (a == "--fault") {
+      try {
+        faults.push_back(ftimu::sim::parse_fault(value()));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+    } else if (a == "--out") {
+      out_dir = value();
+    } else if (a == "--gzip") {
+      gzip = true;
+    } else {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+  if (out_dir.empty()) throw UsageError("--out DIR is required");
+
+  if (!scenario_file.empty()) {
+    try {
+      scenario = ftimu::io::load_sim_scenario(scenario_file);
+    } catch (const ftimu::io::ScenarioError& e) {
+      throw UsageError(e.what());
+    }
+  }
+  if (!profile.empty()) {
+    const auto kind = *ftimu::sim::profile_kind_from_string(profile);
+    if (kind != scenario.profile.kind) {
+      scenario.profile = ftimu::sim::ProfileSpec{};
+      scenario.profile.kind = kind;
+    }
+  }
+  if (imus > 0) scenario.imus = imus;
+  if (rate > 0) scenario.rate = rate;
+  if (duration > 0) scenario.duration = duration;
+  if (have_seed) scenario.seed = seed;
+  scenario.faults.insert(scenario.faults.end(), faults.begin(), faults.end());
+
+  std::unique_ptr<ftimu::sim::Flight> flight;
+  try {
+    flight = std::make_unique<ftimu::sim::Flight>(scenario);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+
+  std::filesystem::create_directories(out_dir);
+  const std::string ext = gzip ? ".csv.gz" : ".csv";
+  std::vector<std::unique_ptr<ftimu::io::ImuLogWriter>> writers;
+  for (int u = 0; u < flight->imu_count(); ++u) {
+    writers.push_back(
+        std::make_unique<ftimu::io::ImuLogWriter>(out_dir + "/imu" + std::to_string(u + 1) + ext));
+  }
+  ftimu::io::CsvWriter truth(out_dir + "/truth" + ext,
+                             {"t", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r"});
+  // The resolved scenario, written through the same atomic writer as the logs.
+  const std::string yaml = ftimu::io::sim_scenario_to_yaml(flight->scenario());
+  const std::size_t nl = yaml.find('\n');
+  ftimu::io::CsvWriter echo(out_dir + "/scenario.yaml", {yaml.substr(0, nl)});
+  for (std::size_t p = nl + 1; p < yaml.size();) {
+    const std::size_t e = yaml.find('\n', p);
+    echo.line(yaml.substr(p, e - p));
+    p = e + 1;
+  }
+
+  Progress progress(flight->sample_count());
+  ftimu::sim::FlightStep step;
+  while (flight->next(step)) {
+    write_truth(truth, step.truth);
+    for (int u = 0; u < flight->imu_count(); ++u) {
+      if (step.imu[static_cast<std::size_t>(u)])
+        writers[static_cast<std::size_t>(u)]->write(*step.imu[static_cast<std::size_t>(u)]);
+    }
+    progress.update(flight->index());
+  }
+  for (auto& w : writers) w->commit();
+  truth.commit();
+  echo.commit();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "ftimu-sim: %s\n", e.what());
+    std::fputs("(ftimu-sim --help for usage)\n", stderr);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftimu-sim: %s\n", e.what());
+    return 1;
+  }
+}
