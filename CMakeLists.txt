@@ -39,6 +39,12 @@ find_package(Threads REQUIRED)
 # Strict warnings on our own code only (third-party headers come in as SYSTEM).
 add_library(ftimu_warnings INTERFACE)
 target_compile_options(ftimu_warnings INTERFACE -Wall -Wextra -Werror -Wpedantic -Wshadow)
+if(FTIMU_SANITIZE_ADDRESS OR FTIMU_SANITIZE_THREAD)
+  # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire inside
+  # libstdc++ (<regex>, <functional>) on code it cannot see through; the Release
+  # build keeps the warning as an error.
+  target_compile_options(ftimu_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 # A layer's static library from the sources under src/<layer>/ (globbed, so a new
 # file needs no edit here).

@@ -45,6 +45,6 @@ filter:
   # Initialisation and time.
   initial_tilt_sigma: 0.05    # rad, (0, pi]: roll/pitch sigma after accelerometer levelling.
   initial_heading_sigma: 0.2  # rad, (0, pi]: heading sigma after magnetometer alignment.
-  initial_bias_sigma: 0.02    # rad/s, > 0: gyro bias sigma at start.
+  initial_bias_sigma: 0.05    # rad/s, > 0: gyro bias sigma at start (uncalibrated MEMS: up to 0.09).
   max_sample_gap: 0.25        # s, > 0: a longer gap between samples re-initialises the filter.
   gravity: 9.80665            # m/s^2, [9.7, 9.9]: local gravity magnitude.

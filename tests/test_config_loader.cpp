@@ -76,6 +76,7 @@ TEST_CASE("config loader: an empty file is all defaults", "[config_loader]") {
   const Config c = load_config_text("# nothing set\n", "empty.yaml");
   CHECK(c.filter.gravity == FilterConfig{}.gravity);
   CHECK(load_config_text("filter:\n  gravity: 9.81\n", "g.yaml").filter.gravity == 9.81);
+  CHECK(load_config_text("filter:\n", "null.yaml").filter.gravity == FilterConfig{}.gravity);
 }
 
 TEST_CASE("config loader: errors name file, line, column and filter key path", "[config_loader]") {

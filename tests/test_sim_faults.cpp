@@ -69,7 +69,8 @@ void compare(const Run& clean, const Run& faulty, int unit, FaultSensor sensor,
 
 }  // namespace
 
-TEST_CASE("bias adds A (accelerometer in g) from t_f on, on the named axis only", "[sim][fault]") {
+TEST_CASE("sim fault: bias adds A (accelerometer in g) from t_f on, on the named axis only",
+          "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=2,sensor=accel,axis=x,type=bias,t=10,value=0.2"));
@@ -78,7 +79,7 @@ TEST_CASE("bias adds A (accelerometer in g) from t_f on, on the named axis only"
   });
 }
 
-TEST_CASE("bias with t_end clears at t_end", "[sim][fault]") {
+TEST_CASE("sim fault: bias with t_end clears at t_end", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,sensor=gyro,axis=z,type=bias,t=5,t_end=8,value=1.74"));
@@ -86,7 +87,7 @@ TEST_CASE("bias with t_end clears at t_end", "[sim][fault]") {
           [](double, double c, double f) { REQUIRE(f - c == Approx(1.74).margin(1e-9)); });
 }
 
-TEST_CASE("drift adds S·(t − t_f) (gyro in rad/s per s)", "[sim][fault]") {
+TEST_CASE("sim fault: drift adds S·(t − t_f) (gyro in rad/s per s)", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=3,sensor=gyro,axis=y,type=drift,t=12.5,value=0.2"));
@@ -95,7 +96,7 @@ TEST_CASE("drift adds S·(t − t_f) (gyro in rad/s per s)", "[sim][fault]") {
   });
 }
 
-TEST_CASE("sawtooth drift resets every period (magnetometer in |M_E|)", "[sim][fault]") {
+TEST_CASE("sim fault: sawtooth drift resets every period (magnetometer in |M_E|)", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,sensor=mag,axis=z,type=sawtooth,t=4,value=0.5,period=2"));
@@ -104,7 +105,8 @@ TEST_CASE("sawtooth drift resets every period (magnetometer in |M_E|)", "[sim][f
   });
 }
 
-TEST_CASE("zero sets the named axes to 0; axis all names all three", "[sim][fault]") {
+TEST_CASE("sim fault: zero sets the named axes to 0, and axis all names all three",
+          "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=2,sensor=accel,axis=all,type=zero,t=7"));
@@ -112,7 +114,7 @@ TEST_CASE("zero sets the named axes to 0; axis all names all three", "[sim][faul
           [](double, double, double f) { REQUIRE(f == 0.0); });
 }
 
-TEST_CASE("frozen holds the value at the fault time", "[sim][fault]") {
+TEST_CASE("sim fault: frozen holds the value at the fault time", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   double held = 0.0;
@@ -124,7 +126,8 @@ TEST_CASE("frozen holds the value at the fault time", "[sim][fault]") {
           [&](double, double, double f) { REQUIRE(f == held); });
 }
 
-TEST_CASE("frozen magnetometer holds its last sample and keeps its own rate", "[sim][fault]") {
+TEST_CASE("sim fault: frozen magnetometer holds its last sample and keeps its own rate",
+          "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   // 15.005 s has no magnetometer sample (100 Hz in 200 Hz rows): hold the one of 15.000 s.
@@ -137,7 +140,7 @@ TEST_CASE("frozen magnetometer holds its last sample and keeps its own rate", "[
           [&](double, double, double f) { REQUIRE(f == held); });
 }
 
-TEST_CASE("noise multiplies the white-noise sigma by the value", "[sim][fault]") {
+TEST_CASE("sim fault: noise multiplies the white-noise sigma by the value", "[sim][fault]") {
   Scenario s = base();
   s.duration = 60.0;
   const Run clean = run(s);
@@ -154,7 +157,7 @@ TEST_CASE("noise multiplies the white-noise sigma by the value", "[sim][fault]")
   CHECK(std::sqrt(q / static_cast<double>(d.size())) == Approx(extra).epsilon(0.03));
 }
 
-TEST_CASE("spikes add ± amplitude at the stated average rate", "[sim][fault]") {
+TEST_CASE("sim fault: spikes add ± amplitude at the stated average rate", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=3,sensor=gyro,axis=z,type=spikes,t=5,value=2,rate=4"));
@@ -170,7 +173,8 @@ TEST_CASE("spikes add ± amplitude at the stated average rate", "[sim][fault]") 
   CHECK(spikes < 135);
 }
 
-TEST_CASE("dropouts remove rows (probability or period); kept rows are untouched", "[sim][fault]") {
+TEST_CASE("sim fault: dropouts remove rows (probability or period) and kept rows are untouched",
+          "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=2,type=dropout,t=10,probability=0.2"));
@@ -197,7 +201,7 @@ TEST_CASE("dropouts remove rows (probability or period); kept rows are untouched
   CHECK(static_cast<double>(missing2) / rows2 == Approx(0.2).margin(0.03));
 }
 
-TEST_CASE("a stalled link gives no rows from t_f until t_end", "[sim][fault]") {
+TEST_CASE("sim fault: a stalled link gives no rows from t_f until t_end", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,type=stall,t=12,t_end=18"));
@@ -210,7 +214,7 @@ TEST_CASE("a stalled link gives no rows from t_f until t_end", "[sim][fault]") {
   }
 }
 
-TEST_CASE("two faults at the same instant on two units each act on their own unit",
+TEST_CASE("sim fault: two faults at the same instant on two units each act on their own unit",
           "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
@@ -227,7 +231,7 @@ TEST_CASE("two faults at the same instant on two units each act on their own uni
   }
 }
 
-TEST_CASE("fault strings parse, print back and name what is wrong", "[sim][fault]") {
+TEST_CASE("sim fault: fault strings parse, print back and name what is wrong", "[sim][fault]") {
   const FaultSpec f = parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=10,value=1.74");
   CHECK(f.imu == 2);
   CHECK(f.sensor == FaultSensor::gyro);

@@ -37,8 +37,10 @@ Scenario quiet_scenario() {
 
 }  // namespace
 
-TEST_CASE("integrating the truth body rates reproduces the truth attitude to 1e-6 rad over 60 s",
-          "[sim][flight]") {
+TEST_CASE(
+    "sim flight: integrating the truth body rates reproduces the truth attitude to 1e-6 rad over "
+    "60 s",
+    "[sim][flight]") {
   for (ProfileKind kind : {ProfileKind::paper, ProfileKind::aggressive, ProfileKind::hover}) {
     Scenario s;
     s.imus = 1;
@@ -67,7 +69,8 @@ TEST_CASE("integrating the truth body rates reproduces the truth attitude to 1e-
   }
 }
 
-TEST_CASE("truth euler angles and quaternion describe the same attitude", "[sim][flight]") {
+TEST_CASE("sim flight: truth euler angles and quaternion describe the same attitude",
+          "[sim][flight]") {
   Scenario s;
   s.profile.kind = ProfileKind::aggressive;
   Flight flight(s);
@@ -81,7 +84,7 @@ TEST_CASE("truth euler angles and quaternion describe the same attitude", "[sim]
   CHECK(worst < 1e-9);
 }
 
-TEST_CASE("at rest and level the specific force is (0, 0, -g)", "[sim][flight]") {
+TEST_CASE("sim flight: at rest and level the specific force is (0, 0, -g)", "[sim][flight]") {
   Scenario s = quiet_scenario();
   s.profile.kind = ProfileKind::hover;
   s.duration = 10.0;
@@ -93,8 +96,10 @@ TEST_CASE("at rest and level the specific force is (0, 0, -g)", "[sim][flight]")
   }
 }
 
-TEST_CASE("a tilted vehicle accelerates horizontally and the accelerometer sees thrust, not -g",
-          "[sim][flight]") {
+TEST_CASE(
+    "sim flight: a tilted vehicle accelerates horizontally and the accelerometer sees thrust, not "
+    "-g",
+    "[sim][flight]") {
   Scenario s = quiet_scenario();
   s.profile.kind = ProfileKind::setpoints;
   s.profile.setpoints = {{0.0, 0.0, 0.0, 0.0, {}, {}, {}}, {2.0, 0.0, -20.0, 0.0, {}, {}, {}}};
@@ -128,7 +133,8 @@ TEST_CASE("a tilted vehicle accelerates horizontally and the accelerometer sees 
   }
 }
 
-TEST_CASE("in a steady banked turn the specific force equals the analytic value", "[sim][flight]") {
+TEST_CASE("sim flight: in a steady banked turn the specific force equals the analytic value",
+          "[sim][flight]") {
   // Roll φ = 30°, yaw rate Ω = 45°/s, rotor drag k, altitude held. In the turning
   // frame the velocity u is constant: Ω×u = horizontal forces, which gives
   // u_y = g tanφ k/(Ω²+k²), u_x = Ω g tanφ/(Ω²+k²); thrust T = g/cosφ − k sinφ u_y;
@@ -156,7 +162,7 @@ TEST_CASE("in a steady banked turn the specific force equals the analytic value"
   CHECK(step.truth.rates.z() == Approx(om * std::cos(phi)).epsilon(1e-9));
 }
 
-TEST_CASE("the same seed gives identical samples and another seed different ones",
+TEST_CASE("sim flight: the same seed gives identical samples and another seed different ones",
           "[sim][flight]") {
   Scenario s;
   s.imus = 3;
@@ -190,7 +196,7 @@ TEST_CASE("the same seed gives identical samples and another seed different ones
   CHECK(sa.imu[0]->accel == sb.imu[0]->accel);
 }
 
-TEST_CASE("sample times are k/rate for any rate and the flight ends at its duration",
+TEST_CASE("sim flight: sample times are k/rate for any rate and the flight ends at its duration",
           "[sim][flight]") {
   Scenario s;
   s.rate = 333.0;
@@ -207,7 +213,7 @@ TEST_CASE("sample times are k/rate for any rate and the flight ends at its durat
   CHECK(k == 1000);  // 0 .. 2.9970 s, and 3.0 s is sample 999
 }
 
-TEST_CASE("an invalid scenario is refused with every problem named", "[sim][flight]") {
+TEST_CASE("sim flight: an invalid scenario is refused with every problem named", "[sim][flight]") {
   Scenario s;
   s.imus = 4;
   s.rate = 0.0;

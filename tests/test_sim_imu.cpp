@@ -49,7 +49,7 @@ double stddev(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("an ideal unit reads the truth: -g level at rest, zero rates, the earth field",
+TEST_CASE("sim imu: an ideal unit reads the truth: -g level at rest, zero rates, the earth field",
           "[sim][imu]") {
   const Scenario s = ideal();
   const Vec3 field = earth_field_ned(s.earth);
@@ -62,7 +62,7 @@ TEST_CASE("an ideal unit reads the truth: -g level at rest, zero rates, the eart
   }
 }
 
-TEST_CASE("white noise has the sigma of the noise density over the low-pass bandwidth",
+TEST_CASE("sim imu: white noise has the sigma of the noise density over the low-pass bandwidth",
           "[sim][imu]") {
   Scenario s = ideal();
   s.imu.gyro_noise_density = ImuParams{}.gyro_noise_density;
@@ -81,7 +81,8 @@ TEST_CASE("white noise has the sigma of the noise density over the low-pass band
   CHECK(g_expected / kDegToRad == Approx(0.0675).epsilon(0.02));
 }
 
-TEST_CASE("outputs are quantised to the converter step and saturate at full scale", "[sim][imu]") {
+TEST_CASE("sim imu: outputs are quantised to the converter step and saturate at full scale",
+          "[sim][imu]") {
   Scenario s;  // default errors, paper profile
   s.duration = 10.0;
   const ImuParams p;
@@ -102,8 +103,9 @@ TEST_CASE("outputs are quantised to the converter step and saturate at full scal
   CHECK(samples(sat)[10].accel.z() == -10.0);
 }
 
-TEST_CASE("each unit draws its own errors from the seed, independent of the number of units",
-          "[sim][imu]") {
+TEST_CASE(
+    "sim imu: each unit draws its own errors from the seed, independent of the number of units",
+    "[sim][imu]") {
   Scenario s2;
   s2.imus = 2;
   Scenario s3 = s2;
@@ -122,7 +124,7 @@ TEST_CASE("each unit draws its own errors from the seed, independent of the numb
   }
 }
 
-TEST_CASE("rotor vibration follows thrust and is attenuated by each unit's low-pass",
+TEST_CASE("sim imu: rotor vibration follows thrust and is attenuated by each unit's low-pass",
           "[sim][imu]") {
   Scenario s = ideal();
   s.vibration.accel_1p = Vec3(0, 0, 3.0);
@@ -154,7 +156,7 @@ TEST_CASE("rotor vibration follows thrust and is attenuated by each unit's low-p
   CHECK(step.truth.rotor_hz == Approx(120.0 / std::sqrt(std::cos(30.0 * kDegToRad))));
 }
 
-TEST_CASE("the magnetometer samples at its own rate and carries hard iron and motor field",
+TEST_CASE("sim imu: the magnetometer samples at its own rate and carries hard iron and motor field",
           "[sim][imu]") {
   Scenario s = ideal();
   const auto clean = samples(s);
@@ -173,7 +175,7 @@ TEST_CASE("the magnetometer samples at its own rate and carries hard iron and mo
   CHECK((dirty[1000].mag - clean[1000].mag - offset).norm() < 1e-9);
 }
 
-TEST_CASE("gyro bias wanders as a random walk of the stated density", "[sim][imu]") {
+TEST_CASE("sim imu: gyro bias wanders as a random walk of the stated density", "[sim][imu]") {
   Scenario s = ideal();
   s.imu.gyro_bias_walk = 1e-3;
   s.duration = 100.0;

@@ -40,7 +40,7 @@ bool same_run(const Scenario& a, const Scenario& b) {
 
 }  // namespace
 
-TEST_CASE("the example scenarios in config/sim load and fly", "[sim][scenario]") {
+TEST_CASE("sim scenario: the example scenarios in config/sim load and fly", "[sim][scenario]") {
   for (const char* name : {"paper_gyro_bias.yaml", "waypoints.yaml"}) {
     INFO(name);
     const Scenario s = io::load_sim_scenario(std::string(FTIMU_SOURCE_DIR) + "/config/sim/" + name);
@@ -60,7 +60,7 @@ TEST_CASE("the example scenarios in config/sim load and fly", "[sim][scenario]")
   CHECK(w.wind.mean == Vec3(2.0, -1.0, 0.0));
 }
 
-TEST_CASE("the echoed scenario reads back as the same scenario and the same samples",
+TEST_CASE("sim scenario: the echoed scenario reads back as the same scenario and the same samples",
           "[sim][scenario]") {
   Scenario s;
   s.seed = 123456789012345ull;
@@ -82,15 +82,17 @@ TEST_CASE("the echoed scenario reads back as the same scenario and the same samp
   CHECK(same_run(r, back));
 }
 
-TEST_CASE("an unknown key is reported with line:col and key path", "[sim][scenario]") {
+TEST_CASE("sim scenario: an unknown key is reported with line:col and key path",
+          "[sim][scenario]") {
   const auto e = errors_of("seed: 3\nimu:\n  gyro_lfp: 41\n");
   REQUIRE(e.size() == 1);
   CHECK(e[0].find("s.yaml:3:3: imu.gyro_lfp: unknown key") == 0);
   CHECK(e[0].find("gyro_lpf") != std::string::npos);  // lists the known keys
 }
 
-TEST_CASE("wrong types and out-of-range values are all collected, each at its line:col",
-          "[sim][scenario]") {
+TEST_CASE(
+    "sim scenario: wrong types and out-of-range values are all collected, each at its line:col",
+    "[sim][scenario]") {
   const std::string yaml =
       "seed: -4\n"                                                // 1
       "rate: fast\n"                                              // 2
@@ -103,20 +105,22 @@ TEST_CASE("wrong types and out-of-range values are all collected, each at its li
       "faults:\n"                                                 // 9
       "  - {imu: 2, sensor: gyro, axis: w, type: bias, t: 1}\n";  // 10
   const auto e = errors_of(yaml);
-  REQUIRE(e.size() == 5);
+  REQUIRE(e.size() == 6);
   CHECK(e[0].find("s.yaml:1:7: seed:") == 0);
   CHECK(e[1].find("s.yaml:2:7: rate: expected a finite number") == 0);
   CHECK(e[2].find("s.yaml:4:9: profile.type:") == 0);
   CHECK(e[3].find("s.yaml:8:13: vibration.accel_1p: expected a list of 3 numbers") == 0);
   CHECK(e[4].find("s.yaml:10:34: faults[0].axis:") == 0);
-  // accel_lpf = -3 is well typed: the range check runs once the types are right.
+  // accel_lpf = -3 is well typed: its range is checked too, after the type errors; the
+  // fault with the bad axis gets no second message.
+  CHECK(e[5].find("s.yaml:6:3: imu.accel_lpf: -3 is out of range") == 0);
   const auto r = errors_of("imu:\n  accel_lpf: -3\nfaults:\n  - {imu: 5, type: stall, t: 1}\n");
   REQUIRE(r.size() == 2);
   CHECK(r[0].find("s.yaml:2:3: imu.accel_lpf: -3 is out of range") == 0);
   CHECK(r[1].find("s.yaml:4:6: faults[0].imu: must be between 1 and 2") == 0);
 }
 
-TEST_CASE("a missing required fault key and bad YAML are reported with position",
+TEST_CASE("sim scenario: a missing required fault key and bad YAML are reported with position",
           "[sim][scenario]") {
   const auto e = errors_of("faults:\n  - {imu: 1, sensor: accel, type: bias, t: 2}\n");
   REQUIRE(e.size() == 1);

@@ -12,6 +12,12 @@ constexpr double kMinAccelFraction = 0.2;
 
 Vec3 gravity_specific_force(double g) { return Vec3(0.0, 0.0, -g); }
 
+// C_BE(q)·(0, 0, −g) (eq. 4): −g times the third row of R(q), without forming R.
+Vec3 specific_force_at_rest(const Quat& q, double g) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  return -g * Vec3(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z);
+}
+
 double heading_of(const Vec3& v_earth) { return std::atan2(v_earth.y(), v_earth.x()); }
 
 double dip_of(const Vec3& v_earth) { return std::asin(std::clamp(v_earth.z() / v_earth.norm(), -1.0, 1.0)); }
@@ -44,7 +50,7 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, c
   est_ = AttitudeEstimate{};
   est_.initialized = true;
   est_.t_ns = t_ns;
-  est_.mag_reference = mag_reference;
+  set_mag_reference(mag_reference);
   mag_learned_ = mag_reference.squaredNorm() > 0.0;
   last_t_ns_ = t_ns;
   last_gyro_.setZero();
@@ -79,7 +85,7 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   est_.initialized = true;
   mag_learned_ = use_mag;
   mag_disturbed_s_ = 0.0;
-  est_.mag_reference = use_mag ? Vec3(R * s.mag) : Vec3::Zero();
+  set_mag_reference(use_mag ? Vec3(R * s.mag) : Vec3::Zero());
   est_.mag_use = use_mag ? MagUse::kLearned : MagUse::kAbsent;
   est_.accel_predicted = R.transpose() * gravity_specific_force(g);
   strapdown_ = x.q;
@@ -91,6 +97,15 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   finish();
 }
 
+void AttitudeFilter::set_mag_reference(const Vec3& m_earth) {
+  est_.mag_reference = m_earth;
+  mag_ref_norm_ = m_earth.norm();
+  if (mag_ref_norm_ > 0.0) {
+    mag_ref_dip_ = dip_of(m_earth);
+    mag_ref_cos_dip_ = std::max(std::cos(mag_ref_dip_), 0.05);  // no blow-up near a magnetic pole
+  }
+}
+
 // First magnetometer sample after an accelerometer-only start: turn the heading so
 // that the tilt-compensated field points to magnetic north (+ declination), then
 // take that field as M_E.
@@ -100,7 +115,7 @@ void AttitudeFilter::learn_mag_reference(const ImuSample& s) {
   const double turn = wrap_pi(config_.declination - heading_of(m_earth));
   x.q = (Quat(Eigen::AngleAxisd(turn, Vec3::UnitZ())) * x.q).normalized();
   ukf_.set_state(x);
-  est_.mag_reference = body_to_earth(x.q) * s.mag;
+  set_mag_reference(body_to_earth(x.q) * s.mag);
   mag_learned_ = true;
   mag_disturbed_s_ = 0.0;
 }
@@ -130,10 +145,12 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   // timestamp (its internal low-pass and decimation), so this sample's rate is held
   // over (t_prev, t]; eq. 3 is integrated exactly for that rate by the exponential map.
   const Vec3 omega = s.gyro;
-  const double decay = std::exp(-dt / config_.gyro_bias_time_constant);
+  // exp(−dt/τ_b); dt/τ_b is ~1e-6, where four series terms are exact to double precision.
+  const double x_decay = dt / config_.gyro_bias_time_constant;
+  const double decay = x_decay < 1e-3 ? 1.0 - x_decay * (1.0 - x_decay * (0.5 - x_decay / 6.0)) : std::exp(-x_decay);
   auto process = [&](const AttitudeState& x) {
     AttitudeState out;
-    out.q = (x.q * quat_exp((omega - x.b) * dt)).normalized();
+    out.q = x.q * quat_exp((omega - x.b) * dt);  // unit × unit; normalised in ⊞ and at the end
     out.b = x.b * decay;
     return out;
   };
@@ -142,6 +159,11 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   Q.bottomRightCorner<3, 3>().diagonal().setConstant(config_.gyro_bias_random_walk *
                                                      config_.gyro_bias_random_walk * dt);
   ukf_.predict(process, Q);
+  {
+    AttitudeState x = ukf_.state();  // keep |q| = 1 against rounding drift over hours
+    x.q.normalize();
+    ukf_.set_state(x);
+  }
   strapdown_ = (strapdown_ * quat_exp((omega - ukf_.state().b) * dt)).normalized();
   last_t_ns_ = s.t_ns;
   last_gyro_ = s.gyro;
@@ -179,7 +201,6 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   const double used_norm = accel_used.norm();
   if (used_norm < kMinAccelFraction * g) return;
   const Vec3 accel_dir = accel_used * (g / used_norm);
-  const Vec3 f_earth = gravity_specific_force(g);
 
   // Magnetometer: decide whether this sample may be fused.
   double mag_var = 0.0;
@@ -189,10 +210,10 @@ void AttitudeFilter::innovation(const ImuSample& s) {
       learn_mag_reference(s);
       est_.mag_use = MagUse::kLearned;
     } else {
-      const Vec3& ref = est_.mag_reference;
       const Vec3 m_earth = R_prior * s.mag;
-      const double norm_dev = std::abs(s.mag.norm() - ref.norm()) / ref.norm();
-      const double dip_dev = std::abs(dip_of(m_earth) - dip_of(ref));
+      const double m_norm = s.mag.norm();
+      double norm_dev = std::abs(m_norm - mag_ref_norm_) / mag_ref_norm_;
+      double dip_dev = std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
       const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
       if (disturbed) {
         mag_disturbed_s_ += dt_;
@@ -201,7 +222,8 @@ void AttitudeFilter::innovation(const ImuSample& s) {
         if (config_.mag_relearn_after > 0.0 && mag_disturbed_s_ >= config_.mag_relearn_after) {
           // A field that has stayed away from M_E this long is the new normal
           // (another site, a changed airframe): adopt it at the current heading.
-          est_.mag_reference = m_earth;
+          set_mag_reference(m_earth);
+          norm_dev = dip_dev = 0.0;
           mag_disturbed_s_ = 0.0;
           est_.mag_use = MagUse::kRelearned;
           ++counters_.mag_relearned;
@@ -211,16 +233,15 @@ void AttitudeFilter::innovation(const ImuSample& s) {
         est_.mag_use = MagUse::kFused;
       }
       if (est_.mag_use == MagUse::kFused || est_.mag_use == MagUse::kRelearned) {
-        const Vec3 m_now = R_prior * s.mag;
-        const Vec3 ref_now = est_.mag_reference;
-        const double nd = std::abs(s.mag.norm() - ref_now.norm()) / ref_now.norm();
-        const double dd = std::abs(dip_of(m_now) - dip_of(ref_now));
-        const double mag_scale = 1.0 + (nd / config_.mag_norm_tolerance) * (nd / config_.mag_norm_tolerance) +
-                                 (dd / config_.mag_dip_tolerance) * (dd / config_.mag_dip_tolerance);
+        const double kn = norm_dev / config_.mag_norm_tolerance, kd = dip_dev / config_.mag_dip_tolerance;
+        const double mag_scale = 1.0 + kn * kn + kd * kd;
         // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
-        const double cos_dip = std::max(std::cos(dip_of(ref_now)), 0.05);
-        mag_var = config_.mag_noise_density * config_.mag_noise_density * rate * mag_scale / (cos_dip * cos_dip);
-        heading_error = wrap_pi(heading_of(ref_now) - heading_of(m_now));
+        mag_var = config_.mag_noise_density * config_.mag_noise_density * rate * mag_scale /
+                  (mag_ref_cos_dip_ * mag_ref_cos_dip_);
+        // ψ_ref − ψ_m as the signed angle from the measured to the reference horizontal field.
+        const Vec3& ref = est_.mag_reference;
+        heading_error = std::atan2(m_earth.x() * ref.y() - m_earth.y() * ref.x(),
+                                   m_earth.x() * ref.x() + m_earth.y() * ref.y());
         est_.mag_noise_scale = mag_scale;
       }
     }
@@ -232,9 +253,9 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
     auto h = [&](const AttitudeState& x) {
       VecM<4> y;
-      y.head<3>() = earth_to_body(x.q) * f_earth;
-      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·Log(x⁻* ⊗ X_i).
-      y(3) = up_in_body.dot(quat_log(q_prior_conj * x.q));
+      y.head<3>() = specific_force_at_rest(x.q, g);
+      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
+      y(3) = up_in_body.dot(AttitudeManifold::chart_log(q_prior_conj * x.q));
       return y;
     };
     auto residual = [](const VecM<4>& a, const VecM<4>& b) {
@@ -247,9 +268,9 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     MatRC<4, 4> R = MatRC<4, 4>::Zero();
     R.diagonal() << accel_var, accel_var, accel_var, mag_var;
     inn4_ = ukf_.innovation<4>(h, y, R, residual);
-    const Eigen::LLT<Mat3> Sa(inn4_.S.topLeftCorner<3, 3>());
+    Mat3 Sa;
     const Vec3 va = inn4_.residual.head<3>();
-    est_.accel_nis = va.dot(Sa.solve(va));
+    est_.accel_nis = cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa) ? cholesky_nis<3>(Sa, va) : 0.0;
     est_.heading_residual = inn4_.residual(3);
     est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
@@ -263,7 +284,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     est_.mag_noise_scale *= fm;
     pending_ = 4;
   } else {
-    auto h = [&](const AttitudeState& x) { return VecM<3>(earth_to_body(x.q) * f_earth); };
+    auto h = [&](const AttitudeState& x) { return VecM<3>(specific_force_at_rest(x.q, g)); };
     const Mat3 R = Mat3::Identity() * accel_var;
     inn3_ = ukf_.innovation<3>(h, accel_dir, R);
     est_.accel_nis = inn3_.nis;

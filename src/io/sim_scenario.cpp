@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace ftimu::io {
@@ -26,6 +27,14 @@ std::string join_lines(const std::vector<std::string>& errors) {
 // so that validation problems found later can still be reported at file:line:col.
 class Reader {
  public:
+  // A fault or setpoint is one item ("faults[2]"); any other key is its own.
+  static std::string item_of(const std::string& path) {
+    for (const char* list : {"faults[", "profile.setpoints["}) {
+      if (path.rfind(list, 0) == 0) return path.substr(0, path.find(']') + 1);
+    }
+    return path;
+  }
+
   Reader(std::string name, sim::Scenario& s) : name_(std::move(name)), s_(s) {}
 
   void read_root(const YAML::Node& root) {
@@ -68,8 +77,11 @@ class Reader {
   }
 
   // Problems found by sim::validate, placed at the key they name (or its parent).
+  // Skipped where the same key, or the same fault or setpoint, already failed to
+  // parse: its value is a default then, and a second message would only confuse.
   void report(const std::vector<sim::ScenarioIssue>& issues) {
     for (const auto& i : issues) {
+      if (failed_.count(item_of(i.path))) continue;
       std::string p = i.path;
       while (!p.empty() && !marks_.count(p)) {
         const std::size_t cut = p.find_last_of(".[");
@@ -81,6 +93,7 @@ class Reader {
   }
 
   void error(const YAML::Mark& m, const std::string& path, const std::string& msg) {
+    failed_.insert(item_of(path));
     // Built with append(): GCC 12 warns falsely (-Wrestrict) on chained operator+.
     std::string e;
     e.append(name_);
@@ -358,6 +371,7 @@ class Reader {
   sim::Scenario& s_;
   std::vector<std::string> errors_;
   std::map<std::string, YAML::Mark> marks_;
+  std::set<std::string> failed_;  // item_of() of every path with a parse error
 };
 
 // Shortest text that reads back as the same double (YAML readers use strtod too).
@@ -400,7 +414,7 @@ sim::Scenario parse_sim_scenario(const std::string& text, const std::string& nam
     throw ScenarioError(r.errors());
   }
   r.read_root(root);
-  if (r.errors().empty()) r.report(sim::validate(s));
+  r.report(sim::validate(s));
   if (!r.errors().empty()) throw ScenarioError(r.errors());
   return s;
 }

@@ -38,9 +38,10 @@ bool is_plain(const YAML::Node& n) {
 }
 
 bool parse_bool(const std::string& s, bool& out) {
-  if (s == "true" || s == "True" || s == "TRUE") return out = true, true;
-  if (s == "false" || s == "False" || s == "FALSE") return out = false, true;
-  return false;
+  const bool is_true = s == "true" || s == "True" || s == "TRUE";
+  if (!is_true && s != "false" && s != "False" && s != "FALSE") return false;
+  out = is_true;
+  return true;
 }
 
 bool all_of(std::string_view s, const char* set) {
@@ -137,12 +138,16 @@ std::string describe(const YAML::Node& n) {
   return "string " + quoted(s);
 }
 
+bool fail(std::string& error, std::string message) {
+  error = std::move(message);
+  return false;
+}
+
 bool to_double(const YAML::Node& n, double& out, std::string& error) {
   if (is_plain(n)) {
     const Parsed p = parse_double(n.Scalar(), out);
     if (p == Parsed::ok) return true;
-    if (p == Parsed::out_of_range)
-      return error = "number " + n.Scalar() + " is out of range", false;
+    if (p == Parsed::out_of_range) return fail(error, "number " + n.Scalar() + " is out of range");
   }
   error = "expected number, got " + describe(n);
   return false;
@@ -152,7 +157,7 @@ bool to_int64(const YAML::Node& n, std::int64_t& out, std::string& error) {
   bool overflow = false;
   if (is_plain(n)) {
     if (parse_int(n.Scalar(), out, overflow)) return true;
-    if (overflow) return error = "integer " + n.Scalar() + " does not fit in 64 bits", false;
+    if (overflow) return fail(error, "integer " + n.Scalar() + " does not fit in 64 bits");
   }
   error = "expected integer, got " + describe(n);
   return false;
@@ -179,9 +184,9 @@ bool to_bool(const YAML::Node& n, bool& out, std::string& error) {
 
 // Any scalar is a string (a path "123" is fine); null and collections are not.
 bool to_string(const YAML::Node& n, std::string& out, std::string& error) {
-  if (n.IsScalar()) return out = n.Scalar(), true;
-  error = "expected string, got " + describe(n);
-  return false;
+  if (!n.IsScalar()) return fail(error, "expected string, got " + describe(n));
+  out = n.Scalar();
+  return true;
 }
 
 // ---- "did you mean" ------------------------------------------------------------------------
@@ -216,7 +221,10 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
   for (const auto& c : candidates) {
     const std::size_t d = edit_distance(word, c);
     // Also keep at least half of the letters: "c" is one edit from "a", but no typo of it.
-    if (d < best_distance && 2 * d <= std::max(word.size(), c.size())) best = c, best_distance = d;
+    if (d < best_distance && 2 * d <= std::max(word.size(), c.size())) {
+      best = c;
+      best_distance = d;
+    }
   }
   return best;
 }
@@ -385,35 +393,31 @@ bool MapBinder::scalar(const std::string& key, Presence p,
   return false;
 }
 
+// Adapts a converter so that `out` is written only when the whole conversion succeeds.
+template <class T, class Convert>
+std::function<bool(const YAML::Node&, std::string&)> into(T& out, Convert convert) {
+  return [&out, convert](const YAML::Node& n, std::string& error) {
+    T v{};
+    if (!convert(n, v, error)) return false;
+    out = std::move(v);
+    return true;
+  };
+}
+
 bool MapBinder::field(const std::string& key, double& out, Presence p) {
-  return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
-    double v = 0.0;
-    return to_double(n, v, error) && (out = v, true);
-  });
+  return scalar(key, p, into(out, to_double));
 }
 bool MapBinder::field(const std::string& key, int& out, Presence p) {
-  return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
-    int v = 0;
-    return to_int(n, v, error) && (out = v, true);
-  });
+  return scalar(key, p, into(out, to_int));
 }
 bool MapBinder::field(const std::string& key, std::int64_t& out, Presence p) {
-  return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
-    std::int64_t v = 0;
-    return to_int64(n, v, error) && (out = v, true);
-  });
+  return scalar(key, p, into(out, to_int64));
 }
 bool MapBinder::field(const std::string& key, bool& out, Presence p) {
-  return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
-    bool v = false;
-    return to_bool(n, v, error) && (out = v, true);
-  });
+  return scalar(key, p, into(out, to_bool));
 }
 bool MapBinder::field(const std::string& key, std::string& out, Presence p) {
-  return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
-    std::string v;
-    return to_string(n, v, error) && (out = std::move(v), true);
-  });
+  return scalar(key, p, into(out, to_string));
 }
 
 bool MapBinder::list(
@@ -477,7 +481,10 @@ bool MapBinder::choice(const std::string& key, const std::vector<std::string>& n
   return scalar(key, p, [&](const YAML::Node& n, std::string& error) {
     if (n.IsScalar()) {
       const auto it = std::find(names.begin(), names.end(), n.Scalar());
-      if (it != names.end()) return index = static_cast<std::size_t>(it - names.begin()), true;
+      if (it != names.end()) {
+        index = static_cast<std::size_t>(it - names.begin());
+        return true;
+      }
     }
     error = "expected one of " + join(names) + "; got " + describe(n);
     const std::string guess = n.IsScalar() ? closest(n.Scalar(), names) : "";

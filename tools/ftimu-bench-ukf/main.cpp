@@ -5,31 +5,25 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/sim/flight.hpp"
 
 namespace {
 
-// A deterministic 200 Hz stream: slow coning motion, noise, magnetometer every row.
+// A realistic 200 Hz stream: the simulator's paper flight (three manoeuvres,
+// rotor vibration, MEMS errors), one IMU, repeated with shifted time.
 std::vector<ftimu::ImuSample> make_stream(std::size_t n) {
-  std::mt19937_64 rng(42);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<ftimu::ImuSample> out(n);
-  const ftimu::Vec3 field(0.22, 0.02, 0.41);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = static_cast<double>(i) * 0.005;
-    const ftimu::Quat q = ftimu::quat_from_euler_zyx(0.3 * std::sin(0.5 * t), 0.2 * std::cos(0.4 * t), 0.1 * t);
-    ftimu::ImuSample& s = out[i];
-    s.t_ns = ftimu::seconds_to_ns(t);
-    s.gyro = ftimu::Vec3(0.15 * std::cos(0.5 * t), -0.08 * std::sin(0.4 * t), 0.1) +
-             0.002 * ftimu::Vec3(noise(rng), noise(rng), noise(rng));
-    s.accel = ftimu::earth_to_body(q) * ftimu::Vec3(0, 0, -9.80665) + 0.05 * ftimu::Vec3(noise(rng), noise(rng), noise(rng));
-    s.mag = ftimu::earth_to_body(q) * field + 0.002 * ftimu::Vec3(noise(rng), noise(rng), noise(rng));
-    s.mag_valid = true;
-  }
+  ftimu::sim::Scenario scenario;
+  scenario.imus = 1;
+  scenario.seed = 42;
+  ftimu::sim::Flight flight(scenario);
+  std::vector<ftimu::ImuSample> out;
+  ftimu::sim::FlightStep step;
+  while (out.size() < n && flight.next(step))
+    if (step.imu[0]) out.push_back(*step.imu[0]);
   return out;
 }
 
@@ -57,6 +51,10 @@ int main(int argc, char** argv) {
     else if (a == "--steps") steps = static_cast<std::size_t>(std::atol(argv[i + 1]));
   }
   const std::vector<ftimu::ImuSample> stream = make_stream(steps + 1);
+  if (stream.size() < steps + 1) {
+    std::fprintf(stderr, "ftimu-bench-ukf: the flight has only %zu samples\n", stream.size());
+    return 2;
+  }
   ftimu::AttitudeFilter filter;
   filter.step(stream[0]);  // initialise
   std::int64_t offset = 0;
@@ -103,6 +101,8 @@ int main(int argc, char** argv) {
   std::printf("  full step (predict + innovation + update), accel + mag: %8.1f ns\n", full);
   std::printf("  full step, accel only:                                 %8.1f ns\n", accel_only);
   std::printf("  predict only:                                          %8.1f ns\n", predict);
-  std::printf("(checksum %.3f)\n", sink);
+  const ftimu::AttitudeFilterCounters& c = filter.counters();
+  std::printf("(checksum %.3f; over the run: %u Cholesky repairs, %u covariance resets, %u accel gated)\n", sink,
+              c.ukf.cholesky_repairs, c.ukf.covariance_resets, c.accel_gated);
   return 0;
 }

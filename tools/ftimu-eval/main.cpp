@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/evaluation.hpp"
 
@@ -19,7 +20,7 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 int main(int argc, char** argv) {
   std::string data = ftimu::io::default_data_dir();
   std::string error_csv, error_trial;
-  std::vector<std::string> sets;
+  std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -32,35 +33,15 @@ int main(int argc, char** argv) {
     if (a == "--data") data = value();
     else if (a == "--error-csv") error_csv = value();
     else if (a == "--trial") error_trial = value();
-    else if (a == "--set") sets.push_back(value());
+    else if (a == "--config") config_path = value();
     else {
-      std::fprintf(stderr, "usage: ftimu-eval [--data DIR] [--error-csv FILE --trial NAME]\n");
+      std::fprintf(stderr, "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n");
       return 2;
     }
   }
   try {
     ftimu::FilterConfig config;
-    for (const std::string& kv : sets) {
-      const auto eq = kv.find('=');
-      const std::string k = kv.substr(0, eq);
-      const double v = std::stod(kv.substr(eq + 1));
-      double* field = k == "gyro_noise_density" ? &config.gyro_noise_density
-                    : k == "gyro_bias_random_walk" ? &config.gyro_bias_random_walk
-                    : k == "accel_noise_density" ? &config.accel_noise_density
-                    : k == "accel_filter_time_constant" ? &config.accel_filter_time_constant
-                    : k == "accel_norm_tolerance" ? &config.accel_norm_tolerance
-                    : k == "accel_gate" ? &config.accel_gate
-                    : k == "mag_noise_density" ? &config.mag_noise_density
-                    : k == "mag_norm_tolerance" ? &config.mag_norm_tolerance
-                    : k == "mag_dip_tolerance" ? &config.mag_dip_tolerance
-                    : k == "mag_reject_norm" ? &config.mag_reject_norm
-                    : k == "mag_reject_dip" ? &config.mag_reject_dip
-                    : k == "mag_gate" ? &config.mag_gate
-                    : k == "mag_relearn_after" ? &config.mag_relearn_after
-                    : k == "alpha" ? &config.unscented.alpha : nullptr;
-      if (!field) { std::fprintf(stderr, "unknown %s\n", k.c_str()); return 2; }
-      *field = v;
-    }
+    if (!config_path.empty()) config = ftimu::io::load_config(config_path).filter;
     std::printf("| BROAD trial | duration [s] | RMSE total [°] | RMSE inclination [°] | max [°] |\n");
     std::printf("|---|---:|---:|---:|---:|\n");
     double sum = 0.0, worst = 0.0;
@@ -94,6 +75,9 @@ int main(int argc, char** argv) {
     std::printf("|---|---:|---:|---:|---:|\n");
     std::printf("| px4-auav-x21 (%.0f s) | %zu | %.2f | %.2f | %.2f |\n", px4.duration_s, px4.rows,
                 px4.rms.roll * kDeg, px4.rms.pitch * kDeg, px4.rms.heading * kDeg);
+  } catch (const ftimu::io::ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return ftimu::io::ConfigError::exit_code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ftimu-eval: %s\n", e.what());
     return 1;

@@ -4,8 +4,8 @@
 //
 // Choices the paper leaves open (READING.md), and why:
 // - Error-state on the manifold: P is the covariance of [δθ, δb], δθ a body-frame
-//   rotation vector (q_true = q̂ ⊗ Exp(δθ)); the quaternion is never averaged or
-//   corrected additively, so it stays unit at every step.
+//   rotation (q_true = q̂ ⊗ δq(δθ), see AttitudeManifold); the quaternion is never
+//   averaged or corrected additively, so it stays unit at every step.
 // - The accelerometer output is compared as a direction: the measured specific
 //   force is scaled to |g| before fusion, so its magnitude (which says nothing
 //   about attitude, eq. 4 holding only without acceleration) cannot inflate the
@@ -42,18 +42,28 @@ struct AttitudeState {
   Vec3 b = Vec3::Zero();      // gyro bias, rad/s (measured = true + b)
 };
 
+// ⊞ and ⊟ use the Gibbs (Rodrigues-parameter) chart δθ = 2·vec(r)/w(r): an exact
+// inverse pair, equal to the rotation vector to first order (2·tan(θ/2) = θ +
+// θ³/12), and free of transcendental functions — the UKF evaluates them 50 times
+// a step. The chart covers every rotation but π, far beyond any sigma spread.
+// Physics (the gyro integration) keeps the exact exponential map.
 struct AttitudeManifold {
   using State = AttitudeState;
   static constexpr int kDim = 6;
+  static Quat chart_exp(const Vec3& d) {
+    const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.squaredNorm());
+    return Quat(k, 0.5 * k * d.x(), 0.5 * k * d.y(), 0.5 * k * d.z());
+  }
+  static Vec3 chart_log(const Quat& r) { return (2.0 / r.w()) * r.vec(); }  // sign-free: v/w
   static State plus(const State& x, const VecM<6>& d) {
     State out;
-    out.q = (x.q * quat_exp(d.head<3>())).normalized();
+    out.q = x.q * chart_exp(d.head<3>());
     out.b = x.b + d.tail<3>();
     return out;
   }
   static VecM<6> minus(const State& a, const State& b) {
     VecM<6> d;
-    d.head<3>() = quat_log(b.q.conjugate() * a.q);
+    d.head<3>() = chart_log(b.q.conjugate() * a.q);
     d.tail<3>() = a.b - b.b;
     return d;
   }
@@ -135,6 +145,7 @@ class AttitudeFilter {
  private:
   void initialise(const ImuSample& s, bool keep_bias);
   void learn_mag_reference(const ImuSample& s);
+  void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
   void finish();  // fills the a-posteriori fields of est_
 
   FilterConfig config_;
@@ -149,6 +160,9 @@ class AttitudeFilter {
   Vec3 accel_lp1_ = Vec3::Zero();      // prefilter stages, in q_g's frame, m/s²
   Vec3 accel_lp2_ = Vec3::Zero();  // how long the field has been rejected without a break
   bool mag_learned_ = false;
+  double mag_ref_norm_ = 1.0;     // |M_E|
+  double mag_ref_dip_ = 0.0;      // dip of M_E, rad
+  double mag_ref_cos_dip_ = 1.0;
 
   // The pending innovation between innovation() and update().
   Innovation<6, 4> inn4_;

@@ -53,7 +53,8 @@ struct FilterConfig {
   // Initialisation and time.
   double initial_tilt_sigma = 0.05;     // rad: roll/pitch σ after the accelerometer levelling.
   double initial_heading_sigma = 0.2;   // rad: heading σ after the magnetometer alignment.
-  double initial_bias_sigma = 0.02;     // rad/s: gyro bias σ at start.
+  double initial_bias_sigma = 0.05;     // rad/s: gyro bias σ at start (uncalibrated MEMS:
+                                        // zero-rate tolerance up to ±5 °/s = 0.09 rad/s).
   double max_sample_gap = 0.25;         // s: a longer gap re-initialises the filter.
   double gravity = 9.80665;             // m/s²: local gravity magnitude.
 };

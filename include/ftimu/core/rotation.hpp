@@ -40,19 +40,22 @@ inline Quat quat_exp(const Vec3& v) {
 }
 
 // Logarithmic map: unit quaternion to rotation vector with angle in [0, π].
-// For small angles θ/sin(θ/2)·… comes from the series of atan(x)/x, x = |v|/w,
-// exact to double precision for x < 0.05 (θ < 5.7°); otherwise atan2.
+// For small angles the factor comes from the series of atan(x)/x, x = |v|/w,
+// exact to double precision for x < 0.15 (θ < 17°; first omitted term x¹⁸/19 <
+// 1e-16); otherwise atan2.
 inline Vec3 quat_log(const Quat& q_in) {
   // q and −q are the same rotation; take the short way round.
   const double sign = q_in.w() < 0.0 ? -1.0 : 1.0;
   const double w = sign * q_in.w();
   const Vec3 v = sign * q_in.vec();
   const double s2 = v.squaredNorm();
-  if (s2 < 0.0025 * w * w) {
+  if (s2 < 0.0225 * w * w) {
     const double x2 = s2 / (w * w);
-    // 2·atan(x)/x ÷ w, with atan(x)/x = 1 − x²/3 + x⁴/5 − x⁶/7 + x⁸/9 − x¹⁰/11
-    const double k = 2.0 / w * (1.0 + x2 * (-1.0 / 3.0 + x2 * (1.0 / 5.0 + x2 * (-1.0 / 7.0 + x2 * (1.0 / 9.0 - x2 / 11.0)))));
-    return v * k;
+    // 2·atan(x)/x ÷ w, with atan(x)/x = Σ (−x²)ⁿ/(2n+1), n = 0..8
+    constexpr double c[9] = {1.0, 1.0 / 3, 1.0 / 5, 1.0 / 7, 1.0 / 9, 1.0 / 11, 1.0 / 13, 1.0 / 15, 1.0 / 17};
+    double series = c[8];
+    for (int n = 7; n >= 0; --n) series = c[n] - x2 * series;
+    return v * (2.0 / w * series);
   }
   const double sin_half = std::sqrt(s2);
   const double angle = 2.0 * std::atan2(sin_half, w);

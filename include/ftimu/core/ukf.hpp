@@ -13,7 +13,6 @@
 // covariance and NIS before the correction is applied.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +26,61 @@ using VecM = Eigen::Matrix<double, M, 1>;
 template <int R, int C>
 using MatRC = Eigen::Matrix<double, R, C>;
 
+// Cholesky factor L (A = L Lᵀ, lower) of a small fixed-size symmetric matrix.
+// Hand-rolled because at n ≤ 6 Eigen's LLT spends more on its norm estimate and
+// blocking than on the factorisation. False when A is not positive definite or
+// not finite (NaN fails every comparison, so it is caught here too).
+template <int N>
+bool cholesky(const MatRC<N, N>& A, MatRC<N, N>& L) {
+  L.setZero();
+#pragma GCC unroll 6
+  for (int j = 0; j < N; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double ljj = std::sqrt(d);
+    L(j, j) = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < N; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      L(i, j) = s * inv;
+    }
+  }
+  return true;
+}
+
+// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution.
+template <int N, int C>
+MatRC<N, C> cholesky_solve(const MatRC<N, N>& L, const MatRC<N, C>& b) {
+  MatRC<N, C> x = b;
+  for (int c = 0; c < C; ++c) {
+    for (int i = 0; i < N; ++i) {
+      double s = x(i, c);
+      for (int k = 0; k < i; ++k) s -= L(i, k) * x(k, c);
+      x(i, c) = s / L(i, i);
+    }
+    for (int i = N - 1; i >= 0; --i) {
+      double s = x(i, c);
+      for (int k = i + 1; k < N; ++k) s -= L(k, i) * x(k, c);
+      x(i, c) = s / L(i, i);
+    }
+  }
+  return x;
+}
+
+// νᵀ (L Lᵀ)⁻¹ ν = ‖L⁻¹ν‖² (one forward substitution).
+template <int N>
+double cholesky_nis(const MatRC<N, N>& L, const VecM<N>& v) {
+  VecM<N> y;
+  for (int i = 0; i < N; ++i) {
+    double s = v(i);
+    for (int k = 0; k < i; ++k) s -= L(i, k) * y(k);
+    y(i) = s / L(i, i);
+  }
+  return y.squaredNorm();
+}
+
 // What the filter predicts for one measurement, before it is applied.
 template <int N, int M>
 struct Innovation {
@@ -38,15 +92,14 @@ struct Innovation {
   MatRC<N, M> cross = MatRC<N, M>::Zero();   // P_xy, eq. 21
   double nis = 0.0;                          // νᵀ S⁻¹ ν (normalised innovation squared)
   bool valid = false;                        // S positive definite and ν finite
-  Eigen::LLT<MatRC<M, M>> S_llt;
+  MatRC<M, M> S_chol = MatRC<M, M>::Zero();  // lower Cholesky factor of S
 
   // Replace R (adaptive trust), keeping the sigma-point statistics.
   void set_noise(const MatRC<M, M>& R) {
     noise = R;
     S = spread + R;
-    S_llt.compute(S);
-    valid = S_llt.info() == Eigen::Success && residual.allFinite();
-    nis = valid ? residual.dot(S_llt.solve(residual)) : 0.0;
+    valid = cholesky<M>(S, S_chol) && residual.allFinite();
+    nis = valid ? cholesky_nis<M>(S_chol, residual) : 0.0;
   }
 };
 
@@ -76,14 +129,16 @@ class UnscentedKalmanFilter {
     const double n = N;
     const double lambda = config.alpha * config.alpha * (n + config.kappa) - n;
     gamma_ = std::sqrt(n + lambda);
-    wm0_ = lambda / (n + lambda);
-    wc0_ = wm0_ + (1.0 - config.alpha * config.alpha + config.beta);
-    wi_ = 1.0 / (2.0 * (n + lambda));  // eq. 11; wm0 + 2n·wi = 1 exactly
+    const double wi = 1.0 / (2.0 * (n + lambda));  // eq. 11; W_m0 + 2n·W_i = 1 exactly
+    wm_.setConstant(wi);
+    wc_.setConstant(wi);
+    wm_(0) = lambda / (n + lambda);                                        // eq. 10
+    wc_(0) = wm_(0) + (1.0 - config.alpha * config.alpha + config.beta);  // eq. 10
   }
 
   // Weights, for tests: mean weights sum to one.
-  double mean_weight(int i) const { return i == 0 ? wm0_ : wi_; }
-  double cov_weight(int i) const { return i == 0 ? wc0_ : wi_; }
+  double mean_weight(int i) const { return wm_(i); }
+  double cov_weight(int i) const { return wc_(i); }
 
   // Eq. 13. `reset_cov` is what P falls back to if it can no longer be factorised.
   void reset(const State& x, const Cov& P) {
@@ -108,19 +163,15 @@ class UnscentedKalmanFilter {
     // Mean on the manifold: average the tangent vectors about the propagated
     // central point; one step is exact to second order for the small spreads here.
     const State& centre = sigma_[0];
-    Tangent mean = Tangent::Zero();
-    for (int i = 1; i < kSigma; ++i) {
-      dev_[i] = Manifold::minus(sigma_[i], centre);
-      mean += wi_ * dev_[i];
-    }
-    dev_[0].setZero();
-    const State x_new = Manifold::plus(centre, mean);
-    Cov P = Cov::Zero();
-    for (int i = 0; i < kSigma; ++i) {
-      const Tangent e = dev_[i] - mean;
-      P.noalias() += cov_weight(i) * e * e.transpose();
-    }
-    x_ = x_new;
+    dev_.col(0).setZero();
+    for (int i = 1; i < kSigma; ++i) dev_.col(i) = Manifold::minus(sigma_[i], centre);
+    const Tangent mean = dev_.lazyProduct(wm_);
+    x_ = Manifold::plus(centre, mean);
+    dev_.colwise() -= mean;
+    // Σ W_c e eᵀ as one fixed-size product; lazyProduct keeps Eigen on its
+    // coefficient-wise kernel (its blocked GEMM packs more than it multiplies here).
+    const MatRC<N, kSigma> weighted = dev_ * wc_.asDiagonal();
+    const Cov P = weighted.lazyProduct(dev_.transpose());
     P_ = 0.5 * (P + P.transpose()) + Q;
   }
 
@@ -131,20 +182,20 @@ class UnscentedKalmanFilter {
   Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
     draw_sigma_points();
-    VecM<M> yi[kSigma];
-    for (int i = 0; i < kSigma; ++i) yi[i] = h(sigma_[i]);
-    // Mean about the central point, so that wrapped measurements average correctly.
-    VecM<M> mean_dev = VecM<M>::Zero();
-    for (int i = 1; i < kSigma; ++i) mean_dev += wi_ * residual(yi[i], yi[0]);
+    const VecM<M> y0 = h(sigma_[0]);
+    // Deviations about the central point, so that wrapped measurements average correctly.
+    MatRC<M, kSigma> ey;
+    ey.col(0).setZero();
+    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(VecM<M>(h(sigma_[i])), y0);
+    const VecM<M> mean_dev = ey.lazyProduct(wm_);
+    ey.colwise() -= mean_dev;
     Innovation<N, M> inn;
-    inn.predicted = yi[0] + mean_dev;
-    inn.residual = residual(y, yi[0]) - mean_dev;
-    for (int i = 0; i < kSigma; ++i) {
-      const VecM<M> ey = residual(yi[i], yi[0]) - mean_dev;
-      const Tangent ex = dev_[i];  // sigma point ⊟ x⁻, exact by construction
-      inn.spread.noalias() += cov_weight(i) * ey * ey.transpose();
-      inn.cross.noalias() += cov_weight(i) * ex * ey.transpose();
-    }
+    inn.predicted = y0 + mean_dev;
+    inn.residual = residual(y, y0) - mean_dev;
+    const MatRC<M, kSigma> weighted = ey * wc_.asDiagonal();
+    inn.spread = weighted.lazyProduct(ey.transpose());
+    // Sigma point ⊟ x⁻ is exactly ±γ L_i by construction, so P_xy needs no ⊟ here.
+    inn.cross = dev_.lazyProduct(weighted.transpose());
     inn.set_noise(R);
     return inn;
   }
@@ -154,7 +205,8 @@ class UnscentedKalmanFilter {
     return innovation<M>(h, y, R, [](const VecM<M>& a, const VecM<M>& b) { return VecM<M>(a - b); });
   }
 
-  // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ. Returns false (and
+  // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ = P⁻ − K P_xyᵀ (K S = P_xy,
+  // and the second form costs a third less). Returns false (and
   // changes nothing) for an invalid innovation.
   template <int M>
   bool update(const Innovation<N, M>& inn) {
@@ -163,9 +215,9 @@ class UnscentedKalmanFilter {
       return false;
     }
     // K = P_xy S⁻¹, computed as (S⁻¹ P_xyᵀ)ᵀ with the Cholesky factor (S symmetric).
-    const MatRC<N, M> K = inn.S_llt.solve(inn.cross.transpose()).transpose();
+    const MatRC<N, M> K = cholesky_solve<M, N>(inn.S_chol, inn.cross.transpose()).transpose();
     x_ = Manifold::plus(x_, K * inn.residual);
-    const Cov P = P_ - K * inn.S * K.transpose();
+    const Cov P = P_ - K.lazyProduct(inn.cross.transpose());
     P_ = 0.5 * (P + P.transpose());
     return true;
   }
@@ -175,40 +227,38 @@ class UnscentedKalmanFilter {
   // A factorisation failure never produces NaN: symmetrise and add jitter, and as a
   // last resort fall back to the reset covariance; each rescue is counted.
   void draw_sigma_points() {
-    llt_.compute(P_);
-    // Eigen's LLT reports success on a NaN matrix (NaN ≤ 0 is false): check P too.
-    if (llt_.info() != Eigen::Success || !P_.allFinite()) {
+    Cov L;
+    if (!cholesky<N>(P_, L)) {
       ++health_.cholesky_repairs;
       Cov repaired = 0.5 * (P_ + P_.transpose());
       const double scale = std::max(repaired.diagonal().cwiseAbs().maxCoeff(), 1e-12);
       repaired.diagonal().array() += 1e-9 * scale;
-      llt_.compute(repaired);
-      if (llt_.info() != Eigen::Success || !repaired.allFinite()) {
+      if (!repaired.allFinite() || !cholesky<N>(repaired, L)) {
         ++health_.covariance_resets;
         repaired = reset_cov_;
-        llt_.compute(repaired);
+        cholesky<N>(repaired, L);
       }
       P_ = repaired;
     }
-    const Cov L = llt_.matrixL();
     sigma_[0] = x_;
-    dev_[0].setZero();
+    dev_.col(0).setZero();
     for (int i = 0; i < N; ++i) {
       const Tangent d = gamma_ * L.col(i);
       sigma_[1 + i] = Manifold::plus(x_, d);
       sigma_[1 + N + i] = Manifold::plus(x_, -d);
-      dev_[1 + i] = d;
-      dev_[1 + N + i] = -d;
+      dev_.col(1 + i) = d;
+      dev_.col(1 + N + i) = -d;
     }
   }
 
   State x_{};
   Cov P_ = Cov::Identity();
   Cov reset_cov_ = Cov::Identity();
-  double gamma_ = 1.0, wm0_ = 0.0, wc0_ = 0.0, wi_ = 0.0;
+  double gamma_ = 1.0;
+  VecM<kSigma> wm_ = VecM<kSigma>::Zero();  // mean weights W_m
+  VecM<kSigma> wc_ = VecM<kSigma>::Zero();  // covariance weights W_c
   State sigma_[kSigma]{};
-  Tangent dev_[kSigma];
-  Eigen::LLT<Cov> llt_;
+  MatRC<N, kSigma> dev_ = MatRC<N, kSigma>::Zero();  // X_i ⊟ x (after predict: centred on x⁻)
   UkfHealth health_;
 };
 
