@@ -48,3 +48,102 @@ filter:
   initial_bias_sigma: 0.05    # rad/s, > 0: gyro bias sigma at start (uncalibrated MEMS: up to 0.09).
   max_sample_gap: 0.25        # s, > 0: a longer gap between samples re-initialises the filter.
   gravity: 9.80665            # m/s^2, [9.7, 9.9]: local gravity magnitude.
+
+# Time pairing of the IMUs' frames (struct PairingConfig): frames closer than the
+# tolerance form one set; a set waits at most max_wait for a late IMU.
+pairing:
+  tolerance: 0.0025  # s, (0, 1]: half a sample period at 200 Hz.
+  max_wait: 0.010    # s, [0, 1]: then the set goes out without the late IMU (a missed sample).
+
+# Fault detection, isolation and voting (struct FdirConfig; paper section IV,
+# eqs. 24-35; docs/FDIR.md). Windows k of the paper are in seconds: "for all h in
+# [k - k_Z, k]" reads "has held without a break for that long". Units per
+# automaton: accel m/s^2; gyro rad/s (detection) and fractions of |M_E|
+# (isolation, through the gyro-propagated magnetometer); mag fractions of |M_E|.
+# Per automaton: alert_* = delta_Z1/k_Z1 (Normal -> Alert, eqs. 24/26/28),
+# clear_* = delta_Z2/k_Z2 (Alert -> Normal, eqs. 25/27/29, clear <= alert),
+# fault_* = delta_Z3/k_Z3 (Alert -> Fault on IMU i, eqs. 32/34), recover_threshold =
+# delta_Z4 (<= fault_threshold; the other IMU must stay below it to vouch),
+# probation = k_Z4 (Fault -> Normal once the IMU agrees again, eqs. 31/33/35),
+# stuck_window = an axis repeating bit for bit this long is frozen or zero (0: off).
+fdir:
+  accel:
+    alert_threshold: 0.6     # m/s^2, > 0: IMUs differ by more (after their learned offset).
+    alert_window: 0.02       # s, >= 0
+    clear_threshold: 0.3     # m/s^2, (0, alert_threshold]
+    clear_window: 0.5        # s, >= 0
+    fault_threshold: 0.45    # m/s^2, > 0: change of measured - C_BE(q-)g since they agreed.
+    fault_window: 0.03       # s, >= 0
+    recover_threshold: 0.25  # m/s^2, (0, fault_threshold]
+    probation: 2.0           # s, >= 0
+    stuck_window: 0.1        # s, >= 0
+  gyro:
+    alert_threshold: 0.08    # rad/s, > 0: bias-corrected rates (G - b_0) differ by more.
+    alert_window: 0.02       # s, >= 0
+    clear_threshold: 0.04    # rad/s, (0, alert_threshold]
+    clear_window: 0.5        # s, >= 0
+    fault_threshold: 0.03    # |M_E|, > 0: own magnetometer vs the one predicted by the own
+                             # gyro alone since the gyros agreed (~ attitude error in rad).
+    fault_window: 0.03       # s, >= 0
+    recover_threshold: 0.015  # |M_E|, (0, fault_threshold]
+    probation: 2.0           # s, >= 0
+    stuck_window: 0.1        # s, >= 0
+  mag:
+    alert_threshold: 0.1     # |M_E|, > 0: fields differ by more (after their learned offset).
+    alert_window: 0.02       # s, >= 0
+    clear_threshold: 0.05    # |M_E|, (0, alert_threshold]
+    clear_window: 0.5        # s, >= 0
+    fault_threshold: 0.08    # |M_E|, > 0: change of measured - C_BE(q-)M_E since they agreed.
+    fault_window: 0.03       # s, >= 0
+    recover_threshold: 0.04  # |M_E|, (0, fault_threshold]
+    probation: 2.0           # s, >= 0
+    stuck_window: 0.15       # s, >= 0 (the magnetometer runs slower: fewer samples per s)
+    norm_fault_threshold: 0.12    # |M_E|, > 0: eq. 30, | |M_i| - |M_E| | beyond it ...
+    norm_fault_window: 0.05       # s, >= 0: ... for this long: fault on IMU i.
+    norm_recover_threshold: 0.06  # |M_E|, (0, norm_fault_threshold]: eq. 31, re-admission.
+  startup_time: 2.0            # s, >= 0: automata start this long after every filter is up;
+                               # meanwhile the IMUs' static differences are learned.
+  undecidable_after: 3.0       # s, > 0: an Alert neither cleared nor isolated -> Undecidable.
+  residual_time_constant: 0.03  # s, > 0: low-pass of the isolation residuals (vibration).
+  offset_time_constant: 20.0   # s, > 0: learning of the healthy IMUs' static difference.
+  bias_time_constant: 1.0      # s, > 0: the gyro isolation's bias follows the filter's while
+                               # the gyros agree (frozen while they disagree).
+  link:
+    timeout: 0.05          # s, > 0: no sample this long: fault of that IMU (stalled stream).
+    missed_fraction: 0.2   # 1, (0, 1]: average share of missed samples beyond it: fault.
+    window: 1.0            # s, > 0: time constant of that average.
+    probation: 1.0         # s, >= 0: continuous samples before re-admission.
+  triplex:                 # hardware voting (--mode triplex): far reading vs mean of nearest two
+    accel_threshold: 0.8   # m/s^2, > 0
+    gyro_threshold: 0.1    # rad/s, > 0 (after the initial-bias correction)
+    mag_threshold: 0.15    # |M_E|, > 0
+    persistence: 0.05      # s, >= 0
+  output:
+    blend_time_constant: 0.3       # s, > 0: a source switch's offset decays this fast.
+    alignment_time_constant: 10.0  # s, > 0: learning of each filter's rotation to the blend.
+    readmit_attitude: 0.15         # rad, (0, pi]: a recovered filter rejoins when its tilt is
+                                   # within this of a healthy one.
+    max_step: 0.5                  # rad, (0, pi]: larger switch offsets step (reset_counter).
+
+# The daemon ftimud (struct DaemonConfig): here at its defaults, with no devices;
+# config/ftimud.yaml is the documented example for a real installation (every key
+# with unit, range and meaning). Only ftimud reads this section.
+daemon:
+  mode: duplex               # single | duplex | triplex | triplex-ukf; devices must match
+  devices: []                # one {path, protocol, baud, sysid, compid, messages} per IMU
+  outputs:                   # UDP destinations of the output datagram
+    - address: 127.0.0.1     # IPv4 unicast address or multicast group
+      port: 14660            # 1..65535
+      multicast_interface: 0.0.0.0  # IPv4 address of the interface multicast leaves by
+      multicast_ttl: 1       # hops, 0..255 (multicast only)
+      multicast_loopback: true  # also deliver multicast to this host
+  sample_rate: 200.0         # Hz, [1, 10000]: nominal IMU rate; the voter wakes twice per period
+  link_timeout: 0.1          # s, [0.001, 10]: no good frame for this long = not healthy
+  idle_output_period: 0.1    # s, [0.001, 10]: "no valid output" datagram period when all are silent
+  reopen_backoff_min: 0.1    # s, [0.001, 60]: first retry after a device is lost
+  reopen_backoff_max: 2.0    # s, [0.001, 600], >= reopen_backoff_min: retries double up to this
+  realtime_priority: 0       # [0, 99]: SCHED_FIFO priority of reader/voter threads; 0 = off
+  lock_memory: false         # mlockall() at start-up
+  stats_period: 10.0         # s, [0, 86400]: counters logged this often; 0 = never
+  log_level: info            # trace | debug | info | warn | error | off
+  simulate_scenario: ""      # --simulate: simulator scenario YAML; "" = the paper profile

@@ -9,6 +9,9 @@ std::vector<ConfigIssue> validate(const Config& config) {
     issues.insert(issues.end(), more.begin(), more.end());
   };
   append(validate(config.filter, "filter"));
+  append(validate(config.pairing, "pairing"));
+  append(validate(config.fdir, "fdir"));
+  append(validate(config.daemon, "daemon"));
   return issues;
 }
 

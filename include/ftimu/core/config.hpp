@@ -11,12 +11,17 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/core/daemon_config.hpp"
+#include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/filter_config.hpp"
 
 namespace ftimu {
 
 struct Config {
-  FilterConfig filter;  // section `filter:`
+  FilterConfig filter;    // section `filter:`
+  PairingConfig pairing;  // section `pairing:`
+  FdirConfig fdir;        // section `fdir:`
+  DaemonConfig daemon;  // section `daemon:` (ftimud only; config/ftimud.yaml)
 };
 
 // Every range and cross-field problem of every section; key paths are rooted at

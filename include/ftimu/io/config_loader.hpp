@@ -25,6 +25,13 @@ Config load_config(const YamlDocument& doc);
 // Binder::absent_keys().
 void bind(MapBinder& section, UnscentedConfig& config);
 void bind(MapBinder& section, FilterConfig& config);
+void bind(MapBinder& section, PairingConfig& config);
+void bind(MapBinder& section, SensorFdirConfig& config);
+void bind(MapBinder& section, MagFdirConfig& config);
+void bind(MapBinder& section, FdirConfig& config);
+void bind(MapBinder& section, DaemonDeviceConfig& config);
+void bind(MapBinder& section, DaemonEndpointConfig& config);
+void bind(MapBinder& section, DaemonConfig& config);
 void bind(MapBinder& root, Config& config);
 
 }  // namespace ftimu::io

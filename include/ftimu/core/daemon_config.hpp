@@ -1,0 +1,61 @@
+// Configuration of the real-time daemon ftimud (section `daemon:` of its YAML
+// file; config/ftimud.yaml documents every key). Pure core: defaults here,
+// range checks in validate(); io/config_loader binds the keys.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftimu/core/filter_config.hpp"  // ConfigIssue
+
+namespace ftimu {
+
+enum class ImuProtocol : std::uint8_t { kMavlink, kNative };
+// The same four schemes as ftimu-replay --mode (kept apart from voter.hpp's
+// VoteMode so that the configuration does not depend on the voter's headers).
+enum class DaemonMode : std::uint8_t { kSingle, kDuplex, kTriplex, kTriplexUkf };
+
+int imu_count(DaemonMode mode);  // 1, 2, 3, 3
+
+// One IMU link. For MAVLink boards that send several IMUs (or several systems
+// on one link), sysid/compid/messages pick the one this entry means.
+struct DaemonDeviceConfig {
+  std::string path;  // serial device, e.g. /dev/serial/by-id/usb-...
+  ImuProtocol protocol = ImuProtocol::kMavlink;
+  int baud = 921600;  // bit/s; ignored by USB CDC-ACM and pseudo-terminals
+  int sysid = -1;     // MAVLink system id to accept, 0..255; -1 any
+  int compid = -1;    // MAVLink component id to accept, 0..255; -1 any
+  std::vector<std::string> messages = {"highres", "scaled", "scaled2", "scaled3"};
+};
+
+// One UDP destination of the output datagram.
+struct DaemonEndpointConfig {
+  std::string address = "127.0.0.1";            // IPv4 unicast or multicast group
+  int port = 14660;                             // 1..65535
+  std::string multicast_interface = "0.0.0.0";  // local address to send multicast from
+  int multicast_ttl = 1;                        // hops, 0..255 (multicast only)
+  bool multicast_loopback = true;               // deliver multicast to this host too
+};
+
+struct DaemonConfig {
+  DaemonMode mode = DaemonMode::kDuplex;
+  std::vector<DaemonDeviceConfig> devices;  // one per IMU, in IMU order; count = mode's
+  std::vector<DaemonEndpointConfig> outputs = {DaemonEndpointConfig{}};
+  double sample_rate = 200.0;       // Hz: nominal IMU rate; the voter wakes at least
+                                    // this often, so a silent IMU still yields output
+  double link_timeout = 0.1;        // s: no good frame for this long = IMU not healthy
+  double idle_output_period = 0.1;  // s: with no voted sample for this long, send a
+                                    // "no valid output" datagram at this period
+  double reopen_backoff_min = 0.1;  // s: first retry after a device is lost
+  double reopen_backoff_max = 2.0;  // s: retries back off (doubling) up to this
+  int realtime_priority = 0;        // SCHED_FIFO priority of reader/voter threads, 0 = off
+  bool lock_memory = false;         // mlockall() at start-up (no page faults later)
+  double stats_period = 10.0;       // s: housekeeping logs the counters; 0 = never
+  std::string log_level = "info";   // trace, debug, info, warn, error, off
+  std::string simulate_scenario;    // --simulate: simulator scenario YAML; empty = paper profile
+};
+
+std::vector<ConfigIssue> validate(const DaemonConfig& config, const std::string& prefix = "daemon");
+
+}  // namespace ftimu

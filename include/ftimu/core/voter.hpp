@@ -1,0 +1,135 @@
+// The fault monitor and voter (paper section IV) and the time pairing of the IMUs'
+// frames. Pure core: the replay and the daemon's voter thread call exactly these.
+// Contract shared by ftimu-replay and ftimud; implementation: src/core/voter*.cpp.
+//
+// Decisions the paper leaves open (READING.md), in short (docs/FDIR.md in full):
+// - Detection (eqs. 24-29) compares the IMUs' raw readings after removing their
+//   learned static difference (scale, bias, mounting of two healthy parts); gyros
+//   after their initial bias estimate b̂_0i (followed slowly while Normal).
+// - Isolation (eqs. 32-35): accelerometer and magnetometer — raw measurement minus
+//   the filter's a-priori prediction (C_BE(q⁻)g, C_BE(q⁻)M_E), relative to the same
+//   residual when the IMUs last agreed (this removes the linear acceleration that
+//   eq. 4 ignores); in duplex projected on the direction in which the two IMUs'
+//   residuals part, so a common change counts against neither. Gyroscope — the
+//   magnetometer predicted by the IMU's own gyro alone (eq. 3 open loop) since the
+//   gyros last agreed, against its own magnetometer: a faulty gyro turns its
+//   prediction away from the field it measures, a healthy one does not, and the
+//   magnetometer (a 3-D vector, unlike a quadrotor's accelerometer, which reads
+//   "level" in a coordinated bank) sees every axis of attitude error. Plus two
+//   per-IMU checks: eq. 30 (field norm) and an exact-repeat test (frozen / zero).
+// - Output: Normal — the mean of the healthy filters' attitudes, each mapped by
+//   its learned rotation to the blend; Alert — the IMU whose isolation statistic
+//   is smaller once they separate, else the blend; Fault on i — IMU j ≠ i only.
+//   Every change of source is bumpless (a decaying offset); a step beyond
+//   output.max_step is published with reset_counter / delta_q_reset.
+// - Both IMUs suspect, or isolation undecided → kUndecidable, status kDegraded;
+//   no healthy IMU left → kNoValidOutput.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "ftimu/core/fdir_config.hpp"
+#include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/voter_detail.hpp"
+
+namespace ftimu {
+
+enum class VoteMode : std::uint8_t { kSingle, kDuplex, kTriplex, kTriplexUkf };
+
+// A time-aligned set: frame[i] is null when IMU i has no sample in this period
+// (missed sample, dropout, stalled or lost link). Pointers stay valid until the
+// next FramePairer::pop().
+struct AlignedFrames {
+  std::int64_t t_ns = 0;
+  std::array<const ImuFrame*, kMaxImus> frame{};
+};
+
+// Pairs the IMUs' frames by time: frames closer than half a sample period belong
+// to one set (the IMUs' clocks jitter and drift against each other over USB). A
+// set is emitted as soon as every IMU has contributed, or at the latest when
+// `now_ns` is past its time by the configured wait, so a silent IMU never stalls
+// the output. Fixed capacity, no allocation after construction.
+class FramePairer {
+ public:
+  FramePairer(int imu_count, const PairingConfig& config);
+  void set_config(const PairingConfig& config);
+  // False (and counted) when the frame is too old to pair or the buffer is full.
+  bool push(const ImuFrame& frame);
+  bool pop(std::int64_t now_ns, AlignedFrames& out);
+  std::uint64_t dropped() const;
+
+  static constexpr int kCapacity = 32;  // frames per IMU (160 ms at 200 Hz)
+
+ private:
+  struct Ring {
+    std::array<ImuFrame, kCapacity> buf{};
+    int head = 0;
+    int size = 0;
+  };
+  int imu_count_;
+  PairingConfig config_;
+  std::int64_t tol_ns_ = 0;
+  std::int64_t wait_ns_ = 0;
+  std::array<Ring, kMaxImus> rings_{};
+  std::array<ImuFrame, kMaxImus> current_{};  // the frames of the last popped set
+  std::int64_t last_emitted_ns_ = INT64_MIN;
+  std::uint64_t dropped_ = 0;
+};
+
+// Automata A, G, M and link, and the voter, for 1 to 3 IMUs.
+class FaultTolerantVoter {
+ public:
+  FaultTolerantVoter(int imu_count, VoteMode mode, const FdirConfig& config);
+  // New thresholds from the next step (live reload); automaton states are kept.
+  void set_config(const FdirConfig& config);
+  const VotedAttitude& step(const AlignedFrames& frames);
+  // Transitions produced by the last step() (fixed capacity, no allocation).
+  std::span<const MonitorEvent> events() const;
+
+  // Beyond the contract (diagnostics, tests, benchmark): the automata's inner view.
+  int imu_count() const { return imu_count_; }
+  VoteMode mode() const { return mode_; }
+  const FdirConfig& config() const { return config_; }
+  // Disagreement of the last step (eqs. 24-29) and isolation statistic per IMU.
+  double disagreement(Sensor s) const { return automata_[static_cast<int>(s)].disagreement; }
+  double isolation_statistic(Sensor s, int imu) const {
+    return automata_[static_cast<int>(s)].statistic[static_cast<std::size_t>(imu)];
+  }
+  std::uint64_t events_dropped() const { return events_dropped_; }
+
+ private:
+  void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
+  void update_links(const AlignedFrames& frames);
+  void update_offsets();
+  void update_residuals();
+  void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
+  void step_triplex(Sensor s);      // hardware voting
+  void update_biases();
+  void learn_alignment();
+  void publish();
+  std::uint8_t healthy_mask() const;
+  std::uint8_t usable_mask() const;
+  void set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu);
+  void emit(Sensor s, MonitorState from, MonitorState to, int imu);
+  bool readmittable(int i) const;
+  Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
+
+  int imu_count_;
+  VoteMode mode_;
+  FdirConfig config_;
+  std::int64_t t_ns_ = 0;
+  std::int64_t started_ns_ = -1;  // first set with every IMU's filter initialised
+  bool in_startup() const;
+  std::array<detail::ImuChannel, kMaxImus> ch_{};
+  std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
+  std::array<detail::LinkAutomaton, kMaxImus> links_{};
+  detail::OutputState out_state_;
+  VotedAttitude out_;
+  std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};
+  int event_count_ = 0;
+  std::uint64_t events_dropped_ = 0;
+};
+
+}  // namespace ftimu

@@ -1,0 +1,114 @@
+// Private building blocks of FramePairer and FaultTolerantVoter (voter.hpp).
+// Fixed-size types only: the voter's step runs on the daemon's real-time thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ftimu/core/fdir_config.hpp"
+#include "ftimu/core/fdir_types.hpp"
+
+namespace ftimu::detail {
+
+// The paper's "for all h ∈ [k − k_Z, k]" in seconds: true once `cond` has held
+// without a break for `window_s`. Rate-independent, allocation-free.
+struct Persistence {
+  std::int64_t since_ns = -1;
+  bool update(bool cond, std::int64_t t_ns, double window_s);
+  void reset() { since_ns = -1; }
+  bool holding() const { return since_ns >= 0; }
+};
+
+// Exact repeats of one sensor's reading: a live MEMS output always carries noise
+// of several LSB, so an axis that holds the same value bit for bit for a window is
+// frozen or switched to zero (paper section II, fault models Z and F).
+struct StuckDetector {
+  Vec3 last = Vec3::Zero();
+  std::array<std::int64_t, 3> since{-1, -1, -1};
+  bool update(const Vec3& v, std::int64_t t_ns, double window_s);  // true: some axis stuck
+  void reset() { since = {-1, -1, -1}; }
+};
+
+// What the voter derives from one IMU's frames over time.
+struct ImuChannel {
+  bool present = false;  // this IMU has a frame in the current set
+  bool usable = false;   // filter initialised, frame present
+  ImuFrame frame;        // the latest frame (copy: the pairer's buffer moves on)
+  std::int64_t last_t_ns = -1;
+  double dt = 0.0;  // s since this IMU's previous frame
+  std::uint32_t filter_resets = 0;
+  bool filter_reset_now = false;  // the filter re-initialised since the previous frame
+
+  // b̂_0i of eq. 26: follows the filter's bias slowly while the gyro automaton is Normal.
+  Vec3 bias_ref = Vec3::Zero();
+  bool bias_ref_valid = false;
+  double field_norm = 0.0;  // |M_E| of this IMU's filter (magnetometer units)
+
+  // Learned static difference of this IMU from the mean of the healthy IMUs, per
+  // sensor (accel m/s², mag in |M_E|), removed before eqs. 24-29.
+  Vec3 accel_offset = Vec3::Zero();
+  Vec3 mag_offset = Vec3::Zero();
+  Vec3 gyro_offset = Vec3::Zero();  // rad/s: b̂_0i − mean b̂_0 (eq. 26), see sensor_reading()
+  double offset_age = 0.0;          // s of learning (running mean until offset_time_constant)
+
+  // Isolation residuals (eqs. 32-35), low-passed, and their baselines from the
+  // last moment the IMUs agreed.
+  Vec3 accel_res = Vec3::Zero();
+  Vec3 accel_base = Vec3::Zero();
+  Vec3 mag_res = Vec3::Zero();  // fraction of |M_E|
+  Vec3 mag_base = Vec3::Zero();
+  bool res_valid = false;
+  bool mag_res_valid = false;
+  // Gyro isolation: the magnetometer predicted by this IMU's own gyro alone (the
+  // UKF's process model, eq. 3), closed on the measurement while the gyros agree.
+  Vec3 gyro_mag_pred = Vec3::Zero();  // fraction of |M_E|, body frame
+  Vec3 gyro_res = Vec3::Zero();       // low-passed measured − predicted
+  bool gyro_pred_valid = false;
+
+  StuckDetector stuck_accel, stuck_gyro, stuck_mag;
+  bool accel_stuck = false, gyro_stuck = false, mag_stuck = false;
+  Persistence mag_norm_bad;  // eq. 30
+  bool mag_norm_ok = true;   // eq. 31
+  double mag_norm_dev = 0.0;
+
+  // Rotation from this filter's attitude to the blend (learned while all agree).
+  Quat align = Quat::Identity();
+  bool align_valid = false;
+};
+
+// One of the automata A, G, M (paper Fig. 1) for up to three IMUs.
+struct SensorAutomaton {
+  MonitorState state = MonitorState::kNormal;
+  std::uint8_t faulty = 0;  // bit i: IMU i isolated by this automaton
+  Persistence alert, clear, timeout_anchor;
+  std::array<Persistence, kMaxImus> isolate{};
+  Persistence both;  // isolation evidence against every candidate at once
+  std::array<Persistence, kMaxImus> recover{};
+  std::int64_t alert_since_ns = -1;
+  double disagreement = 0.0;
+  bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
+  std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
+};
+
+// The link automaton of one IMU.
+struct LinkAutomaton {
+  MonitorState state = MonitorState::kNormal;
+  std::int64_t last_seen_ns = -1;
+  double missed_avg = 0.0;
+  Persistence recover;
+};
+
+// Bumpless output: published = target ⊗ offset, the offset decays to identity.
+struct OutputState {
+  bool valid = false;
+  Quat published = Quat::Identity();
+  Quat offset = Quat::Identity();
+  std::array<double, kMaxImus> weight{};
+  std::array<std::uint32_t, kMaxImus> resets{};
+  std::int64_t last_t_ns = -1;
+};
+
+// Per-step event buffer: at most a few transitions per automaton per step.
+inline constexpr int kMaxEventsPerStep = 32;
+
+}  // namespace ftimu::detail

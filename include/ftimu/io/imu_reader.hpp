@@ -1,0 +1,94 @@
+// The reader thread of one IMU: serial bytes → frame parser (time-stamped with
+// CLOCK_MONOTONIC when the read returned) → that IMU's attitude UKF → ImuFrame
+// into the SPSC ring to the voter, which it then wakes.
+//
+// A lost device (hang-up, EOF, EIO) is closed and reopened with a doubling
+// backoff; meanwhile the IMU sends nothing, so the voter's link automaton
+// declares it faulted and re-admits it after its probation once frames flow
+// again. Nothing here throws or allocates after start(): errors are counted
+// and posted to the RT log ring.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/daemon_config.hpp"
+#include "ftimu/core/mavlink.hpp"
+#include "ftimu/core/native_frame.hpp"
+#include "ftimu/io/rings.hpp"
+#include "ftimu/io/rt_log.hpp"
+#include "ftimu/io/serial_port.hpp"
+
+namespace ftimu::io {
+
+// Written by the reader thread only, read by anyone (relaxed atomics: each
+// value is a counter or a flag on its own, no cross-field invariant).
+struct ImuLinkStatus {
+  std::atomic<bool> open{false};
+  std::atomic<std::int64_t> last_frame_ns{-1};  // receive time of the last good frame
+  std::atomic<std::uint64_t> frames{0};         // good frames (parser frames_ok)
+  std::atomic<std::uint64_t> crc_errors{0};
+  std::atomic<std::uint64_t> format_errors{0};  // MAVLink header errors / native format errors
+  std::atomic<std::uint64_t> resync_bytes{0};
+  std::atomic<std::uint64_t> sequence_gaps{0};
+  std::atomic<std::uint64_t> frames_lost{0};
+  std::atomic<std::uint64_t> filtered_out{0};  // MAVLink frames of another sysid/compid/kind
+  std::atomic<std::uint64_t> bytes{0};
+  std::atomic<std::uint64_t> opens{0};
+  std::atomic<std::uint64_t> losses{0};
+  std::atomic<std::uint64_t> ring_full{0};  // frames the voter could not take
+  std::atomic<std::uint64_t> stamps_clamped{0};
+  std::atomic<std::uint64_t> filter_resets{0};
+};
+
+struct ImuReaderSetup {
+  int index = 0;  // 0-based IMU
+  DaemonDeviceConfig device;
+  FilterConfig filter;
+  double link_timeout = 0.1;
+  double backoff_min = 0.1;
+  double backoff_max = 2.0;
+  int realtime_priority = 0;
+};
+
+class ImuReader {
+ public:
+  // `wake_voter`: eventfd written after every push; `stop`: eventfd that, once
+  // readable, ends run().
+  ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel& log, int wake_voter,
+            int stop);
+  void run();  // the thread body
+  const ImuLinkStatus& status() const { return status_; }
+
+ private:
+  void on_sample(const ImuSample& s);
+  void process(std::span<const std::uint8_t> bytes, std::int64_t t_ns);
+  void publish_counters();
+  void reset_parsers();
+  bool wait(std::int64_t ns);  // false when stopping
+
+  ImuReaderSetup setup_;
+  FrameRing& ring_;
+  RtLogChannel& log_;
+  int wake_voter_;
+  int stop_;
+  SerialPort port_;
+  MavlinkImuStream mavlink_;
+  NativeFrameDecoder native_;
+  AttitudeFilter filter_;
+  ImuFrame frame_;
+  ImuLinkStatus status_;
+  // Totals of the parsers before the current connection (they restart on reopen).
+  MavlinkCounters mav_base_{};
+  NativeCounters nat_base_{};
+  std::uint64_t filtered_base_ = 0;
+  std::int64_t last_stamp_ns_ = 0;
+  std::int64_t opened_ns_ = 0;
+  bool silent_ = false;
+};
+
+MavlinkImuFilter mavlink_filter(const DaemonDeviceConfig& d);
+
+}  // namespace ftimu::io

@@ -1,0 +1,116 @@
+#include "ftimu/core/daemon_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace ftimu {
+
+int imu_count(DaemonMode mode) {
+  switch (mode) {
+    case DaemonMode::kSingle:
+      return 1;
+    case DaemonMode::kDuplex:
+      return 2;
+    case DaemonMode::kTriplex:
+    case DaemonMode::kTriplexUkf:
+      return 3;
+  }
+  return 2;
+}
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+bool is_ipv4(const std::string& s) {
+  int parts = 0;
+  std::size_t i = 0;
+  while (i <= s.size()) {
+    std::size_t j = s.find('.', i);
+    if (j == std::string::npos) j = s.size();
+    const std::string p = s.substr(i, j - i);
+    if (p.empty() || p.size() > 3 ||
+        !std::all_of(p.begin(), p.end(), [](char ch) { return ch >= '0' && ch <= '9'; }) ||
+        std::stoi(p) > 255)
+      return false;
+    ++parts;
+    i = j + 1;
+  }
+  return parts == 4;
+}
+
+}  // namespace
+
+std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& prefix) {
+  std::vector<ConfigIssue> out;
+  auto bad = [&](const std::string& key, const std::string& msg) {
+    out.push_back({prefix + "." + key, msg});
+  };
+  auto positive = [&](const std::string& key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi && std::isfinite(v)))
+      bad(key, "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
+  };
+  positive("sample_rate", c.sample_rate, 1.0, 10000.0);
+  positive("link_timeout", c.link_timeout, 0.001, 10.0);
+  positive("idle_output_period", c.idle_output_period, 0.001, 10.0);
+  positive("reopen_backoff_min", c.reopen_backoff_min, 0.001, 60.0);
+  positive("reopen_backoff_max", c.reopen_backoff_max, 0.001, 600.0);
+  if (c.reopen_backoff_max < c.reopen_backoff_min)
+    bad("reopen_backoff_max", "must be >= reopen_backoff_min (" + num(c.reopen_backoff_min) +
+                                  "), got " + num(c.reopen_backoff_max));
+  if (c.realtime_priority < 0 || c.realtime_priority > 99)
+    bad("realtime_priority", "must be in [0, 99], got " + std::to_string(c.realtime_priority));
+  if (!(c.stats_period >= 0.0 && c.stats_period <= 86400.0))
+    bad("stats_period", "must be in [0, 86400] s, got " + num(c.stats_period));
+  static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "off"};
+  if (std::none_of(std::begin(kLevels), std::end(kLevels),
+                   [&](const char* l) { return c.log_level == l; }))
+    bad("log_level",
+        "must be one of trace, debug, info, warn, error, off; got '" + c.log_level + "'");
+
+  const std::size_t need = static_cast<std::size_t>(imu_count(c.mode));
+  // No devices at all is allowed (--simulate supplies its own); a partial list is not.
+  if (!c.devices.empty() && c.devices.size() != need)
+    bad("devices", "the mode needs " + std::to_string(need) + " devices, got " +
+                       std::to_string(c.devices.size()));
+  for (std::size_t i = 0; i < c.devices.size(); ++i) {
+    const DaemonDeviceConfig& d = c.devices[i];
+    const std::string p = "devices[" + std::to_string(i) + "].";
+    if (d.path.empty()) bad(p + "path", "must not be empty");
+    for (std::size_t j = 0; j < i; ++j)
+      if (c.devices[j].path == d.path && !d.path.empty())
+        bad(p + "path", "'" + d.path + "' is also devices[" + std::to_string(j) + "]");
+    if (d.baud < 50 || d.baud > 12000000)
+      bad(p + "baud", "must be in [50, 12000000] bit/s, got " + std::to_string(d.baud));
+    if (d.sysid < -1 || d.sysid > 255)
+      bad(p + "sysid", "must be -1 (any) or 0..255, got " + std::to_string(d.sysid));
+    if (d.compid < -1 || d.compid > 255)
+      bad(p + "compid", "must be -1 (any) or 0..255, got " + std::to_string(d.compid));
+    if (d.messages.empty()) bad(p + "messages", "must name at least one message");
+    for (const std::string& m : d.messages)
+      if (m != "highres" && m != "scaled" && m != "scaled2" && m != "scaled3")
+        bad(p + "messages", "unknown message '" + m + "' (highres, scaled, scaled2, scaled3)");
+  }
+  if (c.outputs.empty()) bad("outputs", "must list at least one UDP endpoint");
+  for (std::size_t i = 0; i < c.outputs.size(); ++i) {
+    const DaemonEndpointConfig& e = c.outputs[i];
+    const std::string p = "outputs[" + std::to_string(i) + "].";
+    if (!is_ipv4(e.address)) bad(p + "address", "must be an IPv4 address, got '" + e.address + "'");
+    if (e.port < 1 || e.port > 65535)
+      bad(p + "port", "must be in [1, 65535], got " + std::to_string(e.port));
+    if (!is_ipv4(e.multicast_interface))
+      bad(p + "multicast_interface",
+          "must be an IPv4 address, got '" + e.multicast_interface + "'");
+    if (e.multicast_ttl < 0 || e.multicast_ttl > 255)
+      bad(p + "multicast_ttl", "must be in [0, 255], got " + std::to_string(e.multicast_ttl));
+  }
+  return out;
+}
+
+}  // namespace ftimu

@@ -1,0 +1,114 @@
+// Range checks of PairingConfig and FdirConfig. Every check is written as
+// "!(value inside range)" so that NaN, which compares false with everything, is
+// always rejected.
+#include "ftimu/core/fdir_config.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace ftimu {
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v || std::isnan(v)) break;
+  }
+  return buf;
+}
+
+class Checker {
+ public:
+  Checker(std::vector<ConfigIssue>& issues, const std::string& prefix)
+      : issues_(issues), prefix_(prefix.empty() ? prefix : prefix + ".") {}
+  void fail(const std::string& key, const std::string& what, double v) {
+    issues_.push_back({prefix_ + key, what + ", got " + number(v)});
+  }
+  void positive(const std::string& key, double v) {
+    if (!(v > 0.0 && std::isfinite(v))) fail(key, "must be > 0 and finite", v);
+  }
+  void non_negative(const std::string& key, double v) {
+    if (!(v >= 0.0 && std::isfinite(v))) fail(key, "must be >= 0 and finite", v);
+  }
+  void closed(const std::string& key, double v, double lo, double hi, const char* range) {
+    if (!(v >= lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
+  }
+  // Hysteresis of the paper (δ_Z1 ≥ δ_Z2, δ_Z3 ≥ δ_Z4): a clear bound above the
+  // alert bound would let one reading both raise and clear the alert.
+  void not_above(const std::string& key, double v, const std::string& other, double bound) {
+    if (v > bound) fail(key, "must be <= " + prefix_ + other + " (" + number(bound) + ")", v);
+  }
+
+ private:
+  std::vector<ConfigIssue>& issues_;
+  std::string prefix_;
+};
+
+void check_sensor(Checker& c, const std::string& s, const SensorFdirConfig& z) {
+  c.positive(s + ".alert_threshold", z.alert_threshold);
+  // Windows may be 0 ("on the first sample"); negative or infinite ones are typos.
+  c.non_negative(s + ".alert_window", z.alert_window);
+  c.positive(s + ".clear_threshold", z.clear_threshold);
+  c.non_negative(s + ".clear_window", z.clear_window);
+  c.positive(s + ".fault_threshold", z.fault_threshold);
+  c.non_negative(s + ".fault_window", z.fault_window);
+  c.positive(s + ".recover_threshold", z.recover_threshold);
+  c.non_negative(s + ".probation", z.probation);
+  c.non_negative(s + ".stuck_window", z.stuck_window);
+  c.not_above(s + ".clear_threshold", z.clear_threshold, s + ".alert_threshold", z.alert_threshold);
+  c.not_above(s + ".recover_threshold", z.recover_threshold, s + ".fault_threshold",
+              z.fault_threshold);
+}
+
+}  // namespace
+
+std::vector<ConfigIssue> validate(const PairingConfig& p, const std::string& prefix) {
+  std::vector<ConfigIssue> issues;
+  Checker c(issues, prefix);
+  // Beyond 1 s no IMU rate makes sense (the paper's IMUs run at 200 Hz).
+  if (!(p.tolerance > 0.0 && p.tolerance <= 1.0))
+    c.fail("tolerance", "must be in (0, 1] s", p.tolerance);
+  if (!(p.max_wait >= 0.0 && p.max_wait <= 1.0))
+    c.fail("max_wait", "must be in [0, 1] s", p.max_wait);
+  return issues;
+}
+
+std::vector<ConfigIssue> validate(const FdirConfig& f, const std::string& prefix) {
+  std::vector<ConfigIssue> issues;
+  Checker c(issues, prefix);
+  check_sensor(c, "accel", f.accel);
+  check_sensor(c, "gyro", f.gyro);
+  check_sensor(c, "mag", f.mag);
+  c.positive("mag.norm_fault_threshold", f.mag.norm_fault_threshold);
+  c.non_negative("mag.norm_fault_window", f.mag.norm_fault_window);
+  c.positive("mag.norm_recover_threshold", f.mag.norm_recover_threshold);
+  c.not_above("mag.norm_recover_threshold", f.mag.norm_recover_threshold,
+              "mag.norm_fault_threshold", f.mag.norm_fault_threshold);
+  c.non_negative("startup_time", f.startup_time);
+  c.positive("undecidable_after", f.undecidable_after);
+  c.positive("residual_time_constant", f.residual_time_constant);
+  c.positive("offset_time_constant", f.offset_time_constant);
+  c.positive("bias_time_constant", f.bias_time_constant);
+
+  c.positive("link.timeout", f.link.timeout);
+  if (!(f.link.missed_fraction > 0.0 && f.link.missed_fraction <= 1.0))
+    c.fail("link.missed_fraction", "must be in (0, 1]", f.link.missed_fraction);
+  c.positive("link.window", f.link.window);
+  c.non_negative("link.probation", f.link.probation);
+
+  c.positive("triplex.accel_threshold", f.triplex.accel_threshold);
+  c.positive("triplex.gyro_threshold", f.triplex.gyro_threshold);
+  c.positive("triplex.mag_threshold", f.triplex.mag_threshold);
+  c.non_negative("triplex.persistence", f.triplex.persistence);
+
+  c.positive("output.blend_time_constant", f.output.blend_time_constant);
+  c.positive("output.alignment_time_constant", f.output.alignment_time_constant);
+  // Angles beyond π are not rotations any more.
+  c.closed("output.readmit_attitude", f.output.readmit_attitude, 1e-6, 3.14159265358979, "(0, pi]");
+  c.closed("output.max_step", f.output.max_step, 1e-6, 3.14159265358979, "(0, pi]");
+  return issues;
+}
+
+}  // namespace ftimu

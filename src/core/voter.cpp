@@ -1,0 +1,164 @@
+// FaultTolerantVoter: one step per time-aligned set of frames. The order inside a
+// step: per-IMU quantities, link automata, the automata A, G, M (duplex,
+// triplex-ukf or hardware triplex), learned offsets and bias references, output.
+#include "ftimu/core/voter.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace ftimu {
+
+FaultTolerantVoter::FaultTolerantVoter(int imu_count, VoteMode mode, const FdirConfig& config)
+    : imu_count_(std::clamp(imu_count, 1, kMaxImus)), mode_(mode), config_(config) {
+  if (imu_count_ == 1) mode_ = VoteMode::kSingle;
+  out_.states = {MonitorState::kNormal, MonitorState::kNormal, MonitorState::kNormal,
+                 MonitorState::kNormal};
+}
+
+void FaultTolerantVoter::set_config(const FdirConfig& config) {
+  config_ = config;
+}
+
+std::span<const MonitorEvent> FaultTolerantVoter::events() const {
+  return {events_.data(), static_cast<std::size_t>(event_count_)};
+}
+
+void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu) {
+  if (event_count_ >= detail::kMaxEventsPerStep) {
+    ++events_dropped_;
+    return;
+  }
+  MonitorEvent& e = events_[static_cast<std::size_t>(event_count_++)];
+  e = MonitorEvent{};
+  e.t_ns = t_ns_;
+  e.sensor = s;
+  e.from = from;
+  e.to = to;
+  e.imu = static_cast<std::uint8_t>(imu);
+}
+
+void FaultTolerantVoter::set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu) {
+  const MonitorState from = a.state;
+  a.state = to;
+  if (to == MonitorState::kAlert) a.alert_since_ns = t_ns_;
+  emit(s, from, to, imu);
+}
+
+std::uint8_t FaultTolerantVoter::usable_mask() const {
+  std::uint8_t m = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (c.present && c.usable) m |= static_cast<std::uint8_t>(1u << i);
+  }
+  return m;
+}
+
+// Not isolated by any automaton, link included.
+std::uint8_t FaultTolerantVoter::healthy_mask() const {
+  std::uint8_t faulty = 0;
+  for (const auto& a : automata_) faulty |= a.faulty;
+  for (int i = 0; i < imu_count_; ++i) {
+    const MonitorState st = links_[static_cast<std::size_t>(i)].state;
+    if (st != MonitorState::kNormal && st != MonitorState::kAlert)
+      faulty |= static_cast<std::uint8_t>(1u << i);
+  }
+  const std::uint8_t all = static_cast<std::uint8_t>((1u << imu_count_) - 1u);
+  return all & static_cast<std::uint8_t>(~faulty);
+}
+
+// A recovered IMU rejoins only when its filter's tilt (the direction of gravity in
+// the body frame) is back within readmit_attitude of the healthy ones: a filter that
+// ran on faulty data, or restarted after a lost link, needs time to reconverge and
+// must not pull the output. Heading is not compared: two healthy filters may differ
+// by tenths of a radian in heading (hard iron, motor field), and a restarted filter
+// has lost its learned alignment; the bumpless offset absorbs that difference.
+bool FaultTolerantVoter::readmittable(int i) const {
+  const detail::ImuChannel& ci = ch_[static_cast<std::size_t>(i)];
+  if (!ci.present || !ci.usable) return false;
+  const std::uint8_t h = healthy_mask() & usable_mask();
+  const Vec3 down_i = earth_to_body(ci.frame.estimate.q) * Vec3::UnitZ();
+  for (int j = 0; j < imu_count_; ++j) {
+    if (j == i || !(h >> j & 1)) continue;
+    const Vec3 down_j =
+        earth_to_body(ch_[static_cast<std::size_t>(j)].frame.estimate.q) * Vec3::UnitZ();
+    const double tilt = std::atan2(down_i.cross(down_j).norm(), down_i.dot(down_j));
+    if (tilt > config_.output.readmit_attitude) return false;
+  }
+  return true;
+}
+
+void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
+  const LinkFdirConfig& L = config_.link;
+  const double period =
+      out_state_.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - out_state_.last_t_ns)) : 0.0;
+  const double g = period / (L.window + period);
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::LinkAutomaton& k = links_[static_cast<std::size_t>(i)];
+    const bool present = frames.frame[static_cast<std::size_t>(i)] != nullptr;
+    if (k.last_seen_ns < 0) k.last_seen_ns = t_ns_;  // the timeout runs from the first set
+    if (present) k.last_seen_ns = t_ns_;
+    k.missed_avg += g * ((present ? 0.0 : 1.0) - k.missed_avg);
+    const bool timed_out = t_ns_ - k.last_seen_ns >= seconds_to_ns(L.timeout);
+    const bool lossy = k.missed_avg > L.missed_fraction;
+    const MonitorState from = k.state;
+    MonitorState to = from;
+    switch (from) {
+      case MonitorState::kNormal:
+        if (!present) to = MonitorState::kAlert;
+        break;
+      case MonitorState::kAlert:
+        if (timed_out || lossy)
+          to = fault_on(i);
+        else if (present && k.missed_avg < 0.5 * L.missed_fraction)
+          to = MonitorState::kNormal;
+        break;
+      default: {
+        // A stalled or lossy link (and the filter it restarted) is re-admitted after
+        // a probation of continuous samples (a lossy link breaks it at every miss, so
+        // the average need not decay first) and once its tilt agrees again.
+        const bool ok = present && readmittable(i);
+        if (k.recover.update(ok, t_ns_, L.probation)) {
+          to = MonitorState::kNormal;
+          k.recover.reset();
+          k.missed_avg = 0.0;
+        }
+        break;
+      }
+    }
+    if (to != from) {
+      k.state = to;
+      emit(Sensor::kLink, from, to, (to == fault_on(i)) ? i + 1 : 0);
+      events_[static_cast<std::size_t>(std::max(0, event_count_ - 1))].unit =
+          static_cast<std::uint8_t>(i + 1);
+    }
+  }
+}
+
+bool FaultTolerantVoter::in_startup() const {
+  return started_ns_ < 0 || t_ns_ - started_ns_ < seconds_to_ns(config_.startup_time);
+}
+
+const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
+  event_count_ = 0;
+  t_ns_ = frames.t_ns;
+  for (int i = 0; i < imu_count_; ++i)
+    update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
+  if (started_ns_ < 0 && std::popcount(usable_mask()) == imu_count_) started_ns_ = t_ns_;
+  update_links(frames);
+  if (mode_ != VoteMode::kSingle) {
+    for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
+      if (mode_ == VoteMode::kTriplex)
+        step_triplex(s);
+      else
+        step_duplex_like(s);
+    }
+    update_offsets();
+    update_biases();
+    learn_alignment();
+  }
+  publish();
+  return out_;
+}
+
+}  // namespace ftimu

@@ -1,0 +1,163 @@
+// Per-IMU quantities the automata use: residuals for isolation (eqs. 30-35),
+// exact-repeat and field-norm checks, the learned static differences between
+// healthy IMUs and the initial-bias reference b̂_0i of eq. 26.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "ftimu/core/voter.hpp"
+
+namespace ftimu {
+namespace {
+
+// First-order low-pass gain for one step of dt with time constant tau.
+double lp_gain(double dt, double tau) {
+  return dt <= 0.0 ? 1.0 : dt / (tau + dt);
+}
+
+}  // namespace
+
+void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t_ns) {
+  detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+  c.present = f != nullptr;
+  c.filter_reset_now = false;
+  if (!f) {
+    c.usable = c.usable && (t_ns - c.last_t_ns) < seconds_to_ns(config_.link.timeout);
+    return;
+  }
+  const bool first = c.last_t_ns < 0;
+  c.dt = first ? 0.0 : std::clamp(ns_to_seconds(f->sample.t_ns - c.last_t_ns), 0.0, 1.0);
+  c.last_t_ns = f->sample.t_ns;
+  c.filter_reset_now = !first && f->filter_resets != c.filter_resets;
+  c.filter_resets = f->filter_resets;
+  c.frame = *f;
+  const AttitudeEstimate& e = f->estimate;
+  c.usable = e.initialized;
+  if (!c.usable || c.filter_reset_now) {
+    // A re-initialised filter starts from scratch: so do its residuals.
+    c.res_valid = c.mag_res_valid = c.gyro_pred_valid = false;
+    c.align_valid = false;
+  }
+  const ImuSample& s = f->sample;
+  const SensorFdirConfig& A = config_.accel;
+  const SensorFdirConfig& G = config_.gyro;
+  const MagFdirConfig& M = config_.mag;
+  c.accel_stuck = c.stuck_accel.update(s.accel, s.t_ns, A.stuck_window);
+  c.gyro_stuck = c.stuck_gyro.update(s.gyro, s.t_ns, G.stuck_window);
+  if (s.mag_valid) c.mag_stuck = c.stuck_mag.update(s.mag, s.t_ns, M.stuck_window);
+  if (!c.usable) return;
+
+  c.field_norm = e.mag_reference.norm();
+  if (!c.bias_ref_valid) {
+    c.bias_ref = e.bias;
+    c.bias_ref_valid = true;
+  }
+  const double a_res = lp_gain(c.dt, config_.residual_time_constant);
+  // Accelerometer: raw measurement against the a-priori prediction C_BE(q⁻)g — not
+  // the filter's prefiltered, de-weighted input (eq. 34).
+  const Vec3 ra = s.accel - e.accel_predicted;
+  c.accel_res = c.res_valid ? Vec3(c.accel_res + a_res * (ra - c.accel_res)) : ra;
+  if (!c.res_valid) c.accel_base = c.accel_res;
+  c.res_valid = true;
+
+  // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
+  // (minus b̂_0i): a body-frame vector of a fixed earth field turns by −ω dt.
+  const Vec3 w = s.gyro - c.bias_ref;
+  if (c.gyro_pred_valid) c.gyro_mag_pred = quat_exp(w * c.dt).conjugate() * c.gyro_mag_pred;
+
+  if (s.mag_valid && c.field_norm > 0.0 && s.mag.allFinite()) {
+    const Vec3 m = s.mag / c.field_norm;
+    c.mag_norm_dev = std::abs(m.norm() - 1.0);
+    c.mag_norm_ok = c.mag_norm_dev <= M.norm_recover_threshold;
+    const Vec3 rm = m - e.mag_predicted / c.field_norm;
+    c.mag_res = c.mag_res_valid ? Vec3(c.mag_res + a_res * (rm - c.mag_res)) : rm;
+    if (!c.mag_res_valid) c.mag_base = c.mag_res;
+    c.mag_res_valid = true;
+    if (!c.gyro_pred_valid) {
+      c.gyro_mag_pred = m;
+      c.gyro_res.setZero();
+      c.gyro_pred_valid = true;
+    }
+    // While the gyros agree the prediction is closed on the measurement (a
+    // complementary filter with the residual time constant); while they disagree it
+    // runs open loop, so a faulty gyro turns it away from the measured field.
+    if (automata_[static_cast<int>(Sensor::kGyro)].agreeing)
+      c.gyro_mag_pred += a_res * (m - c.gyro_mag_pred);
+    c.gyro_res += a_res * ((m - c.gyro_mag_pred) - c.gyro_res);
+  }
+  c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
+}
+
+// b̂_0i of eq. 26 follows each filter's bias estimate only while the gyro automaton
+// is Normal and the gyros agree: a fault that the faulty filter starts absorbing
+// into its bias can then never hide in the reference.
+void FaultTolerantVoter::update_biases() {
+  const bool follow = automata_[static_cast<int>(Sensor::kGyro)].agreeing;
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (!c.present || !c.usable || !follow) continue;
+    c.bias_ref += lp_gain(c.dt, config_.bias_time_constant) * (c.frame.estimate.bias - c.bias_ref);
+  }
+}
+
+// The static difference of healthy IMUs of the same type (scale factor, bias,
+// mounting: a few tenths of m/s² and a few % of |M_E| for MEMS parts) is learned
+// as each IMU's departure from their mean, while the automaton is Normal and
+// agreeing; a running mean at first, then a low-pass of offset_time_constant.
+void FaultTolerantVoter::update_offsets() {
+  std::uint8_t m = usable_mask() & healthy_mask();
+  int n = 0;
+  Vec3 mean_a = Vec3::Zero(), mean_m = Vec3::Zero(), mean_g = Vec3::Zero();
+  bool mag_all = true;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(m >> i & 1) || !ch_[static_cast<std::size_t>(i)].present) continue;
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    mean_a += c.frame.sample.accel;
+    mean_g += c.frame.sample.gyro;
+    if (c.frame.sample.mag_valid && c.field_norm > 0.0)
+      mean_m += c.frame.sample.mag / c.field_norm;
+    else
+      mag_all = false;
+    ++n;
+  }
+  if (n < 2 || n != std::popcount(m)) return;
+  mean_a /= n;
+  mean_m /= n;
+  mean_g /= n;
+  const bool learn_a = automata_[0].state == MonitorState::kNormal && automata_[0].agreeing;
+  const bool learn_g = automata_[1].state == MonitorState::kNormal && automata_[1].agreeing;
+  const bool learn_m =
+      mag_all && automata_[2].state == MonitorState::kNormal && automata_[2].agreeing;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(m >> i & 1)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    c.offset_age += c.dt;
+    const double g =
+        std::min(1.0, c.dt / std::min(config_.offset_time_constant, std::max(c.offset_age, c.dt)));
+    if (learn_a) c.accel_offset += g * ((c.frame.sample.accel - mean_a) - c.accel_offset);
+    if (learn_g) c.gyro_offset += g * ((c.frame.sample.gyro - mean_g) - c.gyro_offset);
+    if (learn_m) c.mag_offset += g * ((c.frame.sample.mag / c.field_norm - mean_m) - c.mag_offset);
+  }
+}
+
+Vec3 FaultTolerantVoter::sensor_reading(Sensor s, int i) const {
+  const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+  switch (s) {
+    case Sensor::kAccel:
+      return c.frame.sample.accel - c.accel_offset;
+    case Sensor::kGyro:
+      // Eq. 26: Ĝ_i = G̃_i + b̂_0i (the paper's sign; here measured = true + b). Only
+      // the difference b̂_01 − b̂_02 matters to the comparison, and it is estimated
+      // here from the gyros themselves (their learned mean difference) rather than
+      // from the filters, whose bias takes ~10 s to converge after start-up.
+      return c.frame.sample.gyro - c.gyro_offset;
+    case Sensor::kMag:
+      return c.field_norm > 0.0 ? Vec3(c.frame.sample.mag / c.field_norm - c.mag_offset)
+                                : Vec3::Zero();
+    case Sensor::kLink:
+      break;
+  }
+  return Vec3::Zero();
+}
+
+}  // namespace ftimu

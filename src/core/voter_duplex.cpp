@@ -1,0 +1,221 @@
+// Automata A, G, M on the filters (paper Fig. 1, eqs. 24-35): duplex, and
+// triplex-ukf, where isolation against each IMU's own UKF lets a double fault,
+// even a simultaneous one, leave the healthy IMU in charge.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "ftimu/core/voter.hpp"
+
+namespace ftimu {
+namespace {
+
+const SensorFdirConfig& sensor_config(const FdirConfig& c, Sensor s) {
+  return s == Sensor::kAccel  ? c.accel
+         : s == Sensor::kGyro ? c.gyro
+                              : static_cast<const SensorFdirConfig&>(c.mag);
+}
+
+int lowest_bit(std::uint8_t m) {
+  return m ? std::countr_zero(static_cast<unsigned>(m)) : -1;
+}
+
+}  // namespace
+
+void FaultTolerantVoter::step_duplex_like(Sensor s) {
+  const int z = static_cast<int>(s);
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
+  const SensorFdirConfig& cfg = sensor_config(config_, s);
+  const std::int64_t t = t_ns_;
+  // Candidates: IMUs with a usable frame now, not isolated by this automaton.
+  const std::uint8_t usable = usable_mask();
+  const std::uint8_t active = usable & static_cast<std::uint8_t>(~a.faulty);
+  const int n_active = std::popcount(active);
+
+  // Per-IMU evidence that needs no second IMU: exact repeats (frozen, zero) and,
+  // for the magnetometer, the field norm (eq. 30).
+  std::uint8_t direct = 0;
+  bool fresh = true;  // magnetometer: every active IMU has a new sample
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(usable >> i & 1)) continue;
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    const bool stuck = s == Sensor::kAccel  ? c.accel_stuck
+                       : s == Sensor::kGyro ? c.gyro_stuck
+                                            : c.mag_stuck;
+    const bool norm_bad =
+        s == Sensor::kMag && c.mag_norm_bad.since_ns >= 0 &&
+        t - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
+    if (stuck || norm_bad) direct |= static_cast<std::uint8_t>(1u << i);
+    if (s == Sensor::kMag && (active >> i & 1) && !c.frame.sample.mag_valid) fresh = false;
+  }
+
+  // Eqs. 24-29: the largest pairwise distance of the offset-free readings.
+  double d = 0.0;
+  if (fresh) {
+    for (int i = 0; i < imu_count_; ++i)
+      for (int j = i + 1; j < imu_count_; ++j)
+        if ((active >> i & 1) && (active >> j & 1))
+          d = std::max(d, (sensor_reading(s, i) - sensor_reading(s, j)).norm());
+    a.disagreement = d;
+  }
+  const bool exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;
+  const bool within = n_active < 2 || a.disagreement <= cfg.clear_threshold;
+
+  // Isolation statistic (eqs. 32-35): the change of each IMU's residual since the
+  // IMUs last agreed; with two candidates, its component along the direction in
+  // which their residuals part, so a change common to both (linear acceleration,
+  // a common magnetic disturbance) counts against neither.
+  std::array<Vec3, kMaxImus> delta{};
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    delta[static_cast<std::size_t>(i)] = s == Sensor::kAccel ? Vec3(c.accel_res - c.accel_base)
+                                         : s == Sensor::kMag ? Vec3(c.mag_res - c.mag_base)
+                                                             : c.gyro_res;
+  }
+  a.statistic = {};
+  if (n_active == 2) {
+    const int i0 = lowest_bit(active),
+              i1 = lowest_bit(static_cast<std::uint8_t>(active & (active - 1)));
+    const Vec3 apart = delta[static_cast<std::size_t>(i0)] - delta[static_cast<std::size_t>(i1)];
+    const double n = apart.norm();
+    for (int i : {i0, i1})
+      a.statistic[static_cast<std::size_t>(i)] =
+          n > 1e-12 ? std::abs(delta[static_cast<std::size_t>(i)].dot(apart) / n)
+                    : delta[static_cast<std::size_t>(i)].norm();
+  } else {
+    for (int i = 0; i < imu_count_; ++i)
+      if (active >> i & 1)
+        a.statistic[static_cast<std::size_t>(i)] = delta[static_cast<std::size_t>(i)].norm();
+  }
+
+  // Baselines follow while the IMUs agree; they freeze the moment they part.
+  a.agreeing =
+      in_startup() || (within && (a.state == MonitorState::kNormal || (a.faulty && !exceed)));
+  if (a.agreeing) {
+    for (int i = 0; i < imu_count_; ++i) {
+      detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      if (!(active >> i & 1)) continue;
+      if (s == Sensor::kAccel) c.accel_base = c.accel_res;
+      if (s == Sensor::kMag) c.mag_base = c.mag_res;
+    }
+  }
+
+  if (in_startup()) {
+    // Learning only: offsets, references and baselines settle before any verdict.
+    a.agreeing = true;
+    return;
+  }
+
+  // Isolation evidence on IMU i: its statistic beyond δ_Z3 while at least one other
+  // candidate stays below δ_Z4 (that one vouches for the model being right).
+  std::uint8_t evidence = 0;
+  bool all_high = n_active >= 2;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(active >> i & 1)) continue;
+    const double si = a.statistic[static_cast<std::size_t>(i)];
+    if (si <= cfg.fault_threshold) all_high = false;
+    bool vouched = false;
+    for (int j = 0; j < imu_count_; ++j)
+      if (j != i && (active >> j & 1) &&
+          a.statistic[static_cast<std::size_t>(j)] <= cfg.recover_threshold)
+        vouched = true;
+    if (si > cfg.fault_threshold && vouched) evidence |= static_cast<std::uint8_t>(1u << i);
+  }
+
+  const MonitorState st = a.state;
+  const bool isolating = st == MonitorState::kAlert || st == MonitorState::kUndecidable ||
+                         (a.faulty != 0 && n_active >= 2);
+  std::uint8_t newly = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    // With IMUs already isolated, the remaining ones isolate only while they disagree.
+    const bool ev = isolating && (evidence >> i & 1) && (a.faulty == 0 || exceed);
+    if (a.isolate[static_cast<std::size_t>(i)].update(ev, t, cfg.fault_window))
+      newly |= static_cast<std::uint8_t>(1u << i);
+  }
+  // Direct evidence isolates at once, unless every candidate shows it (then which
+  // IMU is at fault is not known).
+  if (direct & active) {
+    if ((direct & active) == active && n_active >= 2) {
+      if (st != MonitorState::kUndecidable && !a.faulty) {
+        if (st == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
+        set_state(a, s, MonitorState::kUndecidable, 0);
+      }
+    } else {
+      newly |= direct & active;
+    }
+  }
+  if (newly) {
+    if (a.state == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
+    for (int i = 0; i < imu_count_; ++i) {
+      if (!(newly >> i & 1)) continue;
+      a.faulty |= static_cast<std::uint8_t>(1u << i);
+      a.isolate[static_cast<std::size_t>(i)].reset();
+      a.recover[static_cast<std::size_t>(i)].reset();
+      set_state(a, s, fault_on(lowest_bit(a.faulty)), i + 1);
+    }
+    a.alert.reset();
+    a.clear.reset();
+    a.both.reset();
+    return;
+  }
+
+  switch (a.state) {
+    case MonitorState::kNormal:
+      if (a.alert.update(exceed, t, cfg.alert_window)) {
+        set_state(a, s, MonitorState::kAlert, 0);
+        a.alert_since_ns = t;
+        a.clear.reset();
+        a.both.reset();
+      }
+      break;
+    case MonitorState::kAlert:
+    case MonitorState::kUndecidable: {
+      if (a.clear.update(within, t, cfg.clear_window)) {
+        set_state(a, s, MonitorState::kNormal, 0);
+        a.alert.reset();
+        for (auto& p : a.isolate) p.reset();
+        break;
+      }
+      if (a.state == MonitorState::kAlert) {
+        const bool both = a.both.update(all_high, t, cfg.fault_window);
+        if (both || t - a.alert_since_ns >= seconds_to_ns(config_.undecidable_after))
+          set_state(a, s, MonitorState::kUndecidable, 0);
+      }
+      break;
+    }
+    default: {
+      // Fault on some IMUs: re-admission after probation (eqs. 31, 33, 35) once the
+      // recovered IMU agrees again with a healthy one and so does its attitude.
+      for (int i = 0; i < imu_count_; ++i) {
+        if (!(a.faulty >> i & 1)) continue;
+        bool ok = (usable >> i & 1) && !(direct >> i & 1) && readmittable(i);
+        if (s == Sensor::kMag) ok = ok && ch_[static_cast<std::size_t>(i)].mag_norm_ok;
+        double di = 0.0;
+        int others = 0;
+        for (int j = 0; j < imu_count_; ++j) {
+          if (j == i || !(active >> j & 1)) continue;
+          di = std::max(di, (sensor_reading(s, i) - sensor_reading(s, j)).norm());
+          ++others;
+        }
+        if (others > 0) ok = ok && di <= cfg.clear_threshold;
+        if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid) {
+          // No new sample: keep the probation running on the last verdict.
+          ok = a.recover[static_cast<std::size_t>(i)].holding() && ok;
+        }
+        if (a.recover[static_cast<std::size_t>(i)].update(ok, t, cfg.probation)) {
+          a.faulty &= static_cast<std::uint8_t>(~(1u << i));
+          a.recover[static_cast<std::size_t>(i)].reset();
+          const MonitorState to = a.faulty ? fault_on(lowest_bit(a.faulty)) : MonitorState::kNormal;
+          set_state(a, s, to, a.faulty ? lowest_bit(a.faulty) + 1 : 0);
+          if (!a.faulty) {
+            a.alert.reset();
+            a.clear.reset();
+          }
+        }
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace ftimu

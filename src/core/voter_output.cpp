@@ -1,0 +1,189 @@
+// What the voter publishes, and how a change of source stays bumpless.
+//
+// Normal: the mean of the healthy filters' attitudes, each first mapped by its
+// learned rotation to the blend (align_i = q_i⁻¹ ⊗ q_mean, averaged over time while
+// every IMU is healthy). The mapping is what makes a later switch to one IMU land
+// where the blend would have been: two healthy filters differ by a slowly varying
+// rotation (mounting, hard iron in the heading), and the output keeps that frame.
+// Alert: the IMU whose isolation statistic is clearly the smaller (it is the
+// likely healthy one) once the statistics separate, else the blend: nothing is
+// known yet, and the mean halves the error of either choice.
+// Fault on i: IMU j ≠ i only (paper section IV).
+// Any change of weights, or a restart of a weighted filter, makes the output carry
+// the offset target⁻¹ ⊗ published, which then decays with blend_time_constant, so
+// the published attitude has no step; an offset beyond max_step is not carried
+// (a wrong attitude for long) but stepped, and the step is published as PX4 does
+// (reset_counter, delta_q_reset with q_new = delta ⊗ q_old).
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "ftimu/core/voter.hpp"
+
+namespace ftimu {
+namespace {
+
+Quat weighted_mean(const std::array<Quat, kMaxImus>& q, const std::array<double, kMaxImus>& w,
+                   int n) {
+  Eigen::Vector4d acc = Eigen::Vector4d::Zero();
+  Eigen::Vector4d ref = Eigen::Vector4d::Zero();
+  bool have_ref = false;
+  for (int i = 0; i < n; ++i) {
+    const double wi = w[static_cast<std::size_t>(i)];
+    if (wi <= 0.0) continue;
+    Eigen::Vector4d v = q[static_cast<std::size_t>(i)].coeffs();
+    if (!have_ref) ref = v, have_ref = true;
+    if (v.dot(ref) < 0.0) v = -v;  // q and −q are one rotation: average on one side
+    acc += wi * v;
+  }
+  Quat m;
+  m.coeffs() = acc.normalized();
+  return m;
+}
+
+}  // namespace
+
+void FaultTolerantVoter::learn_alignment() {
+  const std::uint8_t u = usable_mask();
+  const std::uint8_t h = healthy_mask() & u;
+  if (std::popcount(h) < 2 || h != u) return;
+  for (const auto& a : automata_)
+    if (a.state != MonitorState::kNormal) return;
+  std::array<Quat, kMaxImus> q{};
+  std::array<double, kMaxImus> w{};
+  for (int i = 0; i < imu_count_; ++i) {
+    q[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.estimate.q;
+    w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
+  }
+  const Quat mean = weighted_mean(q, w, imu_count_);
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(h >> i & 1)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    const Quat target = (c.frame.estimate.q.conjugate() * mean).normalized();
+    if (!c.align_valid) {
+      c.align = target;
+      c.align_valid = true;
+    } else {
+      const double g = c.dt / (config_.output.alignment_time_constant + c.dt);
+      c.align = c.align.slerp(g, target).normalized();
+    }
+  }
+}
+
+void FaultTolerantVoter::publish() {
+  const std::uint8_t u = usable_mask();
+  const std::uint8_t h = healthy_mask() & u;
+  const int nh = std::popcount(h);
+  std::array<double, kMaxImus> w{};
+  for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
+
+  // Alert: lean on the IMU whose own filter is consistent with its measurements.
+  if (nh == 2 && mode_ != VoteMode::kTriplex && mode_ != VoteMode::kSingle) {
+    int lean = -1;
+    bool conflict = false;
+    for (int z = 0; z < 3; ++z) {
+      const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
+      if (a.state != MonitorState::kAlert) continue;
+      const SensorFdirConfig& cfg = z == 0 ? config_.accel : z == 1 ? config_.gyro : config_.mag;
+      const int i0 = std::countr_zero(static_cast<unsigned>(h));
+      const int i1 = std::countr_zero(static_cast<unsigned>(h & (h - 1)));
+      const double s0 = a.statistic[static_cast<std::size_t>(i0)],
+                   s1 = a.statistic[static_cast<std::size_t>(i1)];
+      const double hi = std::max(s0, s1), lo = std::min(s0, s1);
+      if (hi > cfg.recover_threshold && lo < 0.5 * hi) {
+        const int pick = s0 < s1 ? i0 : i1;
+        if (lean >= 0 && lean != pick) conflict = true;
+        lean = pick;
+      }
+    }
+    if (lean >= 0 && !conflict)
+      for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = i == lean ? 1.0 : 0.0;
+  }
+
+  VotedAttitude& o = out_;
+  o.t_ns = t_ns_;
+  for (int z = 0; z < 3; ++z)
+    o.states[static_cast<std::size_t>(z)] = automata_[static_cast<std::size_t>(z)].state;
+  MonitorState link = MonitorState::kNormal;
+  for (int i = 0; i < imu_count_; ++i) {
+    const MonitorState st = links_[static_cast<std::size_t>(i)].state;
+    if (st != MonitorState::kNormal && st != MonitorState::kAlert) {
+      if (link == MonitorState::kNormal || link == MonitorState::kAlert) link = st;
+    } else if (st == MonitorState::kAlert && link == MonitorState::kNormal) {
+      link = st;
+    }
+  }
+  o.states[3] = link;
+  const std::uint8_t all = static_cast<std::uint8_t>((1u << imu_count_) - 1u);
+  o.faulty_mask = all & static_cast<std::uint8_t>(~healthy_mask());
+
+  bool undecidable = false;
+  for (const auto& a : automata_)
+    undecidable = undecidable || a.state == MonitorState::kUndecidable;
+  if (nh == 0) {
+    // Nothing healthy: hold the last output, flagged, never a silent guess.
+    o.status = OutputStatus::kNoValidOutput;
+    o.source = OutputSource::kNone;
+    out_state_.weight = {};
+    out_state_.last_t_ns = t_ns_;
+    return;
+  }
+  o.status =
+      undecidable || (imu_count_ > 1 && nh == 1) ? OutputStatus::kDegraded : OutputStatus::kOk;
+
+  std::array<Quat, kMaxImus> q{};
+  Vec3 rate = Vec3::Zero(), force = Vec3::Zero();
+  double wsum = 0.0;
+  int nw = 0, only = -1;
+  bool restarted = false;
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    q[static_cast<std::size_t>(i)] = (c.frame.estimate.q * c.align).normalized();
+    const double wi = w[static_cast<std::size_t>(i)];
+    if (wi <= 0.0) continue;
+    rate += wi * c.frame.estimate.rate;
+    force += wi * c.frame.sample.accel;
+    wsum += wi;
+    ++nw;
+    only = i;
+    restarted = restarted || c.filter_reset_now;
+  }
+  rate /= wsum;
+  force /= wsum;
+  const Quat target = weighted_mean(q, w, imu_count_);
+
+  detail::OutputState& s = out_state_;
+  const double dt = s.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - s.last_t_ns)) : 0.0;
+  s.last_t_ns = t_ns_;
+  if (!s.valid) {
+    s.valid = true;
+    s.offset = Quat::Identity();
+    s.published = target;
+  } else {
+    bool changed = restarted;
+    for (int i = 0; i < imu_count_; ++i)
+      changed = changed || w[static_cast<std::size_t>(i)] != s.weight[static_cast<std::size_t>(i)];
+    if (changed) {
+      const Quat offset = (target.conjugate() * s.published).normalized();
+      if (angle_between(offset, Quat::Identity()) > config_.output.max_step) {
+        const Quat before = s.published;
+        s.offset = Quat::Identity();
+        o.delta_q_reset = (target * before.conjugate()).normalized();
+        ++o.reset_counter;
+      } else {
+        s.offset = offset;
+      }
+    }
+    const double k = std::exp(-dt / config_.output.blend_time_constant);
+    s.offset = quat_exp(quat_log(s.offset) * k);
+    s.published = (target * s.offset).normalized();
+  }
+  s.weight = w;
+  o.q = canonical(s.published);
+  o.euler = euler_zyx(o.q);
+  o.rate = rate;
+  o.specific_force = force;
+  o.source = nw == 1 ? static_cast<OutputSource>(only + 1) : OutputSource::kBlend;
+}
+
+}  // namespace ftimu

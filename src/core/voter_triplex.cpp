@@ -1,0 +1,98 @@
+// Hardware voting (paper section IV, first paragraph): per sensor the mean of the
+// two readings nearest each other; the far one, beyond the threshold for the
+// persistence time, is declared faulty. No filter is consulted, so two IMUs that
+// fail alike outvote the healthy one — what triplex-ukf is there to prevent.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "ftimu/core/voter.hpp"
+
+namespace ftimu {
+
+void FaultTolerantVoter::step_triplex(Sensor s) {
+  const int z = static_cast<int>(s);
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
+  const TriplexFdirConfig& cfg = config_.triplex;
+  const double thr = s == Sensor::kAccel  ? cfg.accel_threshold
+                     : s == Sensor::kGyro ? cfg.gyro_threshold
+                                          : cfg.mag_threshold;
+  const std::int64_t t = t_ns_;
+  const std::uint8_t usable = usable_mask();
+  const std::uint8_t active = usable & static_cast<std::uint8_t>(~a.faulty);
+  int idx[kMaxImus];
+  int n = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(active >> i & 1)) continue;
+    if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid)
+      return;  // vote on fresh samples
+    idx[n++] = i;
+  }
+  a.statistic = {};
+  a.agreeing = true;
+  if (in_startup()) return;
+  if (n == 3) {
+    // The nearest pair votes; the third is the suspect.
+    const Vec3 z0 = sensor_reading(s, idx[0]), z1 = sensor_reading(s, idx[1]),
+               z2 = sensor_reading(s, idx[2]);
+    const double d01 = (z0 - z1).norm(), d02 = (z0 - z2).norm(), d12 = (z1 - z2).norm();
+    int far = idx[2];
+    Vec3 voted = 0.5 * (z0 + z1), zf = z2;
+    if (d02 < d01 && d02 <= d12)
+      far = idx[1], voted = 0.5 * (z0 + z2), zf = z1;
+    else if (d12 < d01 && d12 < d02)
+      far = idx[0], voted = 0.5 * (z1 + z2), zf = z0;
+    const double dist = (zf - voted).norm();
+    a.disagreement = dist;
+    a.statistic[static_cast<std::size_t>(far)] = dist;
+    const bool exceed = dist > thr;
+    a.agreeing = !exceed;
+    for (int i = 0; i < imu_count_; ++i)
+      if (i != far) a.isolate[static_cast<std::size_t>(i)].reset();
+    if (exceed && a.state == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
+    if (a.isolate[static_cast<std::size_t>(far)].update(exceed, t, cfg.persistence)) {
+      a.faulty |= static_cast<std::uint8_t>(1u << far);
+      a.isolate[static_cast<std::size_t>(far)].reset();
+      set_state(a, s, fault_on(std::countr_zero(static_cast<unsigned>(a.faulty))), far + 1);
+    } else if (!exceed && a.state == MonitorState::kAlert && a.faulty == 0) {
+      set_state(a, s, MonitorState::kNormal, 0);
+    }
+  } else if (n == 2) {
+    // Two left cannot outvote each other: a lasting disagreement is undecidable.
+    const double dist = (sensor_reading(s, idx[0]) - sensor_reading(s, idx[1])).norm();
+    a.disagreement = dist;
+    const bool exceed = dist > thr;
+    a.agreeing = !exceed;
+    if (a.both.update(exceed, t, cfg.persistence) && a.state != MonitorState::kUndecidable)
+      set_state(a, s, MonitorState::kUndecidable, 0);
+    else if (!exceed && a.state == MonitorState::kUndecidable)
+      set_state(a, s,
+                a.faulty ? fault_on(std::countr_zero(static_cast<unsigned>(a.faulty)))
+                         : MonitorState::kNormal,
+                a.faulty ? std::countr_zero(static_cast<unsigned>(a.faulty)) + 1 : 0);
+  }
+  // Re-admission: the flagged IMU back within half the threshold of the vote of the
+  // others for the probation time.
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(a.faulty >> i & 1)) continue;
+    if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid) continue;
+    Vec3 ref = Vec3::Zero();
+    int m = 0;
+    for (int k = 0; k < n; ++k) ref += sensor_reading(s, idx[k]), ++m;
+    bool ok = m > 0 && (usable >> i & 1) && readmittable(i);
+    if (ok) ok = (sensor_reading(s, i) - ref / m).norm() <= 0.5 * thr;
+    const SensorFdirConfig& zc = s == Sensor::kAccel  ? config_.accel
+                                 : s == Sensor::kGyro ? config_.gyro
+                                                      : config_.mag;
+    if (a.recover[static_cast<std::size_t>(i)].update(ok, t, zc.probation)) {
+      a.faulty &= static_cast<std::uint8_t>(~(1u << i));
+      a.recover[static_cast<std::size_t>(i)].reset();
+      set_state(a, s,
+                a.faulty ? fault_on(std::countr_zero(static_cast<unsigned>(a.faulty)))
+                         : MonitorState::kNormal,
+                a.faulty ? std::countr_zero(static_cast<unsigned>(a.faulty)) + 1 : 0);
+    }
+  }
+}
+
+}  // namespace ftimu

@@ -1,0 +1,195 @@
+#include "ftimu/io/imu_reader.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+
+#include "ftimu/io/clock.hpp"
+
+namespace ftimu::io {
+
+MavlinkImuFilter mavlink_filter(const DaemonDeviceConfig& d) {
+  MavlinkImuFilter f;
+  if (d.sysid >= 0) f.sysid = static_cast<std::uint8_t>(d.sysid);
+  if (d.compid >= 0) f.compid = static_cast<std::uint8_t>(d.compid);
+  f.kinds = 0;
+  for (const std::string& m : d.messages) {
+    if (m == "highres") f.kinds |= 1u << static_cast<unsigned>(MavImuKind::highres);
+    if (m == "scaled") f.kinds |= 1u << static_cast<unsigned>(MavImuKind::scaled);
+    if (m == "scaled2") f.kinds |= 1u << static_cast<unsigned>(MavImuKind::scaled2);
+    if (m == "scaled3") f.kinds |= 1u << static_cast<unsigned>(MavImuKind::scaled3);
+  }
+  return f;
+}
+
+ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel& log,
+                     int wake_voter, int stop)
+    : setup_(setup),
+      ring_(ring),
+      log_(log),
+      wake_voter_(wake_voter),
+      stop_(stop),
+      mavlink_(mavlink_filter(setup.device)),
+      filter_(setup.filter) {
+  frame_.imu = static_cast<std::uint8_t>(setup.index);
+}
+
+bool ImuReader::wait(std::int64_t ns) {
+  return !wait_readable(stop_, ns);
+}
+
+void ImuReader::reset_parsers() {
+  const MavlinkCounters& m = mavlink_.counters();
+  mav_base_.frames_ok += m.frames_ok;
+  mav_base_.crc_errors += m.crc_errors;
+  mav_base_.header_errors += m.header_errors;
+  mav_base_.resync_bytes += m.resync_bytes;
+  mav_base_.sequence_gaps += m.sequence_gaps;
+  mav_base_.frames_lost += m.frames_lost;
+  filtered_base_ += mavlink_.filtered_out();
+  const NativeCounters& n = native_.counters();
+  nat_base_.frames_ok += n.frames_ok;
+  nat_base_.crc_errors += n.crc_errors;
+  nat_base_.format_errors += n.format_errors + n.unknown_messages;
+  nat_base_.resync_bytes += n.resync_bytes;
+  nat_base_.sequence_gaps += n.sequence_gaps;
+  nat_base_.frames_lost += n.frames_lost;
+  // A half-received frame of the old connection must not be glued to new bytes.
+  mavlink_ = MavlinkImuStream(mavlink_filter(setup_.device));
+  native_ = NativeFrameDecoder();
+}
+
+void ImuReader::publish_counters() {
+  const auto r = std::memory_order_relaxed;
+  if (setup_.device.protocol == ImuProtocol::kMavlink) {
+    const MavlinkCounters& m = mavlink_.counters();
+    status_.frames.store(mav_base_.frames_ok + m.frames_ok, r);
+    status_.crc_errors.store(mav_base_.crc_errors + m.crc_errors, r);
+    status_.format_errors.store(mav_base_.header_errors + m.header_errors, r);
+    status_.resync_bytes.store(mav_base_.resync_bytes + m.resync_bytes, r);
+    status_.sequence_gaps.store(mav_base_.sequence_gaps + m.sequence_gaps, r);
+    status_.frames_lost.store(mav_base_.frames_lost + m.frames_lost, r);
+    status_.filtered_out.store(filtered_base_ + mavlink_.filtered_out(), r);
+  } else {
+    const NativeCounters& n = native_.counters();
+    status_.frames.store(nat_base_.frames_ok + n.frames_ok, r);
+    status_.crc_errors.store(nat_base_.crc_errors + n.crc_errors, r);
+    status_.format_errors.store(nat_base_.format_errors + n.format_errors + n.unknown_messages, r);
+    status_.resync_bytes.store(nat_base_.resync_bytes + n.resync_bytes, r);
+    status_.sequence_gaps.store(nat_base_.sequence_gaps + n.sequence_gaps, r);
+    status_.frames_lost.store(nat_base_.frames_lost + n.frames_lost, r);
+  }
+}
+
+void ImuReader::on_sample(const ImuSample& in) {
+  ImuSample s = in;
+  // Several frames in one read share the read's time stamp; the filter drops a
+  // sample whose time does not advance, so the later ones are spread by 1 µs.
+  // The gyro integral over the chunk is unchanged (the first takes the interval).
+  if (s.t_ns <= last_stamp_ns_) {
+    s.t_ns = last_stamp_ns_ + 1000;
+    status_.stamps_clamped.fetch_add(1, std::memory_order_relaxed);
+  }
+  last_stamp_ns_ = s.t_ns;
+  const std::uint32_t resets_before = filter_.counters().initialisations;
+  frame_.sample = s;
+  frame_.estimate = filter_.step(s);
+  frame_.filter_resets = filter_.counters().initialisations;
+  if (frame_.filter_resets != resets_before) {
+    status_.filter_resets.store(frame_.filter_resets, std::memory_order_relaxed);
+    log_.post(RtLogCode::kFilterReset, RtLogLevel::kInfo, frame_.imu, frame_.filter_resets);
+  }
+  status_.last_frame_ns.store(in.t_ns, std::memory_order_relaxed);
+  if (!ring_.push(frame_)) {
+    const auto n = status_.ring_full.fetch_add(1, std::memory_order_relaxed) + 1;
+    // Power-of-two counts only: a stuck voter must not flood the log ring.
+    if ((n & (n - 1)) == 0)
+      log_.post(RtLogCode::kFrameRingFull, RtLogLevel::kWarn, frame_.imu,
+                static_cast<std::int64_t>(n));
+  }
+}
+
+void ImuReader::process(std::span<const std::uint8_t> bytes, std::int64_t t_ns) {
+  if (setup_.device.protocol == ImuProtocol::kMavlink) {
+    mavlink_.feed(bytes, t_ns, [&](const MavlinkImuReading& r) { on_sample(r.sample); });
+  } else {
+    native_.feed(bytes, t_ns, [&](const NativeImuFrame& f) { on_sample(f.sample); });
+  }
+}
+
+void ImuReader::run() {
+  if (setup_.realtime_priority > 0) {
+    sched_param p{};
+    p.sched_priority = setup_.realtime_priority;
+    if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p); e != 0)
+      log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, frame_.imu, e);
+  }
+  log_.post(RtLogCode::kThreadStarted, RtLogLevel::kDebug, frame_.imu, 1);
+  const std::uint64_t kWake = 1;
+  std::array<std::uint8_t, 1024> buf{};
+  const std::int64_t backoff_min = seconds_to_ns(setup_.backoff_min);
+  const std::int64_t backoff_max = seconds_to_ns(setup_.backoff_max);
+  const std::int64_t timeout = seconds_to_ns(setup_.link_timeout);
+  std::int64_t backoff = backoff_min;
+  bool failed_before = false;
+  for (;;) {
+    if (!port_.is_open()) {
+      if (const std::error_code e = port_.open(setup_.device.path, setup_.device.baud)) {
+        // Log the first failure of a series and then only when the wait grows.
+        if (!failed_before || backoff < backoff_max)
+          log_.post(RtLogCode::kLinkOpenFailed,
+                    failed_before ? RtLogLevel::kDebug : RtLogLevel::kWarn, frame_.imu, e.value(),
+                    backoff / 1'000'000);
+        failed_before = true;
+        if (!wait(backoff)) break;
+        backoff = std::min(backoff * 2, backoff_max);
+        continue;
+      }
+      failed_before = false;
+      backoff = backoff_min;
+      reset_parsers();
+      opened_ns_ = monotonic_ns();
+      silent_ = false;
+      status_.open.store(true, std::memory_order_relaxed);
+      status_.opens.fetch_add(1, std::memory_order_relaxed);
+      log_.post(RtLogCode::kLinkOpened, RtLogLevel::kInfo, frame_.imu);
+      (void)::write(wake_voter_, &kWake, sizeof kWake);
+    }
+    const SerialPort::ReadResult r = port_.read(buf, timeout, stop_);
+    if (r.status == SerialPort::ReadStatus::kWoken) break;
+    if (r.status == SerialPort::ReadStatus::kLost) {
+      port_.close();
+      status_.open.store(false, std::memory_order_relaxed);
+      status_.losses.fetch_add(1, std::memory_order_relaxed);
+      log_.post(RtLogCode::kLinkLost, RtLogLevel::kError, frame_.imu, r.error);
+      (void)::write(wake_voter_, &kWake, sizeof kWake);
+      if (!wait(backoff_min)) break;
+      continue;
+    }
+    const std::int64_t now = monotonic_ns();
+    if (r.status == SerialPort::ReadStatus::kData) {
+      status_.bytes.fetch_add(r.bytes, std::memory_order_relaxed);
+      const std::uint64_t before = status_.frames.load(std::memory_order_relaxed);
+      process({buf.data(), r.bytes}, now);
+      publish_counters();
+      if (status_.frames.load(std::memory_order_relaxed) != before) {
+        (void)::write(wake_voter_, &kWake, sizeof kWake);
+        if (silent_) log_.post(RtLogCode::kLinkResumed, RtLogLevel::kInfo, frame_.imu);
+        silent_ = false;
+      }
+    }
+    const std::int64_t last = status_.last_frame_ns.load(std::memory_order_relaxed);
+    const std::int64_t since = now - std::max(last, opened_ns_);
+    if (!silent_ && since > timeout) {
+      silent_ = true;
+      log_.post(RtLogCode::kLinkSilent, RtLogLevel::kWarn, frame_.imu, since / 1'000'000);
+    }
+  }
+  port_.close();
+  status_.open.store(false, std::memory_order_relaxed);
+}
+
+}  // namespace ftimu::io

@@ -1,0 +1,106 @@
+#include "ftimu/io/rt_log.hpp"
+
+#include <cstring>
+
+#include "ftimu/core/fdir_types.hpp"
+#include "ftimu/io/clock.hpp"
+
+namespace ftimu::io {
+
+namespace {
+
+const char* sensor_name(std::int64_t s) {
+  switch (s) {
+    case 0:
+      return "accel";
+    case 1:
+      return "gyro";
+    case 2:
+      return "mag";
+    case 3:
+      return "link";
+    default:
+      return "?";
+  }
+}
+
+const char* state_name(std::int64_t s) {
+  static const char* kNames[] = {"normal",         "alert",          "fault_on_imu_1",
+                                 "fault_on_imu_2", "fault_on_imu_3", "undecidable"};
+  return s >= 0 && s < 6 ? kNames[s] : "?";
+}
+
+std::string err(std::int64_t e) {
+  return e == 0 ? "end of file / hang-up" : std::strerror(static_cast<int>(e));
+}
+
+}  // namespace
+
+std::string format(const RtLogRecord& r) {
+  const std::string imu = "imu " + std::to_string(r.imu + 1);
+  const std::string a = std::to_string(r.a);
+  switch (r.code) {
+    case RtLogCode::kThreadStarted:
+      return std::string(r.a == 1 ? "reader thread of " + imu : "voter thread") + " started";
+    case RtLogCode::kRealtimeFailed:
+      return "cannot set SCHED_FIFO (" + err(r.a) + "); running with normal priority";
+    case RtLogCode::kLinkOpened:
+      return imu + " link open";
+    case RtLogCode::kLinkOpenFailed:
+      return imu + " cannot open device (" + err(r.a) + "); retry in " + std::to_string(r.b) +
+             " ms";
+    case RtLogCode::kLinkLost:
+      return imu + " link lost (" + err(r.a) + "); reopening";
+    case RtLogCode::kLinkSilent:
+      return imu + " silent: no good frame for " + a + " ms";
+    case RtLogCode::kLinkResumed:
+      return imu + " frames arriving again";
+    case RtLogCode::kFrameRingFull:
+      return imu + " frame ring full: " + a + " frames dropped so far";
+    case RtLogCode::kStampClamped:
+      return imu + " several frames in one read: time stamps spread (" + a + " so far)";
+    case RtLogCode::kFilterReset:
+      return imu + " attitude filter (re)initialised (" + a + " times so far)";
+    case RtLogCode::kTransition:
+      return std::string("automaton ") + sensor_name(r.a) + ": " + state_name(r.b >> 8) + " -> " +
+             state_name(r.b & 0xFF) + (r.imu ? " (imu " + std::to_string(r.imu) + ")" : "");
+    case RtLogCode::kUdpDropped:
+      return "udp output " + a + ": socket buffer full, " + std::to_string(r.b) +
+             " datagrams dropped so far";
+    case RtLogCode::kUdpError:
+      return "udp output " + a + ": send failed (" + err(r.b) + ")";
+    case RtLogCode::kIdleOutput:
+      return "no voted sample for " + a + " ms: publishing 'no valid output'";
+  }
+  return "unknown event " + std::to_string(static_cast<int>(r.code));
+}
+
+bool RtLogChannel::post(const RtLogRecord& r) noexcept {
+  if (ring_.push(r)) return true;
+  dropped_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+bool RtLogChannel::post(RtLogCode code, RtLogLevel level, std::uint8_t imu, std::int64_t a,
+                        std::int64_t b) noexcept {
+  RtLogRecord r;
+  r.t_ns = monotonic_ns();
+  r.code = code;
+  r.level = level;
+  r.imu = imu;
+  r.a = a;
+  r.b = b;
+  return post(r);
+}
+
+RtLog::RtLog(std::size_t channels) {
+  for (std::size_t i = 0; i < channels; ++i) channels_.push_back(std::make_unique<RtLogChannel>());
+}
+
+std::uint64_t RtLog::dropped() const {
+  std::uint64_t n = 0;
+  for (const auto& c : channels_) n += c->dropped();
+  return n;
+}
+
+}  // namespace ftimu::io

@@ -1,0 +1,166 @@
+#include "ftimu/io/voter_loop.hpp"
+
+#include <poll.h>
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "ftimu/io/clock.hpp"
+
+namespace ftimu::io {
+
+VoteMode vote_mode(DaemonMode mode) {
+  switch (mode) {
+    case DaemonMode::kSingle:
+      return VoteMode::kSingle;
+    case DaemonMode::kDuplex:
+      return VoteMode::kDuplex;
+    case DaemonMode::kTriplex:
+      return VoteMode::kTriplex;
+    case DaemonMode::kTriplexUkf:
+      return VoteMode::kTriplexUkf;
+  }
+  return VoteMode::kDuplex;
+}
+
+VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
+                     std::span<const ImuLinkStatus* const> links, UdpPublisher& out,
+                     RtLogChannel& log, int wake, int stop)
+    : setup_(setup),
+      out_(out),
+      log_(log),
+      wake_(wake),
+      stop_(stop),
+      pairer_(setup.imu_count, setup.pairing),
+      voter_(setup.imu_count, setup.mode, setup.fdir) {
+  for (std::size_t i = 0; i < rings.size() && i < kMaxImus; ++i) rings_[i] = rings[i];
+  for (std::size_t i = 0; i < links.size() && i < kMaxImus; ++i) links_[i] = links[i];
+  datagram_.imu_count = static_cast<std::uint8_t>(setup.imu_count);
+}
+
+void VoterLoop::fill_health(std::int64_t now) {
+  const auto r = std::memory_order_relaxed;
+  const std::int64_t timeout = seconds_to_ns(setup_.link_timeout);
+  for (int i = 0; i < setup_.imu_count; ++i) {
+    const ImuLinkStatus& s = *links_[static_cast<std::size_t>(i)];
+    DatagramImuHealth& h = datagram_.imu[static_cast<std::size_t>(i)];
+    const std::int64_t last = s.last_frame_ns.load(r);
+    h.present = s.open.load(r);
+    h.last_sample_age_ns = last < 0 ? -1 : std::max<std::int64_t>(now - last, 0);
+    h.healthy = h.present && last >= 0 && h.last_sample_age_ns <= timeout &&
+                (datagram_.faulty_mask & (1u << i)) == 0;
+    // The wire fields are u32 and wrap, as docs/PROTOCOL.md says.
+    h.frames = static_cast<std::uint32_t>(s.frames.load(r));
+    h.crc_errors = static_cast<std::uint32_t>(s.crc_errors.load(r));
+    h.resync_bytes = static_cast<std::uint32_t>(s.resync_bytes.load(r));
+    h.sequence_gaps = static_cast<std::uint32_t>(s.sequence_gaps.load(r));
+  }
+}
+
+void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
+  Datagram& d = datagram_;
+  if (v != nullptr) {
+    d.status = static_cast<Datagram::SystemStatus>(v->status);
+    d.source = static_cast<Datagram::Source>(v->source);
+    d.faulty_mask = static_cast<std::uint8_t>(v->faulty_mask & 0x07);
+    d.sample_time_ns = v->t_ns;
+    d.q = {v->q.w(), v->q.x(), v->q.y(), v->q.z()};
+    d.euler = {v->euler.x(), v->euler.y(), v->euler.z()};
+    d.rates = {v->rate.x(), v->rate.y(), v->rate.z()};
+    d.specific_force = {v->specific_force.x(), v->specific_force.y(), v->specific_force.z()};
+    d.accel_state = static_cast<Datagram::AutomatonState>(v->states[0]);
+    d.gyro_state = static_cast<Datagram::AutomatonState>(v->states[1]);
+    d.mag_state = static_cast<Datagram::AutomatonState>(v->states[2]);
+    d.link_state = static_cast<Datagram::AutomatonState>(v->states[3]);
+    d.reset_counter = v->reset_counter;
+    d.delta_q_reset = {v->delta_q_reset.w(), v->delta_q_reset.x(), v->delta_q_reset.y(),
+                       v->delta_q_reset.z()};
+  } else {
+    // No sample from any IMU: the last attitude stays in the fields but the
+    // status tells the controller not to use it.
+    d.status = Datagram::SystemStatus::no_valid_output;
+    d.source = Datagram::Source::none;
+  }
+  fill_health(now);
+  d.publish_time_ns = monotonic_ns();
+  encode(d, wire_);
+  const UdpPublisher::SendResult r = out_.send(wire_);
+  ++d.sequence;
+  last_publish_ns_ = now;
+  const auto rel = std::memory_order_relaxed;
+  status_.datagrams.fetch_add(1, rel);
+  if (v == nullptr) status_.idle_datagrams.fetch_add(1, rel);
+  status_.faulty_mask.store(d.faulty_mask, rel);
+  status_.status.store(static_cast<std::uint8_t>(d.status), rel);
+  status_.source.store(static_cast<std::uint8_t>(d.source), rel);
+  if (r.dropped > 0) {
+    const auto n = status_.udp_dropped.fetch_add(static_cast<std::uint64_t>(r.dropped), rel) + 1;
+    if ((n & (n - 1)) == 0)
+      log_.post(RtLogCode::kUdpDropped, RtLogLevel::kWarn, 0, 0, static_cast<std::int64_t>(n));
+  }
+  if (r.failed > 0) {
+    const auto n = status_.udp_errors.fetch_add(static_cast<std::uint64_t>(r.failed), rel) + 1;
+    if ((n & (n - 1)) == 0) {
+      for (std::size_t i = 0; i < out_.size(); ++i) {
+        const UdpEndpointStats s = out_.stats(i);
+        if (s.errors > 0)
+          log_.post(RtLogCode::kUdpError, RtLogLevel::kWarn, 0, static_cast<std::int64_t>(i),
+                    s.last_error);
+      }
+    }
+  }
+}
+
+void VoterLoop::run() {
+  if (setup_.realtime_priority > 0) {
+    sched_param p{};
+    p.sched_priority = setup_.realtime_priority;
+    if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p); e != 0)
+      log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, 0, e);
+  }
+  log_.post(RtLogCode::kThreadStarted, RtLogLevel::kDebug, 0, 2);
+  const std::int64_t half_period =
+      std::max<std::int64_t>(static_cast<std::int64_t>(5e8 / setup_.sample_rate), 100'000);
+  const std::int64_t idle_period = seconds_to_ns(setup_.idle_output_period);
+  last_publish_ns_ = last_voted_ns_ = monotonic_ns();
+  AlignedFrames set;
+  for (;;) {
+    pollfd fds[2] = {{wake_, POLLIN, 0}, {stop_, POLLIN, 0}};
+    const timespec ts = to_timespec(half_period);
+    (void)::ppoll(fds, 2, &ts, nullptr);
+    if (fds[1].revents & POLLIN) break;
+    if (fds[0].revents & POLLIN) {
+      std::uint64_t n = 0;
+      (void)::read(wake_, &n, sizeof n);  // resets the eventfd counter
+    }
+    for (int i = 0; i < setup_.imu_count; ++i) {
+      FrameRing& ring = *rings_[static_cast<std::size_t>(i)];
+      while (ring.pop(scratch_)) {
+        if (!pairer_.push(scratch_)) status_.pair_rejected.fetch_add(1, std::memory_order_relaxed);
+      }
+    }
+    std::int64_t now = monotonic_ns();
+    while (pairer_.pop(now, set)) {
+      const VotedAttitude& v = voter_.step(set);
+      for (const MonitorEvent& e : voter_.events()) {
+        log_.post(RtLogCode::kTransition, RtLogLevel::kWarn, e.imu,
+                  static_cast<std::int64_t>(e.sensor),
+                  (static_cast<std::int64_t>(e.from) << 8) | static_cast<std::int64_t>(e.to));
+      }
+      publish(&v, now);
+      idle_ = false;
+      last_voted_ns_ = now;
+      now = monotonic_ns();
+    }
+    if (now - last_publish_ns_ >= idle_period) {
+      if (!idle_)
+        log_.post(RtLogCode::kIdleOutput, RtLogLevel::kWarn, 0, (now - last_voted_ns_) / 1'000'000);
+      idle_ = true;
+      publish(nullptr, now);
+    }
+  }
+}
+
+}  // namespace ftimu::io

@@ -1,0 +1,261 @@
+// The automata of voter.hpp, one transition at a time, with injected time: the
+// persistence windows, the exact-repeat detector, every transition of A, G, M
+// (eqs. 24-35) and of the link automaton, and the fdir configuration.
+#include <catch2/catch.hpp>
+
+#include "ftimu/io/config_loader.hpp"
+#include "voter_harness.hpp"
+
+using namespace ftimu;
+using ftimu::test::VoterHarness;
+
+namespace {
+constexpr double kWarm = 2.5;  // past the start-up learning time
+}
+
+TEST_CASE("automaton: persistence counts seconds without a break", "[automaton]") {
+  detail::Persistence p;
+  CHECK_FALSE(p.update(true, 0, 0.02));
+  CHECK_FALSE(p.update(true, 10'000'000, 0.02));
+  CHECK(p.update(true, 20'000'000, 0.02));
+  CHECK_FALSE(p.update(false, 25'000'000, 0.02));  // a break restarts the window
+  CHECK_FALSE(p.update(true, 30'000'000, 0.02));
+  CHECK(p.update(true, 50'000'000, 0.02));
+  detail::Persistence zero;
+  CHECK(zero.update(true, 7, 0.0));  // window 0: on the first sample
+}
+
+TEST_CASE("automaton: exact repeats of an axis mean frozen or zero", "[automaton]") {
+  detail::StuckDetector s;
+  Vec3 v(1.0, 2.0, 3.0);
+  bool stuck = false;
+  for (int k = 0; k <= 20; ++k) {
+    v.x() += 1e-3;  // x and y live, z frozen
+    v.y() = (k % 2) ? 2.0 : 2.001;
+    stuck = s.update(v, k * 5'000'000LL, 0.1);
+    if (k < 20) CHECK_FALSE(stuck);
+  }
+  CHECK(stuck);
+  detail::StuckDetector live;
+  for (int k = 0; k <= 40; ++k)
+    CHECK_FALSE(live.update(Vec3(k, -k, 0.5 * k), k * 5'000'000LL, 0.1));
+}
+
+TEST_CASE("automaton: no verdict during the start-up learning time", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(1.5, [](VoterHarness& x) { x.frame(0).sample.accel.x() += 3.0; });
+  CHECK(h.log().empty());
+}
+
+TEST_CASE("automaton A: Normal -> Alert -> Fault on the IMU whose residual moved", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  REQUIRE(h.log().empty());
+  const double t0 = h.t();
+  const VotedAttitude& v = h.run(0.2, [](VoterHarness& x) { x.frame(0).sample.accel.x() += 2.0; });
+  const MonitorEvent* alert = h.find(Sensor::kAccel, MonitorState::kAlert);
+  const MonitorEvent* fault = h.find(Sensor::kAccel, MonitorState::kFaultImu1);
+  REQUIRE(alert);
+  REQUIRE(fault);
+  CHECK(alert->imu == 0);
+  CHECK(fault->imu == 1);
+  CHECK(fault->from == MonitorState::kAlert);
+  // k_A1 = 20 ms, then k_A3 = 30 ms after the low-passed residual crosses δ_A3.
+  CHECK(ns_to_seconds(alert->t_ns) - t0 == Approx(0.02).margin(0.006));
+  CHECK(ns_to_seconds(fault->t_ns) - t0 < 0.12);
+  CHECK(v.faulty_mask == 1);
+  CHECK(v.source == OutputSource::kImu2);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu2) == nullptr);
+}
+
+TEST_CASE("automaton A: Alert -> Normal when the disagreement clears (hysteresis)", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  // A disagreement its own filter "predicts" moves no isolation residual: Alert only.
+  auto shift = [](VoterHarness& x) {
+    x.frame(0).sample.accel.x() += 1.0;
+    x.frame(0).estimate.accel_predicted.x() += 1.0;
+  };
+  h.run(0.5, shift);
+  CHECK(h.voter().events().empty());
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kAlert));
+  // Between δ_A2 and δ_A1 the alert holds ...
+  h.run(1.0, [](VoterHarness& x) {
+    x.frame(0).sample.accel.x() += 0.45;
+    x.frame(0).estimate.accel_predicted.x() += 0.45;
+  });
+  CHECK(h.find(Sensor::kAccel, MonitorState::kNormal) == nullptr);
+  // ... and clears after k_A2 = 0.5 s at or below δ_A2.
+  h.run(0.6);
+  const MonitorEvent* normal = h.find(Sensor::kAccel, MonitorState::kNormal);
+  REQUIRE(normal);
+  CHECK(normal->from == MonitorState::kAlert);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+}
+
+TEST_CASE("automaton A: Alert -> Undecidable when isolation cannot decide", "[automaton]") {
+  SECTION("both residuals move") {
+    VoterHarness h(2, VoteMode::kDuplex);
+    h.run(kWarm);
+    const VotedAttitude& v = h.run(0.3, [](VoterHarness& x) {
+      x.frame(0).sample.accel.x() += 1.0;
+      x.frame(1).estimate.accel_predicted.x() += 1.0;
+    });
+    REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
+    CHECK(v.status == OutputStatus::kDegraded);
+    CHECK(v.faulty_mask == 0);
+  }
+  SECTION("an alert that neither clears nor isolates times out") {
+    VoterHarness h(2, VoteMode::kDuplex);
+    h.run(kWarm);
+    auto shift = [](VoterHarness& x) {
+      x.frame(0).sample.accel.x() += 1.0;
+      x.frame(0).estimate.accel_predicted.x() += 1.0;
+    };
+    h.run(2.9, shift);
+    CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
+    const VotedAttitude& v = h.run(0.2, shift);
+    REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
+    CHECK(v.status == OutputStatus::kDegraded);
+  }
+}
+
+TEST_CASE("automaton A: Fault -> Normal after the probation once the fault clears", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  h.run(0.3, [](VoterHarness& x) { x.frame(1).sample.accel.y() -= 2.0; });
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
+  h.run(1.9);  // probation is 2 s
+  CHECK(h.find(Sensor::kAccel, MonitorState::kNormal) == nullptr);
+  const VotedAttitude& v = h.run(0.2);
+  const MonitorEvent* back = h.find(Sensor::kAccel, MonitorState::kNormal);
+  REQUIRE(back);
+  CHECK(back->from == MonitorState::kFaultImu2);
+  CHECK(v.faulty_mask == 0);
+  CHECK(v.source == OutputSource::kBlend);
+}
+
+TEST_CASE("automaton G: a gyro fault is isolated through its own magnetometer", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  const VotedAttitude& v = h.run(0.4, [](VoterHarness& x) { x.frame(1).sample.gyro.x() += 0.5; });
+  REQUIRE(h.find(Sensor::kGyro, MonitorState::kAlert));
+  const MonitorEvent* f = h.find(Sensor::kGyro, MonitorState::kFaultImu2);
+  REQUIRE(f);
+  CHECK(f->imu == 2);
+  CHECK(v.faulty_mask == 2);
+  CHECK(h.find(Sensor::kGyro, MonitorState::kFaultImu1) == nullptr);
+}
+
+TEST_CASE("automaton M: bias and field norm (eqs. 28, 30) isolate the magnetometer",
+          "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  const VotedAttitude& v =
+      h.run(0.3, [](VoterHarness& x) { x.frame(0).sample.mag.x() += 0.3 * 48.0; });
+  REQUIRE(h.find(Sensor::kMag, MonitorState::kFaultImu1));
+  CHECK(v.faulty_mask == 1);
+}
+
+TEST_CASE("automaton: a frozen sensor is isolated on its own IMU", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  const Vec3 held = h.frame(1).sample.gyro;
+  const VotedAttitude& v = h.run(0.3, [&](VoterHarness& x) { x.frame(1).sample.gyro = held; });
+  const MonitorEvent* f = h.find(Sensor::kGyro, MonitorState::kFaultImu2);
+  REQUIRE(f);
+  CHECK(v.faulty_mask == 2);
+}
+
+TEST_CASE("automaton link: missed samples, stall, re-admission", "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  // One missed sample: Alert, then Normal again.
+  h.prepare();
+  h.drop(1);
+  h.step();
+  REQUIRE(h.find(Sensor::kLink, MonitorState::kAlert));
+  h.run(0.1);
+  REQUIRE(h.find(Sensor::kLink, MonitorState::kNormal));
+  CHECK(h.find(Sensor::kLink, MonitorState::kFaultImu2) == nullptr);
+  // A stall beyond the timeout: fault of that IMU, output from the other.
+  const VotedAttitude& v = h.run(0.2, [](VoterHarness& x) { x.drop(1); });
+  const MonitorEvent* f = h.find(Sensor::kLink, MonitorState::kFaultImu2);
+  REQUIRE(f);
+  CHECK(f->unit == 2);
+  CHECK(v.faulty_mask == 2);
+  CHECK(v.source == OutputSource::kImu1);
+  // Back after a probation of continuous samples.
+  // The missed-sample average decays below half its limit (~0.6 s), then 1 s of probation.
+  const VotedAttitude& back = h.run(2.0);
+  const MonitorEvent* normal = nullptr;
+  for (const MonitorEvent& e : h.log())
+    if (e.sensor == Sensor::kLink && e.from == MonitorState::kFaultImu2) normal = &e;
+  REQUIRE(normal);
+  CHECK(normal->to == MonitorState::kNormal);
+  CHECK(back.faulty_mask == 0);
+}
+
+TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton][config]") {
+  const Config c = io::load_config(std::string(FTIMU_SOURCE_DIR) + "/config/ftimu.yaml");
+  const FdirConfig d;
+  auto same = [](const SensorFdirConfig& a, const SensorFdirConfig& b) {
+    return a.alert_threshold == b.alert_threshold && a.alert_window == b.alert_window &&
+           a.clear_threshold == b.clear_threshold && a.clear_window == b.clear_window &&
+           a.fault_threshold == b.fault_threshold && a.fault_window == b.fault_window &&
+           a.recover_threshold == b.recover_threshold && a.probation == b.probation &&
+           a.stuck_window == b.stuck_window;
+  };
+  CHECK(same(c.fdir.accel, d.accel));
+  CHECK(same(c.fdir.gyro, d.gyro));
+  CHECK(same(c.fdir.mag, d.mag));
+  CHECK(c.fdir.mag.norm_fault_threshold == d.mag.norm_fault_threshold);
+  CHECK(c.fdir.mag.norm_fault_window == d.mag.norm_fault_window);
+  CHECK(c.fdir.mag.norm_recover_threshold == d.mag.norm_recover_threshold);
+  CHECK(c.fdir.startup_time == d.startup_time);
+  CHECK(c.fdir.undecidable_after == d.undecidable_after);
+  CHECK(c.fdir.residual_time_constant == d.residual_time_constant);
+  CHECK(c.fdir.offset_time_constant == d.offset_time_constant);
+  CHECK(c.fdir.bias_time_constant == d.bias_time_constant);
+  CHECK(c.fdir.link.timeout == d.link.timeout);
+  CHECK(c.fdir.link.missed_fraction == d.link.missed_fraction);
+  CHECK(c.fdir.link.window == d.link.window);
+  CHECK(c.fdir.link.probation == d.link.probation);
+  CHECK(c.fdir.triplex.accel_threshold == d.triplex.accel_threshold);
+  CHECK(c.fdir.triplex.gyro_threshold == d.triplex.gyro_threshold);
+  CHECK(c.fdir.triplex.mag_threshold == d.triplex.mag_threshold);
+  CHECK(c.fdir.triplex.persistence == d.triplex.persistence);
+  CHECK(c.fdir.output.blend_time_constant == d.output.blend_time_constant);
+  CHECK(c.fdir.output.alignment_time_constant == d.output.alignment_time_constant);
+  CHECK(c.fdir.output.readmit_attitude == d.output.readmit_attitude);
+  CHECK(c.fdir.output.max_step == d.output.max_step);
+  CHECK(c.pairing.tolerance == PairingConfig{}.tolerance);
+  CHECK(c.pairing.max_wait == PairingConfig{}.max_wait);
+  // Trip-wire: a new field changes the size; bind, document, validate and check it.
+  CHECK(sizeof(FdirConfig) == 47 * sizeof(double));
+  CHECK(validate(d).empty());
+}
+
+TEST_CASE("fdir config: ranges and hysteresis are enforced with key paths", "[automaton][config]") {
+  FdirConfig c;
+  c.accel.clear_threshold = 1.0;  // above alert_threshold 0.6
+  c.gyro.fault_window = -1.0;
+  c.link.missed_fraction = 0.0;
+  const auto issues = validate(c);
+  auto has = [&](const std::string& key) {
+    for (const auto& i : issues)
+      if (i.key == key) return true;
+    return false;
+  };
+  CHECK(has("fdir.accel.clear_threshold"));
+  CHECK(has("fdir.gyro.fault_window"));
+  CHECK(has("fdir.link.missed_fraction"));
+  CHECK(issues.size() == 3);
+  std::string text;
+  try {
+    io::load_config_text("fdir:\n  accel:\n    alert_treshold: 1\n", "c.yaml");
+  } catch (const io::ConfigError& e) {
+    text = e.what();
+  }
+  CHECK(text.find("fdir.accel.alert_treshold") != std::string::npos);
+}

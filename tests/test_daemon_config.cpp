@@ -1,0 +1,89 @@
+// The daemon: section — the shipped config/ftimud.yaml loads and states the
+// struct defaults wherever it does not deliberately set a device, and errors
+// name file, line and key as everywhere else.
+#include <catch2/catch.hpp>
+
+#include "ftimu/io/config_loader.hpp"
+
+using namespace ftimu;
+using namespace ftimu::io;
+
+namespace {
+const std::string kShipped = std::string(FTIMU_SOURCE_DIR) + "/config/ftimud.yaml";
+
+std::string error_text(const std::string& text) {
+  try {
+    load_config_text(text, "d.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST_CASE("daemon config: the shipped ftimud.yaml loads; its values are the defaults",
+          "[daemon_config]") {
+  const Config c = load_config(kShipped);
+  const DaemonConfig d;
+  const DaemonConfig& l = c.daemon;
+  CHECK(l.mode == d.mode);
+  REQUIRE(l.devices.size() == 2);
+  for (const DaemonDeviceConfig& dev : l.devices) {
+    const DaemonDeviceConfig def;
+    CHECK(dev.path.rfind("/dev/serial/by-id/", 0) == 0);
+    CHECK(dev.protocol == def.protocol);
+    CHECK(dev.baud == def.baud);
+    CHECK(dev.sysid == def.sysid);
+    CHECK(dev.compid == def.compid);
+    CHECK(dev.messages == def.messages);
+  }
+  REQUIRE(l.outputs.size() == 1);
+  const DaemonEndpointConfig e;
+  CHECK(l.outputs[0].address == e.address);
+  CHECK(l.outputs[0].port == e.port);
+  CHECK(l.outputs[0].multicast_interface == e.multicast_interface);
+  CHECK(l.outputs[0].multicast_ttl == e.multicast_ttl);
+  CHECK(l.outputs[0].multicast_loopback == e.multicast_loopback);
+  CHECK(l.sample_rate == d.sample_rate);
+  CHECK(l.link_timeout == d.link_timeout);
+  CHECK(l.idle_output_period == d.idle_output_period);
+  CHECK(l.reopen_backoff_min == d.reopen_backoff_min);
+  CHECK(l.reopen_backoff_max == d.reopen_backoff_max);
+  CHECK(l.realtime_priority == d.realtime_priority);
+  CHECK(l.lock_memory == d.lock_memory);
+  CHECK(l.stats_period == d.stats_period);
+  CHECK(l.log_level == d.log_level);
+  CHECK(l.simulate_scenario == d.simulate_scenario);
+}
+
+TEST_CASE("daemon config: devices, outputs and ranges are checked", "[daemon_config]") {
+  CHECK(error_text("daemon:\n  mode: triplex\n  devices:\n    - path: /dev/a\n") ==
+        "d.yaml:4:5: daemon.devices: the mode needs 3 devices, got 1");
+  CHECK(
+      error_text(
+          "daemon:\n  devices:\n    - path: /dev/a\n      protocol: nmea\n    - path: /dev/b\n") ==
+      "d.yaml:4:17: daemon.devices[0].protocol: expected one of mavlink, native; got string "
+      "\"nmea\"");
+  CHECK(error_text("daemon:\n  devices:\n    - path: /dev/a\n    - path: /dev/a\n") ==
+        "d.yaml:4:13: daemon.devices[1].path: '/dev/a' is also devices[0]");
+  CHECK(error_text("daemon:\n  outputs:\n    - address: localhost\n      port: 0\n") ==
+        "d.yaml:3:16: daemon.outputs[0].address: must be an IPv4 address, got 'localhost'\n"
+        "d.yaml:4:13: daemon.outputs[0].port: must be in [1, 65535], got 0");
+  CHECK(error_text("daemon:\n  sample_rate: 0\n  log_level: loud\n") ==
+        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0\n"
+        "d.yaml:3:14: daemon.log_level: must be one of trace, debug, info, warn, error, off; got "
+        "'loud'");
+  CHECK(error_text(
+            "daemon:\n  devices:\n    - baud: 9600\n    - path: /dev/b\n      messages: [gps]\n")
+            .find("daemon.devices[0].path: missing required key") != std::string::npos);
+  CHECK(error_text("daemon:\n  link_timeot: 1\n") ==
+        "d.yaml:2:3: daemon.link_timeot: unknown key (did you mean 'link_timeout'?)");
+}
+
+TEST_CASE("daemon config: no daemon section is the defaults", "[daemon_config]") {
+  const Config c = load_config_text("filter:\n  gravity: 9.81\n", "f.yaml");
+  CHECK(c.daemon.devices.empty());
+  CHECK(c.daemon.mode == DaemonMode::kDuplex);
+  REQUIRE(c.daemon.outputs.size() == 1);
+  CHECK(c.daemon.outputs[0].port == 14660);
+}

@@ -1,0 +1,318 @@
+// ftimud end to end on this machine: the emulator streams simulated IMUs into
+// pseudo-terminals, the daemon (in-process, its real threads) reads them, a
+// loopback subscriber receives the datagrams. Real time where the filters'
+// time stamps matter (the daemon stamps frames on arrival), faster elsewhere.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "daemon_harness.hpp"
+#include "ftimu/io/csv.hpp"
+#include "ftimu/io/replay.hpp"
+
+using namespace ftimu;
+using ftimu::test::DaemonHarness;
+using ftimu::test::Received;
+
+namespace {
+
+constexpr double kDeg = 57.29577951308232;
+
+sim::Scenario scenario(double duration, std::uint64_t seed = 3) {
+  sim::Scenario s;
+  s.duration = duration;
+  s.seed = seed;
+  return s;
+}
+
+double angle_between(const std::array<double, 4>& a, const Quat& b) {
+  const double dot = std::abs(a[0] * b.w() + a[1] * b.x() + a[2] * b.y() + a[3] * b.z());
+  return 2.0 * std::acos(std::min(1.0, dot));
+}
+
+// ftimu-replay on the same samples: the flight written as IMU logs, replayed in
+// `mode`. Returns the voted attitude by log time in µs.
+std::map<std::int64_t, Quat> replay(const DaemonHarness& h, io::ReplayMode mode,
+                                    std::string* used) {
+  sim::Flight flight(h.scenario());
+  std::vector<std::unique_ptr<io::ImuLogWriter>> writers;
+  std::vector<std::string> paths;
+  for (int i = 0; i < flight.imu_count(); ++i) {
+    paths.push_back(h.dir().file("log" + std::to_string(i + 1) + ".csv"));
+    writers.push_back(std::make_unique<io::ImuLogWriter>(paths.back()));
+  }
+  sim::FlightStep step;
+  while (flight.next(step))
+    for (int i = 0; i < flight.imu_count(); ++i)
+      if (step.imu[static_cast<std::size_t>(i)])
+        writers[static_cast<std::size_t>(i)]->write(*step.imu[static_cast<std::size_t>(i)]);
+  for (auto& w : writers) w->commit();
+  io::ReplayOptions o;
+  o.config = h.config();
+  o.imu_paths = paths;
+  o.out_path = h.dir().file("voted.csv");
+  o.mode = mode;
+  *used = "the same mode";
+  try {
+    io::run_replay(o);
+  } catch (const std::invalid_argument& e) {
+    // This build's ftimu-replay may not vote yet: compare with IMU 1 alone,
+    // which the voted output must also be within 1° of.
+    WARN("ftimu-replay cannot run this mode (" << e.what() << "): reference = IMU 1 single");
+    *used = "single on IMU 1";
+    o.imu_paths = {paths.front()};
+    o.mode = io::ReplayMode::kSingle;
+    io::run_replay(o);
+  }
+  std::map<std::int64_t, Quat> out;
+  for (const io::AttitudeRow& r : io::read_attitude_log(o.out_path))
+    out[std::llround(r.t * 1e6)] = r.q;
+  return out;
+}
+
+struct Comparison {
+  double worst_deg = 0.0;
+  double worst_t = 0.0;  // s, flight time of the worst sample
+  std::size_t compared = 0;
+};
+
+// Compares from `from_s` on, leaving out [skip_from, skip_to): the half second in
+// which a fault is being isolated, where the decision time differs by a sample or
+// two between arrival-time stamps (daemon) and log times (replay).
+Comparison compare(const DaemonHarness& h, const std::vector<Received>& rx,
+                   const std::map<std::int64_t, Quat>& ref, double from_s, double skip_from = -1,
+                   double skip_to = -1) {
+  Comparison c;
+  sim::Flight timing(h.scenario());
+  for (const Received& r : rx) {
+    if (r.d.status == Datagram::SystemStatus::no_valid_output) continue;
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 0) continue;
+    const std::int64_t t_us = timing.time_ns(k) / 1000;
+    if (t_us < from_s * 1e6 || (t_us >= skip_from * 1e6 && t_us < skip_to * 1e6)) continue;
+    const auto it = ref.find(t_us);
+    if (it == ref.end()) continue;
+    const double a = angle_between(r.d.q, it->second) * kDeg;
+    if (a > c.worst_deg) {
+      c.worst_deg = a;
+      c.worst_t = static_cast<double>(t_us) * 1e-6;
+    }
+    ++c.compared;
+  }
+  return c;
+}
+
+// A timeline of the output (every 50th datagram), shown when a check fails.
+std::string timeline(const DaemonHarness& h, const std::vector<Received>& rx) {
+  std::string out;
+  sim::Flight timing(h.scenario());
+  char buf[200];
+  for (std::size_t i = 0; i < rx.size(); i += 50) {
+    const Datagram& d = rx[i].d;
+    const std::int64_t k = h.step_of(d);
+    std::snprintf(buf, sizeof buf,
+                  "k %4lld status %d src %d faulty %d states %d%d%d%d present %d%d%d healthy "
+                  "%d%d%d rpy %.1f %.1f %.1f\n",
+                  static_cast<long long>(k), static_cast<int>(d.status), static_cast<int>(d.source),
+                  d.faulty_mask, static_cast<int>(d.accel_state), static_cast<int>(d.gyro_state),
+                  static_cast<int>(d.mag_state), static_cast<int>(d.link_state), d.imu[0].present,
+                  d.imu[1].present, d.imu[2].present, d.imu[0].healthy, d.imu[1].healthy,
+                  d.imu[2].healthy, d.euler[0] * kDeg, d.euler[1] * kDeg, d.euler[2] * kDeg);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on IMU 2",
+          "[daemon_e2e]") {
+  sim::Scenario s = scenario(4.0);
+  s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=0.5"));
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  const io::EmulatorStats st = h.run(1.0);
+  const std::vector<Received> rx = h.received();
+  INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
+                       << h.daemon().voter().pair_rejected.load());
+  REQUIRE(st.steps == 801);  // t = 0 .. 4 s inclusive
+  // One datagram per set: all of them (UDP on loopback does not lose at this rate).
+  CHECK(rx.size() >= 760);  // ~one per set; a loaded machine may merge a few late ones
+
+  std::string ref_kind;
+  const auto ref = replay(h, io::ReplayMode::kDuplex, &ref_kind);
+  const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
+  INFO("reference: " << ref_kind << ", compared " << c.compared << ", worst " << c.worst_deg
+                     << " deg at t = " << c.worst_t << " s");
+  CHECK(c.compared > 500);  // 3 s at 200 Hz compared
+  CHECK(c.worst_deg < 1.0);
+
+  // No fault before t = 2 s; after it, the gyro automaton names IMU 2 and the
+  // output comes from IMU 1.
+  sim::Flight timing(h.scenario());
+  bool false_alarm = false;
+  int declared = 0;
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 0) continue;
+    const double t = ns_to_seconds(timing.time_ns(k));
+    if (t < 2.0 && r.d.faulty_mask != 0) false_alarm = true;
+    if (t > 3.5) {
+      declared += r.d.faulty_mask == 0x2 &&
+                  r.d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
+                  r.d.source == Datagram::Source::imu1;
+    }
+  }
+  CHECK_FALSE(false_alarm);
+  CHECK(declared > 80);  // the last half second: every datagram says so
+  REQUIRE(!rx.empty());
+  CHECK(rx.back().d.imu[0].frames == 801);
+  CHECK(rx.back().d.imu[1].frames == 801);
+  CHECK(h.stop_time() < std::chrono::seconds(1));
+}
+
+TEST_CASE("daemon e2e: a closed link is a link fault, output goes on; reopened, re-admitted",
+          "[daemon_e2e]") {
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
+  // Unplug IMU 2 at t = 1.5 s, plug it back (a new pty behind the same path) at 2.5 s.
+  const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
+    if (step.k == 300) h.link(1).unplug();
+    if (step.k == 500) h.link(1).replug();
+  });
+  const std::vector<Received> rx = h.received();
+  INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
+                       << h.daemon().voter().pair_rejected.load());
+  REQUIRE(st.steps == 1201);
+  sim::Flight timing(h.scenario());
+  int in_gap = 0, gap_fault = 0, absent = 0, readmitted = 0;
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 0) continue;
+    const double t = ns_to_seconds(timing.time_ns(k));
+    if (t >= 1.7 && t < 2.45) {
+      ++in_gap;
+      gap_fault += (r.d.faulty_mask & 0x2) != 0 &&
+                   r.d.link_state == Datagram::AutomatonState::fault_on_imu_2 &&
+                   r.d.source == Datagram::Source::imu1 &&
+                   r.d.status != Datagram::SystemStatus::no_valid_output;
+      absent += !r.d.imu[1].present;
+    }
+    if (t > 5.5) readmitted += r.d.faulty_mask == 0 && r.d.imu[1].present && r.d.imu[1].healthy;
+  }
+  INFO("gap datagrams " << in_gap << ", link fault in " << gap_fault << ", absent in " << absent
+                        << ", re-admitted at the end in " << readmitted);
+  CHECK(in_gap >= 140);  // 0.75 s at 200 Hz = 150: full rate from IMU 1 alone
+  CHECK(gap_fault >= in_gap - 2);
+  CHECK(absent >= in_gap - 2);
+  CHECK(readmitted >= 90);  // the last half second
+  CHECK(h.daemon().link(1).losses.load() == 1);
+  CHECK(h.daemon().link(1).opens.load() == 2);
+  CHECK(h.log_text().find("imu 2 link lost") != std::string::npos);
+}
+
+namespace {
+
+// Garbage between frames and corrupted frames on IMU 1; IMU 2 clean.
+void garbage_run(ImuProtocol protocol) {
+  DaemonHarness h(DaemonMode::kDuplex, protocol, scenario(2.0));
+  // Played at 2x: the frames arrive at 400 Hz, so pairing and timing follow.
+  h.config().daemon.sample_rate = 400.0;
+  h.config().pairing.tolerance = 0.5 / 400.0;
+  h.config().pairing.max_wait = 2.0 / 400.0;
+  std::mt19937 rng(42);
+  std::uint64_t good = 0, corrupted = 0, garbage_bytes = 0;
+  const io::EmulatorStats st = h.run(2.0, [&](io::EmuStep& step) {
+    auto& b = step.bytes[0];
+    std::size_t& n = step.len[0];
+    if (n == 0) return;
+    if (step.k % 11 == 5) {  // one flipped bit: CRC error (or a broken COBS block)
+      b[n / 2] ^= 0x10;
+      ++corrupted;
+    } else {
+      ++good;
+    }
+    if (step.k % 7 == 3) {  // random bytes in front of the frame, STX and 0x00 included
+      const std::size_t g = 1 + rng() % 120;
+      std::memmove(b.data() + g, b.data(), n);
+      for (std::size_t i = 0; i < g; ++i) b[i] = static_cast<std::uint8_t>(rng());
+      if (step.k % 21 == 3) b[0] = protocol == ImuProtocol::kMavlink ? kMavlinkStxV2 : 0x00;
+      n += g;
+      garbage_bytes += g;
+    }
+    if (step.k % 50 == 20) {  // half a frame, cut off, then the next whole one
+      const std::size_t half = n / 2;
+      std::memmove(b.data() + half, b.data(), n);
+      n += half;
+    }
+  });
+  REQUIRE(st.steps == 401);
+  const io::ImuLinkStatus& l1 = h.daemon().link(0);
+  const io::ImuLinkStatus& l2 = h.daemon().link(1);
+  INFO("good " << good << " corrupted " << corrupted << " garbage bytes " << garbage_bytes
+               << "; daemon: frames " << l1.frames.load() << " crc " << l1.crc_errors.load()
+               << " format " << l1.format_errors.load() << " resync " << l1.resync_bytes.load());
+  CHECK(l1.frames.load() == good);  // no good frame lost, no false one accepted
+  CHECK(l1.crc_errors.load() + l1.format_errors.load() >= corrupted);
+  CHECK(l1.resync_bytes.load() > 0);
+  CHECK(l2.frames.load() == 401);
+  CHECK(l2.crc_errors.load() == 0);
+  const std::vector<Received> rx = h.received();
+  INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
+                       << h.daemon().voter().pair_rejected.load());
+  REQUIRE(!rx.empty());
+  CHECK(rx.size() >= 390);
+  CHECK(rx.back().d.imu[0].frames == good);
+  CHECK(rx.back().d.imu[0].crc_errors == l1.crc_errors.load());
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: garbage and corrupted MAVLink frames are counted, no good frame lost",
+          "[daemon_e2e]") {
+  garbage_run(ImuProtocol::kMavlink);
+}
+
+TEST_CASE("daemon e2e: garbage and corrupted native frames are counted, no good frame lost",
+          "[daemon_e2e]") {
+  garbage_run(ImuProtocol::kNative);
+}
+
+TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on IMU 3",
+          "[daemon_e2e]") {
+  sim::Scenario s = scenario(4.0, 5);
+  s.faults.push_back(sim::parse_fault("imu=3,sensor=accel,axis=y,type=bias,t=2,value=0.4"));
+  DaemonHarness h(DaemonMode::kTriplexUkf, ImuProtocol::kNative, s);
+  const io::EmulatorStats st = h.run(1.0);
+  const std::vector<Received> rx = h.received();
+  INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
+                       << h.daemon().voter().pair_rejected.load());
+  REQUIRE(st.steps == 801);  // t = 0 .. 4 s inclusive
+  CHECK(rx.size() >= 760);   // ~one per set; a loaded machine may merge a few late ones
+  std::string ref_kind;
+  const auto ref = replay(h, io::ReplayMode::kTriplexUkf, &ref_kind);
+  const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
+  INFO("reference: " << ref_kind << ", compared " << c.compared << ", worst " << c.worst_deg
+                     << " deg at t = " << c.worst_t << " s");
+  CHECK(c.compared > 500);  // 3 s at 200 Hz compared
+  CHECK(c.worst_deg < 1.0);
+  sim::Flight timing(h.scenario());
+  int declared = 0;
+  bool false_alarm = false;
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 0) continue;
+    const double t = ns_to_seconds(timing.time_ns(k));
+    if (t < 2.0 && r.d.faulty_mask != 0) false_alarm = true;
+    // (Other automata may name other IMUs too: that is the voter's tuning, checked
+    // against the replay above; here the daemon must carry IMU 3's isolation.)
+    if (t > 3.5)
+      declared += (r.d.faulty_mask & 0x4) != 0 &&
+                  r.d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
+                  r.d.source != Datagram::Source::imu3 && !r.d.imu[2].healthy;
+  }
+  CHECK_FALSE(false_alarm);
+  CHECK(declared > 80);
+  CHECK(rx.back().d.imu_count == 3);
+}

@@ -1,0 +1,127 @@
+// The duplex voter's output: what is published in Normal, Alert and Fault, the
+// bumpless switch, the PX4-style reset counter, the degraded states, and that a
+// step allocates nothing.
+#include <catch2/catch.hpp>
+
+#include "alloc_counter.hpp"
+#include "voter_harness.hpp"
+
+using namespace ftimu;
+using ftimu::test::VoterHarness;
+
+namespace {
+const Quat kPlus = quat_exp(Vec3(0.02, 0.0, 0.0));    // IMU 1's filter: +0.02 rad roll
+const Quat kMinus = quat_exp(Vec3(-0.02, 0.0, 0.0));  // IMU 2's filter: −0.02 rad roll
+void apart(VoterHarness& h) {
+  h.frame(0).estimate.q = kPlus;
+  h.frame(1).estimate.q = kMinus;
+}
+}  // namespace
+
+TEST_CASE("duplex: Normal publishes the mean of the two filters", "[duplex]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  const VotedAttitude& v = h.run(3.0, apart);
+  CHECK(v.status == OutputStatus::kOk);
+  CHECK(v.source == OutputSource::kBlend);
+  CHECK(angle_between(v.q, Quat::Identity()) < 1e-6);
+  CHECK(v.faulty_mask == 0);
+}
+
+TEST_CASE("duplex: a switch of source is bumpless and keeps the blend's frame", "[duplex]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(12.0, apart);  // long enough to learn each filter's rotation to the blend
+  Quat prev = h.step().q;
+  double max_step = 0.0;
+  const VotedAttitude* v = nullptr;
+  for (int k = 0; k < 400; ++k) {
+    h.prepare();
+    apart(h);
+    h.frame(0).sample.accel.x() += 2.0;  // IMU 1 faults
+    v = &h.step();
+    max_step = std::max(max_step, angle_between(prev, v->q));
+    prev = v->q;
+  }
+  REQUIRE(v->faulty_mask == 1);
+  CHECK(v->source == OutputSource::kImu2);
+  CHECK(v->status == OutputStatus::kDegraded);  // redundancy lost
+  CHECK(max_step < 1e-3);                       // no step at the switch
+  CHECK(v->reset_counter == 0);
+  // IMU 2 mapped by its learned rotation lands where the blend was.
+  CHECK(angle_between(v->q, Quat::Identity()) < 2e-3);
+}
+
+TEST_CASE("duplex: a step beyond max_step is published as a reset", "[duplex]") {
+  FdirConfig cfg;
+  cfg.output.max_step = 0.1;
+  VoterHarness h(2, VoteMode::kDuplex, cfg);
+  h.run(3.0);
+  const Quat before = h.step().q;
+  // IMU 1 restarts its filter far away, then IMU 2 loses its link: the source
+  // becomes IMU 1 alone and its attitude is 0.5 rad from the published one.
+  const Quat far = quat_exp(Vec3(0.0, 0.0, 0.5));
+  const VotedAttitude& v = h.run(0.3, [&](VoterHarness& x) {
+    x.frame(0).estimate.q = far;
+    x.frame(0).filter_resets = 1;
+    x.drop(1);
+  });
+  CHECK(v.reset_counter >= 1);
+  CHECK(v.source == OutputSource::kImu1);
+  CHECK(angle_between(v.q, far) < 1e-3);  // no large offset carried: stepped
+  CHECK(angle_between(v.delta_q_reset, Quat::Identity()) > 0.1);
+  CHECK(angle_between(before, v.q) > 0.4);
+}
+
+TEST_CASE("duplex: both IMUs faulted -> no valid output, reported", "[duplex]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  const Vec3 held = h.frame(1).sample.gyro;
+  const VotedAttitude& v = h.run(0.5, [&](VoterHarness& x) {
+    x.frame(0).sample.accel.x() += 2.0;  // accelerometer of IMU 1
+    x.frame(1).sample.gyro = held;       // frozen gyro of IMU 2
+  });
+  CHECK(v.faulty_mask == 3);
+  CHECK(v.status == OutputStatus::kNoValidOutput);
+  CHECK(v.source == OutputSource::kNone);
+}
+
+TEST_CASE("duplex: Alert leans on the IMU whose own filter stays consistent", "[duplex]") {
+  FdirConfig cfg;
+  cfg.accel.fault_window = 1.0;  // hold the Alert long enough to look at it
+  VoterHarness h(2, VoteMode::kDuplex, cfg);
+  h.run(3.0);
+  const VotedAttitude& v = h.run(0.3, [](VoterHarness& x) { x.frame(1).sample.accel.z() += 2.0; });
+  REQUIRE(v.states[0] == MonitorState::kAlert);
+  CHECK(v.source == OutputSource::kImu1);
+  CHECK(v.faulty_mask == 0);
+}
+
+TEST_CASE("single: pass-through of the one filter plus its link automaton", "[duplex]") {
+  VoterHarness h(1, VoteMode::kSingle);
+  const VotedAttitude& v = h.run(1.0, [](VoterHarness& x) { x.frame(0).estimate.q = kPlus; });
+  CHECK(v.source == OutputSource::kImu1);
+  CHECK(v.status == OutputStatus::kOk);
+  CHECK(angle_between(v.q, kPlus) < 1e-9);
+  const VotedAttitude& w = h.run(0.2, [](VoterHarness& x) { x.drop(0); });
+  CHECK(w.status == OutputStatus::kNoValidOutput);
+  CHECK(w.faulty_mask == 1);
+}
+
+TEST_CASE("duplex: step allocates nothing", "[duplex][alloc]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  std::size_t events = 0;
+  const auto before = ftimu::test::allocation_count();
+  for (int k = 0; k < 2000; ++k) {
+    h.prepare();
+    if (k > 500) h.frame(0).sample.accel.x() += 2.0;
+    if (k % 50 == 0) h.drop(1);
+    AlignedFrames set;
+    set.t_ns = h.frame(0).sample.t_ns;
+    set.frame[0] = &h.frame(0);
+    set.frame[1] = k % 50 == 0 ? nullptr : &h.frame(1);
+    h.voter().step(set);
+    events += h.voter().events().size();
+  }
+  CHECK(ftimu::test::allocation_count() == before);
+  CHECK(events > 0);
+}

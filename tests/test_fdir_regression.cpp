@@ -1,0 +1,92 @@
+// A reduced FDIR benchmark with fixed seeds (tools/ftimu-bench-fdir is the full
+// one): simulated paper-profile flights, two IMUs, filters + pairer + duplex
+// voter as in the daemon. A few fault rows must be detected and isolated on the
+// right IMU, and fault-free flights must raise no alarm.
+#include <catch2/catch.hpp>
+
+#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/config.hpp"
+#include "ftimu/core/voter.hpp"
+#include "ftimu/sim/flight.hpp"
+
+using namespace ftimu;
+
+namespace {
+
+struct Outcome {
+  std::uint8_t first_faulty = 0;  // faulty mask at the first declaration
+  double t_isolated = -1.0;
+  bool alarm = false;  // anything declared, or Undecidable
+};
+
+Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
+  sim::Scenario s;
+  s.seed = seed;
+  s.imus = 2;
+  s.duration = duration;
+  if (!fault.empty()) s.faults.push_back(sim::parse_fault(fault));
+  sim::Flight flight(s);
+  const Config config;
+  AttitudeFilter f0(config.filter), f1(config.filter);
+  AttitudeFilter* filters[2] = {&f0, &f1};
+  FramePairer pairer(2, config.pairing);
+  FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
+  Outcome o;
+  sim::FlightStep step;
+  while (flight.next(step)) {
+    for (int i = 0; i < 2; ++i) {
+      if (!step.imu[static_cast<std::size_t>(i)]) continue;
+      ImuFrame fr;
+      fr.imu = static_cast<std::uint8_t>(i);
+      fr.sample = *step.imu[static_cast<std::size_t>(i)];
+      fr.estimate = filters[i]->step(fr.sample);
+      fr.filter_resets = filters[i]->counters().initialisations;
+      pairer.push(fr);
+    }
+    AlignedFrames set;
+    while (pairer.pop(step.truth.t_ns, set)) {
+      const VotedAttitude& v = voter.step(set);
+      bool und = false;
+      for (MonitorState st : v.states) und = und || st == MonitorState::kUndecidable;
+      if ((v.faulty_mask || und) && !o.alarm) {
+        o.alarm = true;
+        o.first_faulty = v.faulty_mask;
+        o.t_isolated = ns_to_seconds(v.t_ns);
+      }
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("fdir regression: fault rows are isolated on the right IMU", "[fdir_regression]") {
+  struct Case {
+    const char* fault;
+    std::uint8_t mask;
+    double t_f, max_td;
+  };
+  // Seeds 901-906 were not used for tuning (docs/FDIR.md).
+  const Case cases[] = {
+      {"imu=1,sensor=accel,axis=x,type=bias,t=8,value=0.2", 1, 8.0, 0.2},
+      {"imu=2,sensor=gyro,axis=y,type=drift,t=16,value=0.2", 2, 16.0, 1.5},
+      {"imu=2,sensor=mag,axis=z,type=zero,t=9", 2, 9.0, 0.3},
+      {"imu=1,sensor=gyro,axis=z,type=frozen,t=12", 1, 12.0, 0.3},
+  };
+  std::uint64_t seed = 901;
+  for (const Case& c : cases) {
+    INFO(c.fault);
+    const Outcome o = fly(seed++, c.fault, 20.0);
+    CHECK(o.alarm);
+    CHECK(o.first_faulty == c.mask);
+    CHECK(o.t_isolated - c.t_f >= 0.0);
+    CHECK(o.t_isolated - c.t_f <= c.max_td);
+  }
+}
+
+TEST_CASE("fdir regression: fault-free flights raise no alarm", "[fdir_regression]") {
+  for (std::uint64_t seed : {911u, 912u, 913u}) {
+    INFO(seed);
+    CHECK_FALSE(fly(seed, "", 20.0).alarm);
+  }
+}

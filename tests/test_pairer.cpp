@@ -1,0 +1,96 @@
+// FramePairer: sets by time within the tolerance, a missing IMU never stalls the
+// output, stale frames are refused and counted, nothing is allocated.
+#include <catch2/catch.hpp>
+
+#include "alloc_counter.hpp"
+#include "ftimu/core/voter.hpp"
+
+using namespace ftimu;
+
+namespace {
+ImuFrame frame_at(int imu, std::int64_t t_ns) {
+  ImuFrame f;
+  f.imu = static_cast<std::uint8_t>(imu);
+  f.sample.t_ns = t_ns;
+  f.estimate.t_ns = t_ns;
+  return f;
+}
+constexpr std::int64_t kMs = 1'000'000;
+}  // namespace
+
+TEST_CASE("pairer: frames within half a period form one set", "[pairer]") {
+  FramePairer p(2, PairingConfig{});
+  AlignedFrames s;
+  REQUIRE(p.push(frame_at(0, 100 * kMs)));
+  CHECK_FALSE(p.pop(100 * kMs, s));         // IMU 2 has not reported yet
+  REQUIRE(p.push(frame_at(1, 101 * kMs)));  // 1 ms of clock jitter
+  REQUIRE(p.pop(101 * kMs, s));
+  REQUIRE(s.frame[0]);
+  REQUIRE(s.frame[1]);
+  CHECK(s.frame[0]->sample.t_ns == 100 * kMs);
+  CHECK(s.frame[1]->sample.t_ns == 101 * kMs);
+  CHECK(s.t_ns == 100 * kMs + kMs / 2);  // the mean of the set's times
+  CHECK_FALSE(p.pop(200 * kMs, s));
+}
+
+TEST_CASE("pairer: a row one IMU lacks is a missed sample of that IMU", "[pairer]") {
+  FramePairer p(2, PairingConfig{});
+  AlignedFrames s;
+  p.push(frame_at(0, 0));
+  p.push(frame_at(0, 5 * kMs));
+  p.push(frame_at(1, 5 * kMs));  // IMU 2 skipped t = 0: it has moved on
+  REQUIRE(p.pop(5 * kMs, s));
+  CHECK(s.frame[0] != nullptr);
+  CHECK(s.frame[1] == nullptr);
+  CHECK(s.t_ns == 0);
+  REQUIRE(p.pop(5 * kMs, s));
+  CHECK(s.frame[0] != nullptr);
+  CHECK(s.frame[1] != nullptr);
+}
+
+TEST_CASE("pairer: a silent IMU delays a set by max_wait at most", "[pairer]") {
+  PairingConfig c;
+  c.max_wait = 0.010;
+  FramePairer p(3, c);
+  AlignedFrames s;
+  p.push(frame_at(0, 50 * kMs));
+  p.push(frame_at(2, 50 * kMs));
+  CHECK_FALSE(p.pop(59 * kMs, s));
+  REQUIRE(p.pop(60 * kMs, s));
+  CHECK(s.frame[1] == nullptr);
+  CHECK(s.frame[0] != nullptr);
+  CHECK(s.frame[2] != nullptr);
+  // Too late to join the set already emitted: refused and counted.
+  CHECK_FALSE(p.push(frame_at(1, 51 * kMs)));
+  CHECK(p.dropped() == 1);
+  // Out of order within one IMU: refused.
+  REQUIRE(p.push(frame_at(0, 70 * kMs)));
+  CHECK_FALSE(p.push(frame_at(0, 65 * kMs)));
+  CHECK(p.dropped() == 2);
+  // An IMU index beyond the configured count: refused.
+  CHECK_FALSE(p.push(frame_at(5, 80 * kMs)));
+}
+
+TEST_CASE("pairer: pointers stay valid until the next pop, buffer is bounded", "[pairer]") {
+  FramePairer p(2, PairingConfig{});
+  for (int k = 0; k < FramePairer::kCapacity; ++k) REQUIRE(p.push(frame_at(0, k * 5 * kMs)));
+  CHECK_FALSE(p.push(frame_at(0, 1000 * kMs)));  // full
+  AlignedFrames s;
+  REQUIRE(p.pop(1000 * kMs, s));
+  const ImuFrame* first = s.frame[0];
+  REQUIRE(p.push(frame_at(0, 1000 * kMs)));  // reuses the freed slot
+  CHECK(first->sample.t_ns == 0);            // the popped copy is untouched
+}
+
+TEST_CASE("pairer: push and pop allocate nothing", "[pairer][alloc]") {
+  FramePairer p(3, PairingConfig{});
+  AlignedFrames s;
+  const auto before = ftimu::test::allocation_count();
+  for (int k = 0; k < 2000; ++k) {
+    for (int i = 0; i < 3; ++i)
+      if (!(i == 2 && k % 7 == 0)) p.push(frame_at(i, k * 5 * kMs));
+    while (p.pop(k * 5 * kMs, s)) {
+    }
+  }
+  CHECK(ftimu::test::allocation_count() == before);
+}

@@ -1,0 +1,587 @@
+// ftimu-bench-fdir: the FDIR benchmark of docs/FDIR.md. Simulated flights of the
+// paper's profile (ftimu_sim), 200 Hz, three IMUs per flight: the duplex voter sees
+// IMUs 1-2, triplex and triplex-ukf all three, all on the same samples. Every row
+// of the paper's Tables I and II, 20 flights each with the fault time spread over
+// the flight (manoeuvres included) and the faulty IMU alternating; double faults
+// (IMUs 1 and 2 at once, the same fault) for the triplex voters; fault-free flights
+// of every profile; the real recordings of ../shared/data (single and a duplex
+// against a simulated second unit). Writes a markdown report and figure data.
+//
+//   ftimu-bench-fdir [--report docs/fdir_results.md] [--figures DIR] [--flights 20]
+//                    [--clean 100] [--double 10] [--seed 1000] [--data ../shared/data]
+//                    [--threads 2] [--config config/ftimu.yaml]
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/io/config_loader.hpp"
+#include "ftimu/io/csv.hpp"
+#include "ftimu/sim/recorded_unit.hpp"
+#include "pipeline.hpp"
+
+using namespace ftimu;
+using bench::kModes;
+
+namespace {
+
+struct Row {
+  const char* sensor;
+  const char* axis;
+  const char* type;  // bias, drift (slow/fast by value), zero, frozen
+  const char* label;
+  double value;
+  double paper_td, paper_emax;
+  const char* paper_angle;
+};
+
+// Tables I and II of the paper, with the magnitudes of READING.md (accel in g,
+// gyro rad/s, mag in |M_E|; slopes per second). The paper's M_y and M_z "fast"
+// drifts read 0.2/s (sic); we inject 1.0/s as for the other sensors.
+const std::vector<Row> kRows = [] {
+  struct P {
+    double td, e;
+    const char* ang;
+  };
+  const char* sensors[9][2] = {{"accel", "x"}, {"accel", "y"}, {"accel", "z"},
+                               {"gyro", "x"},  {"gyro", "y"},  {"gyro", "z"},
+                               {"mag", "x"},   {"mag", "y"},   {"mag", "z"}};
+  const char* names[9] = {"a_x", "a_y", "a_z", "Ω_p", "Ω_q", "Ω_r", "M_x", "M_y", "M_z"};
+  const P paper[9][5] = {{{0.092, 0.066, "θ"},
+                          {0.610, 0.055, "θ"},
+                          {0.205, 0.062, "θ"},
+                          {0.076, 0.122, "θ"},
+                          {0.313, 0.086, "θ"}},
+                         {{0.094, 0.073, "φ"},
+                          {1.071, 0.125, "θ"},
+                          {0.209, 0.070, "φ"},
+                          {0.184, 0.152, "φ"},
+                          {0.243, 0.073, "φ"}},
+                         {{0.077, 0.007, "θ"},
+                          {0.421, 0.007, "ψ"},
+                          {0.167, 0.007, "θ"},
+                          {0.060, 0.020, "θ"},
+                          {0.437, 0.005, "θ"}},
+                         {{0.267, 0.048, "φ"},
+                          {2.787, 0.012, "θ"},
+                          {0.999, 0.019, "φ"},
+                          {1.285, 0.037, "φ"},
+                          {0.566, 0.040, "φ"}},
+                         {{0.245, 0.048, "θ"},
+                          {2.643, 0.012, "θ"},
+                          {0.954, 0.020, "θ"},
+                          {0.846, 0.034, "θ"},
+                          {0.963, 0.034, "θ"}},
+                         {{0.336, 0.154, "ψ"},
+                          {2.075, 0.026, "ψ"},
+                          {0.918, 0.071, "ψ"},
+                          {0.587, 0.109, "ψ"},
+                          {0.888, 0.124, "ψ"}},
+                         {{0.107, 0.010, "θ"},
+                          {0.734, 0.013, "ψ"},
+                          {0.234, 0.011, "θ"},
+                          {1.339, 0.188, "ψ"},
+                          {0.365, 0.008, "θ"}},
+                         {{0.098, 0.043, "ψ"},
+                          {0.650, 0.060, "ψ"},
+                          {0.650, 0.047, "ψ"},
+                          {0.231, 0.040, "ψ"},
+                          {0.435, 0.044, "ψ"}},
+                         {{0.153, 0.009, "θ"},
+                          {0.802, 0.010, "θ"},
+                          {0.256, 0.009, "θ"},
+                          {0.075, 0.028, "θ"},
+                          {0.570, 0.006, "θ"}}};
+  std::vector<Row> rows;
+  for (int s = 0; s < 9; ++s) {
+    const bool gyro = s >= 3 && s < 6;
+    const double bias = gyro ? 1.74 : 0.2;
+    const char* types[5] = {"bias", "drift", "drift", "zero", "frozen"};
+    const char* labels[5] = {"bias", "slow drift", "fast drift", "zero", "frozen"};
+    const double values[5] = {bias, 0.2, 1.0, 0.0, 0.0};
+    for (int f = 0; f < 5; ++f)
+      rows.push_back({sensors[s][0], sensors[s][1], types[f], labels[f], values[f], paper[s][f].td,
+                      paper[s][f].e, paper[s][f].ang});
+    (void)names;
+  }
+  return rows;
+}();
+
+const char* kSensorNames[9] = {"a_x", "a_y", "a_z", "Ω_p", "Ω_q", "Ω_r", "M_x", "M_y", "M_z"};
+const char* kAngles[3] = {"φ", "θ", "ψ"};
+
+sim::FaultSpec fault_of(const Row& r, int imu, double t) {
+  sim::FaultSpec f;
+  f.imu = imu;
+  f.sensor = *sim::fault_sensor_from_string(r.sensor);
+  f.axis = *sim::fault_axis_from_string(r.axis);
+  f.type = *sim::fault_type_from_string(r.type);
+  f.t_start = t;
+  f.value = r.value;
+  return f;
+}
+
+sim::Scenario scenario(sim::ProfileKind kind, std::uint64_t seed) {
+  sim::Scenario s;
+  s.seed = seed;
+  s.imus = 3;
+  s.rate = 200.0;
+  s.profile.kind = kind;
+  return sim::resolve(s);
+}
+
+// Fault times spread over the paper profile's 40 s, manoeuvres (5-11, 15-21, 25-33 s) included.
+double fault_time(int k, int n) {
+  return n <= 1 ? 10.0 : 6.0 + 28.0 * k / (n - 1);
+}
+
+// Runs `jobs` on `threads` threads, with a progress bar on stderr.
+void run_parallel(std::vector<std::function<void()>>& jobs, int threads, const char* what) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex m;
+  const bool tty = isatty(2);
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= jobs.size()) return;
+      jobs[i]();
+      const std::size_t d = done.fetch_add(1) + 1;
+      std::lock_guard<std::mutex> lock(m);
+      if (tty || d == jobs.size() || d % 50 == 0) {
+        const int w = 40, fill = static_cast<int>(w * d / jobs.size());
+        std::fprintf(stderr, "\r%-12s [%s%s] %zu/%zu", what,
+                     std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                     std::string(static_cast<std::size_t>(w - fill), '.').c_str(), d, jobs.size());
+        if (!tty) std::fputc('\n', stderr);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (tty) std::fputc('\n', stderr);
+}
+
+struct Agg {  // one mode over the flights of one row
+  int n = 0, detected = 0, isolated = 0, wrong = 0, undecidable = 0;
+  double td_sum = 0.0, td_max = 0.0, e_sum = 0.0, e_max = 0.0, err_max = 0.0;
+  std::array<int, 3> axis{};
+  void add(const bench::ModeResult& r) {
+    ++n;
+    detected += r.alerted && (r.t_isolated >= 0.0 || r.undecidable);
+    const bool ok = r.t_isolated >= 0.0 && !r.wrong && !r.early;
+    isolated += ok;
+    wrong += r.wrong;
+    undecidable += r.undecidable;
+    if (ok) td_sum += r.t_isolated, td_max = std::max(td_max, r.t_isolated);
+    e_sum += r.e_max;
+    if (r.e_max >= e_max) e_max = r.e_max;
+    ++axis[static_cast<std::size_t>(r.e_axis)];
+    err_max = std::max(err_max, r.err_max);
+  }
+  double td_mean() const { return isolated ? td_sum / isolated : NAN; }
+  double e_mean() const { return n ? e_sum / n : NAN; }
+  const char* angle() const {
+    int best = 0;
+    for (int a = 1; a < 3; ++a)
+      if (axis[static_cast<std::size_t>(a)] > axis[static_cast<std::size_t>(best)]) best = a;
+    return kAngles[best];
+  }
+};
+
+struct RealResult {
+  std::string name;
+  std::size_t rows = 0;
+  int single_alarms = 0, duplex_alarms = 0, duplex_alerts = 0;
+  std::string first;  // the first alarm: sensor, state, time
+};
+
+const char* sensor_text(Sensor s) {
+  return s == Sensor::kAccel  ? "accel"
+         : s == Sensor::kGyro ? "gyro"
+         : s == Sensor::kMag  ? "mag"
+                              : "link";
+}
+
+RealResult run_recording(const std::string& dir, const std::string& name, const Config& config) {
+  RealResult out;
+  out.name = name;
+  std::vector<double> t;
+  const std::vector<ImuSample> rec = io::read_imu_log(dir + "/imu1.csv.gz", &t);
+  out.rows = rec.size();
+  if (rec.size() < 2) return out;
+  std::vector<double> dts;
+  for (std::size_t i = 1; i < t.size(); ++i) dts.push_back(t[i] - t[i - 1]);
+  std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
+  const double rate = 1.0 / dts[dts.size() / 2];
+  double field = 0.0;
+  for (const ImuSample& s : rec)
+    if (s.mag_valid && s.mag.allFinite()) {
+      field = s.mag.norm();
+      break;
+    }
+  sim::RecordedUnit copy(sim::ImuParams{}, rate, field > 0.0 ? field : 1.0, 7);
+  AttitudeFilter f1(config.filter), f2(config.filter), fs(config.filter);
+  PairingConfig pc = config.pairing;
+  pc.tolerance = 0.5 / rate;  // half this recording's sample period
+  FramePairer pairer(2, pc);
+  FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
+  FaultTolerantVoter single(1, VoteMode::kSingle, config.fdir);
+  bool dup_alarm = false, single_alarm = false;
+  for (const ImuSample& s : rec) {
+    ImuFrame a, b;
+    a.imu = 0;
+    a.sample = s;
+    a.estimate = f1.step(s);
+    a.filter_resets = f1.counters().initialisations;
+    b.imu = 1;
+    b.sample = copy.apply(s);
+    b.estimate = f2.step(b.sample);
+    b.filter_resets = f2.counters().initialisations;
+    ImuFrame c = a;
+    c.estimate = fs.step(s);
+    AlignedFrames one;
+    one.t_ns = s.t_ns;
+    one.frame[0] = &c;
+    const VotedAttitude& vs = single.step(one);
+    single_alarm = single_alarm || vs.faulty_mask != 0;
+    pairer.push(a);
+    pairer.push(b);
+    AlignedFrames set;
+    while (pairer.pop(s.t_ns, set)) {
+      const VotedAttitude& v = duplex.step(set);
+      for (const MonitorEvent& e : duplex.events()) {
+        if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++out.duplex_alerts;
+        if (e.to != MonitorState::kNormal && e.to != MonitorState::kAlert && out.first.empty()) {
+          char desc[96];
+          std::snprintf(desc, sizeof desc, "%s %s imu %d at %.2f s", sensor_text(e.sensor),
+                        e.to == MonitorState::kUndecidable ? "undecidable" : "fault", e.imu,
+                        ns_to_seconds(e.t_ns));
+          out.first = desc;
+        }
+      }
+      bool und = false;
+      for (MonitorState st : v.states) und = und || st == MonitorState::kUndecidable;
+      dup_alarm = dup_alarm || v.faulty_mask != 0 || und;
+    }
+  }
+  out.single_alarms = single_alarm;
+  out.duplex_alarms = dup_alarm;
+  return out;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  if (std::isnan(v)) return "–";
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string report = "docs/fdir_results.md", figures, data = "../shared/data", config_path;
+  int flights = 20, clean = 100, doubles = 10, threads = 2;
+  std::uint64_t seed0 = 1000;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--report")
+      report = v;
+    else if (a == "--figures")
+      figures = v;
+    else if (a == "--flights")
+      flights = std::stoi(v);
+    else if (a == "--clean")
+      clean = std::stoi(v);
+    else if (a == "--double")
+      doubles = std::stoi(v);
+    else if (a == "--seed")
+      seed0 = std::stoull(v);
+    else if (a == "--data")
+      data = v;
+    else if (a == "--threads")
+      threads = std::stoi(v);
+    else if (a == "--config")
+      config_path = v;
+    else {
+      std::fprintf(stderr, "ftimu-bench-fdir: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  Config config;
+  if (!config_path.empty()) config = io::load_config(config_path);
+  const auto t_start = std::chrono::steady_clock::now();
+
+  // Phase 1: fault-free flights. The first `flights` of the paper profile are the
+  // references of the fault rows (same seeds), the rest count as fault-free only.
+  const sim::ProfileKind profiles[3] = {sim::ProfileKind::paper, sim::ProfileKind::aggressive,
+                                        sim::ProfileKind::hover};
+  const int n_ref = std::max(flights, doubles);
+  std::vector<bench::Reference> refs(static_cast<std::size_t>(n_ref));
+  std::vector<std::array<bench::RunResult, 3>> clean_res(
+      static_cast<std::size_t>(std::max(clean, n_ref)));
+  std::vector<std::function<void()>> jobs;
+  for (int p = 0; p < 3; ++p)
+    for (int k = 0; k < std::max(clean, p == 0 ? n_ref : 0); ++k)
+      jobs.push_back([&, p, k] {
+        bench::RunSpec spec;
+        // Fault-free seeds: the references' seeds for the paper profile, then others.
+        spec.scenario =
+            scenario(profiles[p], (p == 0 ? seed0 : seed0 + 100000u * static_cast<unsigned>(p)) +
+                                      static_cast<std::uint64_t>(k));
+        clean_res[static_cast<std::size_t>(k)][static_cast<std::size_t>(p)] = bench::run_flight(
+            spec, config, nullptr,
+            p == 0 && k < n_ref ? &refs[static_cast<std::size_t>(k)] : nullptr, nullptr);
+      });
+  run_parallel(jobs, threads, "fault-free");
+
+  // Phase 2: single faults (every row, `flights` flights) and double faults.
+  std::vector<std::vector<bench::RunResult>> single(
+      kRows.size(), std::vector<bench::RunResult>(static_cast<std::size_t>(flights)));
+  std::vector<std::vector<bench::RunResult>> dbl(
+      kRows.size(), std::vector<bench::RunResult>(static_cast<std::size_t>(doubles)));
+  jobs.clear();
+  for (std::size_t r = 0; r < kRows.size(); ++r) {
+    for (int k = 0; k < flights; ++k)
+      jobs.push_back([&, r, k] {
+        bench::RunSpec spec;
+        spec.scenario = scenario(sim::ProfileKind::paper, seed0 + static_cast<std::uint64_t>(k));
+        spec.t_fault = fault_time(k, flights);
+        const int imu = 1 + k % 2;
+        spec.faulty_mask = static_cast<std::uint8_t>(1u << (imu - 1));
+        spec.scenario.faults.push_back(fault_of(kRows[r], imu, spec.t_fault));
+        single[r][static_cast<std::size_t>(k)] =
+            bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr);
+      });
+    for (int k = 0; k < doubles; ++k)
+      jobs.push_back([&, r, k] {
+        bench::RunSpec spec;
+        spec.scenario = scenario(sim::ProfileKind::paper, seed0 + static_cast<std::uint64_t>(k));
+        spec.t_fault = fault_time(k, doubles);
+        spec.faulty_mask = 0x3;
+        spec.scenario.faults.push_back(fault_of(kRows[r], 1, spec.t_fault));
+        spec.scenario.faults.push_back(fault_of(kRows[r], 2, spec.t_fault));
+        dbl[r][static_cast<std::size_t>(k)] =
+            bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr);
+      });
+  }
+  // The figures of the paper (Figs. 2-7): fault, angle, fault time.
+  struct Fig {
+    int row;
+    int angle;
+    double t;
+    const char* name;
+  };
+  const Fig figs[6] = {{0, 1, 10.0, "fig2_bias_ax_theta"}, {16, 0, 15.0, "fig3_drift_p_phi"},
+                       {26, 2, 21.0, "fig4_drift_r_psi"},  {33, 2, 10.0, "fig5_zero_mx_psi"},
+                       {36, 2, 12.0, "fig6_drift_my_psi"}, {43, 2, 26.0, "fig7_zero_mz_psi"}};
+  std::vector<bench::Trace> traces(6);
+  if (!figures.empty()) {
+    std::filesystem::create_directories(figures);
+    for (int f = 0; f < 6; ++f)
+      jobs.push_back([&, f] {
+        bench::RunSpec spec;
+        spec.scenario = scenario(sim::ProfileKind::paper, seed0 + 500);
+        spec.t_fault = figs[f].t;
+        spec.faulty_mask = 0x2;
+        spec.trace_angle = figs[f].angle;
+        spec.scenario.faults.push_back(
+            fault_of(kRows[static_cast<std::size_t>(figs[f].row)], 2, spec.t_fault));
+        bench::run_flight(spec, config, nullptr, nullptr, &traces[static_cast<std::size_t>(f)]);
+      });
+  }
+  run_parallel(jobs, threads, "faults");
+
+  std::vector<RealResult> real;
+  const char* recordings[] = {"broad/02_undisturbed_slow_rotation_B",
+                              "broad/07_undisturbed_fast_rotation_B",
+                              "broad/16_undisturbed_fast_translation_B",
+                              "broad/24_disturbed_tapping_A",
+                              "broad/27_disturbed_phone_vibration_B",
+                              "broad/31_disturbed_stationary_magnet_D",
+                              "px4-auav-x21"};
+  for (const char* r : recordings) {
+    const std::string dir = data + "/" + r;
+    if (std::filesystem::exists(dir + "/imu1.csv.gz"))
+      real.push_back(run_recording(dir, r, config));
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  if (!figures.empty())
+    for (int f = 0; f < 6; ++f) {
+      io::CsvWriter w(figures + "/" + figs[f].name + ".csv", {"t", "healthy", "faulty", "voted"});
+      const bench::Trace& tr = traces[static_cast<std::size_t>(f)];
+      for (std::size_t i = 0; i < tr.t.size(); ++i) {
+        const double v[4] = {tr.t[i], tr.healthy[i], tr.faulty[i], tr.voted[i]};
+        w.row(v, 4);
+      }
+      w.commit();
+    }
+
+  // ---- report ----
+  std::string md;
+  char line[1024];
+  auto add = [&](const char* s) { md += s; };
+  std::snprintf(
+      line, sizeof line,
+      "<!-- generated by ftimu-bench-fdir --flights %d --clean %d --double %d --seed %llu -->\n\n"
+      "Run time: %.0f s on %d threads.\n\n",
+      flights, clean, doubles, static_cast<unsigned long long>(seed0), seconds, threads);
+  add(line);
+  add("### Duplex: single faults (Tables I and II)\n\n"
+      "t_d: fault time to isolation of the faulty IMU (mean / max over the correctly isolated "
+      "flights). "
+      "e_max: largest Euler-angle displacement of the voted attitude against the same flight "
+      "without "
+      "the fault (mean over flights / max; the angle where it occurs most often). err: largest "
+      "angle "
+      "of the voted attitude to truth after the fault. det / iso: flights detected / isolated on "
+      "the right IMU.\n\n"
+      "| sensor | fault | paper t_d | t_d mean | t_d max | paper e_max | e_max mean | e_max max | "
+      "err max | det | iso | meets paper |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  int meets = 0, full = 0;
+  std::vector<std::array<Agg, kModes>> aggs(kRows.size());
+  for (std::size_t r = 0; r < kRows.size(); ++r) {
+    for (const auto& rr : single[r])
+      for (int m = 0; m < kModes; ++m)
+        aggs[r][static_cast<std::size_t>(m)].add(rr.mode[static_cast<std::size_t>(m)]);
+    const Row& row = kRows[r];
+    const Agg& a = aggs[r][0];
+    const bool ok_td = a.isolated > 0 && a.td_mean() <= row.paper_td;
+    const bool ok_e = a.e_mean() <= row.paper_emax;
+    meets += ok_td && ok_e;
+    full += a.isolated == a.n && a.detected == a.n;
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %s %s | %.3f | %s | %s | %.3f (%s) | %s (%s) | %s | %s | %d/%d | %d/%d | %s |\n",
+        kSensorNames[r / 5], row.label, row.value != 0.0 ? fmt("%g", row.value).c_str() : "",
+        row.paper_td, fmt("%.3f", a.td_mean()).c_str(), fmt("%.3f", a.td_max).c_str(),
+        row.paper_emax, row.paper_angle, fmt("%.3f", a.e_mean()).c_str(), a.angle(),
+        fmt("%.3f", a.e_max).c_str(), fmt("%.3f", a.err_max).c_str(), a.detected, a.n, a.isolated,
+        a.n, ok_td && ok_e ? "yes" : (ok_td ? "t_d only" : (ok_e ? "e_max only" : "no")));
+    add(line);
+  }
+  std::snprintf(line, sizeof line,
+                "\nRows meeting the paper (mean t_d and mean e_max no worse): **%d of %zu**; rows "
+                "with every flight detected and isolated: **%d of %zu**.\n\n",
+                meets, kRows.size(), full, kRows.size());
+  add(line);
+
+  add("### Triplex and triplex-ukf: single faults\n\n"
+      "| sensor | fault | triplex det | triplex iso | triplex t_d | triplex e_max | triplex-ukf "
+      "det | triplex-ukf iso | triplex-ukf t_d | triplex-ukf e_max |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (std::size_t r = 0; r < kRows.size(); ++r) {
+    const Agg& t = aggs[r][1];
+    const Agg& u = aggs[r][2];
+    std::snprintf(
+        line, sizeof line, "| %s | %s | %d/%d | %d/%d | %s | %s | %d/%d | %d/%d | %s | %s |\n",
+        kSensorNames[r / 5], kRows[r].label, t.detected, t.n, t.isolated, t.n,
+        fmt("%.3f", t.td_mean()).c_str(), fmt("%.3f", t.e_mean()).c_str(), u.detected, u.n,
+        u.isolated, u.n, fmt("%.3f", u.td_mean()).c_str(), fmt("%.3f", u.e_mean()).c_str());
+    add(line);
+  }
+
+  add("\n### Double faults: IMUs 1 and 2 get the same fault at the same instant\n\n"
+      "healthy in charge: at the end of the flight the output comes from IMU 3 alone and IMU 3 was "
+      "never "
+      "declared faulty. t_both: fault time until both faulty IMUs are isolated (mean).\n\n"
+      "| sensor | fault | triplex-ukf healthy in charge | triplex-ukf t_both | triplex-ukf e_max "
+      "max | triplex healthy in charge | triplex wrong isolations |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n");
+  int dbl_ok = 0, dbl_n = 0, dbl_hw_ok = 0;
+  for (std::size_t r = 0; r < kRows.size(); ++r) {
+    int ok_u = 0, ok_t = 0, wrong_t = 0, n_iso = 0;
+    double tsum = 0.0, emax = 0.0;
+    for (const auto& rr : dbl[r]) {
+      const auto& u = rr.mode[2];
+      const auto& t = rr.mode[1];
+      const bool okU = u.final_source == 3 && !u.wrong;
+      ok_u += okU;
+      ok_t += t.final_source == 3 && !t.wrong;
+      wrong_t += t.wrong;
+      if (u.t_isolated >= 0.0) tsum += u.t_isolated, ++n_iso;
+      emax = std::max(emax, u.e_max);
+    }
+    dbl_ok += ok_u;
+    dbl_hw_ok += ok_t;
+    dbl_n += static_cast<int>(dbl[r].size());
+    std::snprintf(line, sizeof line, "| %s | %s | %d/%zu | %s | %s | %d/%zu | %d |\n",
+                  kSensorNames[r / 5], kRows[r].label, ok_u, dbl[r].size(),
+                  fmt("%.3f", n_iso ? tsum / n_iso : NAN).c_str(), fmt("%.3f", emax).c_str(), ok_t,
+                  dbl[r].size(), wrong_t);
+    add(line);
+  }
+  std::snprintf(line, sizeof line,
+                "\nDouble faults left on the healthy IMU: triplex-ukf **%d of %d**, plain triplex "
+                "%d of %d.\n\n",
+                dbl_ok, dbl_n, dbl_hw_ok, dbl_n);
+  add(line);
+
+  add("### Fault-free flights\n\n"
+      "false alarms: flights with any IMU declared faulty or any automaton Undecidable. alerts: "
+      "Normal → Alert "
+      "transitions (no output change beyond the Alert policy). Error: angle of the voted attitude "
+      "to truth after 2 s.\n\n"
+      "| profile | flights | mode | false alarms | alerts | RMS error [rad] | max error [rad] |\n| "
+      "--- | --- | --- | --- | --- | --- | --- |\n");
+  int total_fa = 0;
+  for (int p = 0; p < 3; ++p) {
+    const int nflights = std::max(clean, p == 0 ? n_ref : 0);
+    for (int m = 0; m < kModes; ++m) {
+      int fa = 0, alerts = 0;
+      double sq = 0.0, mx = 0.0;
+      std::int64_t cnt = 0;
+      for (int k = 0; k < nflights; ++k) {
+        const auto& r = clean_res[static_cast<std::size_t>(k)][static_cast<std::size_t>(p)]
+                            .mode[static_cast<std::size_t>(m)];
+        fa += r.wrong || r.undecidable || r.early || r.no_output;
+        alerts += r.alerts;
+        sq += r.err_sq;
+        cnt += r.err_n;
+        mx = std::max(mx, r.err_max);
+      }
+      total_fa += fa;
+      std::snprintf(line, sizeof line, "| %s | %d | %s | %d | %d | %.4f | %.4f |\n",
+                    sim::to_string(profiles[p]), nflights, bench::kModeNames[m], fa, alerts,
+                    cnt ? std::sqrt(sq / static_cast<double>(cnt)) : 0.0, mx);
+      add(line);
+    }
+  }
+  std::snprintf(line, sizeof line,
+                "\nFalse alarms over all fault-free flights and modes: **%d**.\n\n", total_fa);
+  add(line);
+  add("### Real recordings (../shared/data)\n\n"
+      "single: the per-IMU checks (exact repeats, link) on the recording; duplex: the recording "
+      "against a "
+      "second unit made from it by the simulator's sensor-error model (ftimu::sim::RecordedUnit, "
+      "seed 7).\n\n"
+      "| recording | rows | single: false alarms | duplex: false alarms | duplex: alerts | first "
+      "alarm |\n| --- | --- | --- | --- | --- | --- |\n");
+  for (const RealResult& r : real) {
+    std::snprintf(line, sizeof line, "| %s | %zu | %d | %d | %d | %s |\n", r.name.c_str(), r.rows,
+                  r.single_alarms, r.duplex_alarms, r.duplex_alerts,
+                  r.first.empty() ? "–" : r.first.c_str());
+    add(line);
+  }
+  std::FILE* f = std::fopen(report.c_str(), "wb");
+  if (!f) {
+    std::fprintf(stderr, "cannot write %s\n", report.c_str());
+    return 1;
+  }
+  std::fwrite(md.data(), 1, md.size(), f);
+  std::fclose(f);
+  std::fprintf(stderr, "wrote %s (%.0f s)\n", report.c_str(), seconds);
+  return 0;
+}

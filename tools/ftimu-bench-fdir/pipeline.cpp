@@ -1,0 +1,93 @@
+#include "pipeline.hpp"
+
+#include <cmath>
+
+#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/sim/flight.hpp"
+
+namespace bench {
+
+using namespace ftimu;
+
+RunResult run_flight(const RunSpec& spec, const Config& config, const Reference* ref,
+                     Reference* record, Trace* trace) {
+  sim::Flight flight(spec.scenario);
+  const int n = flight.imu_count();
+  std::array<AttitudeFilter, kMaxImus> filters{
+      AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
+  FramePairer pairer(n, config.pairing);
+  FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
+  FaultTolerantVoter triplex(3, VoteMode::kTriplex, config.fdir);
+  FaultTolerantVoter tukf(3, VoteMode::kTriplexUkf, config.fdir);
+  std::array<FaultTolerantVoter*, kModes> voters{&duplex, &triplex, &tukf};
+  RunResult r;
+  sim::FlightStep step;
+  std::size_t k = 0;
+  if (record)
+    for (auto& v : *record) v.reserve(static_cast<std::size_t>(flight.sample_count()) + 1);
+  const std::uint8_t duplex_faulty = spec.faulty_mask & 0x3;
+  while (flight.next(step)) {
+    for (int i = 0; i < n; ++i) {
+      if (!step.imu[static_cast<std::size_t>(i)]) continue;
+      ImuFrame f;
+      f.imu = static_cast<std::uint8_t>(i);
+      f.sample = *step.imu[static_cast<std::size_t>(i)];
+      f.estimate = filters[static_cast<std::size_t>(i)].step(f.sample);
+      f.filter_resets = filters[static_cast<std::size_t>(i)].counters().initialisations;
+      pairer.push(f);
+    }
+    AlignedFrames set;
+    while (pairer.pop(step.truth.t_ns, set)) {
+      const double t = ns_to_seconds(set.t_ns);
+      const bool after = t >= spec.t_fault;
+      for (int m = 0; m < kModes; ++m) {
+        AlignedFrames s = set;
+        if (m == 0) s.frame[2] = nullptr;
+        const VotedAttitude& v = voters[static_cast<std::size_t>(m)]->step(s);
+        ModeResult& mr = r.mode[static_cast<std::size_t>(m)];
+        const std::uint8_t faulty = m == 0 ? duplex_faulty : spec.faulty_mask;
+        for (const MonitorEvent& e : voters[static_cast<std::size_t>(m)]->events())
+          if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++mr.alerts;
+        bool any_state = false;
+        for (MonitorState st : v.states) any_state = any_state || st != MonitorState::kNormal;
+        if (after && any_state && !mr.alerted) mr.alerted = true, mr.t_alert = t - spec.t_fault;
+        if (v.faulty_mask & ~faulty) mr.wrong = true;
+        if (!after && (v.faulty_mask || v.status != OutputStatus::kOk)) mr.early = true;
+        for (MonitorState st : v.states)
+          mr.undecidable = mr.undecidable || st == MonitorState::kUndecidable;
+        if (t > spec.warmup && v.status == OutputStatus::kNoValidOutput) mr.no_output = true;
+        if (after && faulty && mr.t_isolated < 0.0 && (v.faulty_mask & faulty) == faulty)
+          mr.t_isolated = t - spec.t_fault;
+        mr.final_source = static_cast<int>(v.source);
+        if (record) (*record)[static_cast<std::size_t>(m)].push_back(v.euler);
+        if (ref && after && k < (*ref)[static_cast<std::size_t>(m)].size()) {
+          const Vec3 d = v.euler - (*ref)[static_cast<std::size_t>(m)][k];
+          for (int a = 0; a < 3; ++a) {
+            const double e = std::abs(wrap_pi(d[a]));
+            if (e > mr.e_max) mr.e_max = e, mr.e_axis = a;
+          }
+        }
+        if (t > spec.warmup && (after || spec.t_fault > 1e8)) {
+          const double e = angle_between(v.q, step.truth.q);
+          mr.err_max = std::max(mr.err_max, e);
+          mr.err_sq += e * e;
+          ++mr.err_n;
+        }
+        if (m == 0 && trace && spec.trace_angle >= 0) {
+          const int a = spec.trace_angle;
+          const int fi = (duplex_faulty & 1) ? 0 : 1;
+          trace->t.push_back(t);
+          trace->voted.push_back(v.euler[a]);
+          const ImuFrame* ff = set.frame[static_cast<std::size_t>(fi)];
+          const ImuFrame* hf = set.frame[static_cast<std::size_t>(1 - fi)];
+          trace->faulty.push_back(ff ? ff->estimate.euler[a] : NAN);
+          trace->healthy.push_back(hf ? hf->estimate.euler[a] : NAN);
+        }
+      }
+      ++k;
+    }
+  }
+  return r;
+}
+
+}  // namespace bench

@@ -1,0 +1,58 @@
+// One simulated flight through the whole pipeline (filters, pairer, voters), as
+// the daemon runs it, with the metrics of the FDIR benchmark.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftimu/core/config.hpp"
+#include "ftimu/core/voter.hpp"
+#include "ftimu/sim/scenario.hpp"
+
+namespace bench {
+
+inline constexpr int kModes = 3;  // duplex (IMUs 1-2), triplex, triplex-ukf (IMUs 1-3)
+inline const char* const kModeNames[kModes] = {"duplex", "triplex", "triplex-ukf"};
+
+struct ModeResult {
+  bool alerted = false;      // any automaton left Normal at or after t_f
+  double t_alert = -1.0;     // s after t_f
+  double t_isolated = -1.0;  // s after t_f until every faulty IMU (of this mode) is declared
+  bool wrong = false;        // a healthy IMU declared faulty at any time
+  bool early = false;        // anything declared before t_f
+  bool undecidable = false;
+  bool no_output = false;  // kNoValidOutput after the start
+  double e_max = 0.0;      // rad, largest Euler-angle displacement against the fault-free run
+  int e_axis = 0;          // 0 roll, 1 pitch, 2 yaw
+  double err_max = 0.0;    // rad, largest angle to truth (after warm-up)
+  double err_sq = 0.0;     // Σ angle² (after warm-up)
+  std::int64_t err_n = 0;
+  int final_source = 0;  // OutputSource at the end
+  int alerts = 0;        // Normal → Alert transitions
+};
+
+struct RunResult {
+  std::array<ModeResult, kModes> mode;
+};
+
+// Per step of a fault-free run: the voted Euler angles of each mode.
+using Reference = std::array<std::vector<ftimu::Vec3>, kModes>;
+
+struct Trace {  // for the figures: one angle of the healthy, faulty and voted attitude
+  std::vector<double> t, healthy, faulty, voted;
+};
+
+struct RunSpec {
+  ftimu::sim::Scenario scenario;
+  double t_fault = 1e9;          // s; 1e9: fault-free
+  std::uint8_t faulty_mask = 0;  // IMUs (bit 0 = IMU 1) the faults act on
+  int trace_angle = -1;          // ≥ 0: record a Trace of this angle (duplex)
+  double warmup = 2.0;           // s excluded from the error against truth
+};
+
+RunResult run_flight(const RunSpec& spec, const ftimu::Config& config, const Reference* ref,
+                     Reference* record, Trace* trace);
+
+}  // namespace bench

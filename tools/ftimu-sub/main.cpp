@@ -1,0 +1,250 @@
+// ftimu-sub: shows the daemon's output to a person — the voted attitude, the
+// health of each IMU and the automata's transitions — as a terminal display
+// refreshed 10 times a second, or prints one CSV row per datagram (--csv).
+#include <unistd.h>
+#include <csignal>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <string>
+
+#include "ftimu/client.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ftimu-sub [--port N] [--bind ADDR] [--group MCAST] [--csv] [--duration S]\n"
+    "  --port N       UDP port (default 14660)\n"
+    "  --bind ADDR    local address to bind (default 0.0.0.0)\n"
+    "  --group MCAST  join this IPv4 multicast group\n"
+    "  --csv          one CSV row per datagram on stdout instead of the display\n"
+    "                 (without --csv and not on a terminal: one summary line per second)\n"
+    "  --duration S   exit after S seconds (default: until Ctrl-C)\n";
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) {
+  g_stop = 1;
+}
+
+constexpr double kDeg = 57.29577951308232;
+
+const char* state_name(ftimu::Datagram::AutomatonState s) {
+  static const char* kNames[] = {"normal",     "alert",      "fault imu1",
+                                 "fault imu2", "fault imu3", "undecidable"};
+  return kNames[static_cast<int>(s)];
+}
+const char* status_name(ftimu::Datagram::SystemStatus s) {
+  static const char* kNames[] = {"OK", "DEGRADED", "NO VALID OUTPUT"};
+  return kNames[static_cast<int>(s)];
+}
+const char* source_name(ftimu::Datagram::Source s) {
+  static const char* kNames[] = {"none", "imu 1", "imu 2", "imu 3", "blend"};
+  return kNames[static_cast<int>(s)];
+}
+
+void print_csv_header() {
+  std::printf(
+      "sequence,sample_time,publish_time,status,source,faulty,qw,qx,qy,qz,roll,pitch,yaw,p,q,r,"
+      "fx,fy,fz,accel_state,gyro_state,mag_state,link_state,reset_counter");
+  for (int i = 1; i <= 3; ++i)
+    std::printf(",imu%d_present,imu%d_healthy,imu%d_frames,imu%d_crc_errors,imu%d_age", i, i, i, i,
+                i);
+  std::printf("\n");
+}
+
+void print_csv(const ftimu::Datagram& d) {
+  std::printf(
+      "%u,%.6f,%.6f,%d,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%"
+      "d,%d,%d,%u",
+      d.sequence, d.sample_time_ns * 1e-9, d.publish_time_ns * 1e-9, static_cast<int>(d.status),
+      static_cast<int>(d.source), d.faulty_mask, d.q[0], d.q[1], d.q[2], d.q[3], d.euler[0],
+      d.euler[1], d.euler[2], d.rates[0], d.rates[1], d.rates[2], d.specific_force[0],
+      d.specific_force[1], d.specific_force[2], static_cast<int>(d.accel_state),
+      static_cast<int>(d.gyro_state), static_cast<int>(d.mag_state), static_cast<int>(d.link_state),
+      d.reset_counter);
+  for (const auto& h : d.imu)
+    std::printf(",%d,%d,%u,%u,%.6f", h.present, h.healthy, h.frames, h.crc_errors,
+                h.last_sample_age_ns < 0 ? -1.0 : h.last_sample_age_ns * 1e-9);
+  std::printf("\n");
+}
+
+// What changed between two datagrams, as event lines for the display.
+void diff_events(const ftimu::Datagram& a, const ftimu::Datagram& b, double t,
+                 std::deque<std::string>& events) {
+  char buf[160];
+  auto add = [&](const char* what, const char* from, const char* to) {
+    std::snprintf(buf, sizeof buf, "%9.3f  %-12s %s -> %s", t, what, from, to);
+    events.emplace_back(buf);
+    if (events.size() > 8) events.pop_front();
+  };
+  if (a.status != b.status) add("status", status_name(a.status), status_name(b.status));
+  if (a.source != b.source) add("source", source_name(a.source), source_name(b.source));
+  if (a.accel_state != b.accel_state)
+    add("accel", state_name(a.accel_state), state_name(b.accel_state));
+  if (a.gyro_state != b.gyro_state) add("gyro", state_name(a.gyro_state), state_name(b.gyro_state));
+  if (a.mag_state != b.mag_state) add("mag", state_name(a.mag_state), state_name(b.mag_state));
+  if (a.link_state != b.link_state) add("link", state_name(a.link_state), state_name(b.link_state));
+  for (int i = 0; i < 3; ++i) {
+    const auto& x = a.imu[static_cast<std::size_t>(i)];
+    const auto& y = b.imu[static_cast<std::size_t>(i)];
+    char what[16];
+    std::snprintf(what, sizeof what, "imu %d", i + 1);
+    if (x.present != y.present)
+      add(what, x.present ? "present" : "absent", y.present ? "present" : "absent");
+    else if (x.healthy != y.healthy)
+      add(what, x.healthy ? "healthy" : "unhealthy", y.healthy ? "healthy" : "unhealthy");
+  }
+}
+
+void draw(const ftimu::Datagram& d, double rate, const ftimu::client::SubscriberStats& st,
+          const std::deque<std::string>& events, bool have) {
+  std::string s = "\x1b[H\x1b[2J";  // home, clear
+  char buf[256];
+  s += "ftimu-sub: voted attitude from ftimud\n\n";
+  if (!have) {
+    s += "waiting for datagrams...\n";
+    std::fputs(s.c_str(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  std::snprintf(buf, sizeof buf,
+                "status  %-16s source %-6s faulty imus 0x%x   %.0f datagrams/s  lost %llu\n\n",
+                status_name(d.status), source_name(d.source), d.faulty_mask, rate,
+                static_cast<unsigned long long>(st.lost));
+  s += buf;
+  std::snprintf(buf, sizeof buf, "roll  %8.2f deg   pitch %8.2f deg   yaw %8.2f deg\n",
+                d.euler[0] * kDeg, d.euler[1] * kDeg, d.euler[2] * kDeg);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "p     %8.2f deg/s q     %8.2f deg/s r   %8.2f deg/s\n",
+                d.rates[0] * kDeg, d.rates[1] * kDeg, d.rates[2] * kDeg);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "q     [%.4f %.4f %.4f %.4f]   resets %u\n\n", d.q[0], d.q[1],
+                d.q[2], d.q[3], d.reset_counter);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "automata  accel %-11s gyro %-11s mag %-11s link %-11s\n\n",
+                state_name(d.accel_state), state_name(d.gyro_state), state_name(d.mag_state),
+                state_name(d.link_state));
+  s += buf;
+  s += "imu  present healthy   frames  crc err  resync B  seq gaps  age ms\n";
+  for (int i = 0; i < d.imu_count && i < 3; ++i) {
+    const auto& h = d.imu[static_cast<std::size_t>(i)];
+    std::snprintf(buf, sizeof buf, "%3d  %-7s %-7s %8u %8u %9u %9u %7.1f\n", i + 1,
+                  h.present ? "yes" : "NO", h.healthy ? "yes" : "NO", h.frames, h.crc_errors,
+                  h.resync_bytes, h.sequence_gaps,
+                  h.last_sample_age_ns < 0 ? -1.0 : h.last_sample_age_ns * 1e-6);
+    s += buf;
+  }
+  s += "\nevents (t = sample time, s)\n";
+  for (const auto& e : events) s += "  " + e + "\n";
+  std::fputs(s.c_str(), stdout);
+  std::fflush(stdout);
+}
+
+int run(int argc, char** argv) {
+  ftimu::client::SubscriberOptions opt;
+  bool csv = false;
+  double duration = -1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--port") {
+      const int p = std::atoi(value().c_str());
+      if (p < 1 || p > 65535) throw std::invalid_argument("--port must be in 1..65535");
+      opt.port = static_cast<std::uint16_t>(p);
+    } else if (a == "--bind") {
+      opt.bind_address = value();
+    } else if (a == "--group") {
+      opt.multicast_group = value();
+    } else if (a == "--csv") {
+      csv = true;
+    } else if (a == "--duration") {
+      duration = std::atof(value().c_str());
+      if (!(duration > 0)) throw std::invalid_argument("--duration must be > 0");
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "'");
+    }
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  boost::asio::io_context io;
+  ftimu::client::Subscriber sub(io, opt);
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  auto last_draw = start - std::chrono::seconds(1);
+  ftimu::Datagram last{};
+  bool have = false;
+  std::deque<std::string> events;
+  std::uint64_t window_count = 0;
+  auto window_start = start;
+  double rate = 0.0;
+  const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  if (csv) print_csv_header();
+  while (!g_stop) {
+    const auto now = clock::now();
+    if (duration > 0 && now - start >= std::chrono::duration<double>(duration)) break;
+    if (auto r = sub.receive(std::chrono::milliseconds(50))) {
+      if (csv) {
+        print_csv(r->datagram);
+      } else if (have) {
+        diff_events(last, r->datagram, r->datagram.sample_time_ns * 1e-9, events);
+      }
+      last = r->datagram;
+      have = true;
+      ++window_count;
+    }
+    if (!csv && !tty && have && clock::now() - last_draw >= std::chrono::seconds(1)) {
+      // Not a terminal (a pipe, a log): one plain line per second, no escape codes.
+      std::printf(
+          "t %8.3f  %-15s src %-5s faulty 0x%x  roll %7.2f  pitch %7.2f  yaw %7.2f deg  accel %s "
+          "gyro %s mag %s link %s\n",
+          last.sample_time_ns * 1e-9, status_name(last.status), source_name(last.source),
+          last.faulty_mask, last.euler[0] * kDeg, last.euler[1] * kDeg, last.euler[2] * kDeg,
+          state_name(last.accel_state), state_name(last.gyro_state), state_name(last.mag_state),
+          state_name(last.link_state));
+      std::fflush(stdout);
+      last_draw = clock::now();
+    }
+    if (!csv && tty && clock::now() - last_draw >= std::chrono::milliseconds(100)) {
+      const double w = std::chrono::duration<double>(clock::now() - window_start).count();
+      if (w >= 1.0) {
+        rate = static_cast<double>(window_count) / w;
+        window_count = 0;
+        window_start = clock::now();
+      }
+      draw(last, rate, sub.stats(), events, have);
+      last_draw = clock::now();
+    }
+  }
+  if (csv)
+    std::fflush(stdout);
+  else
+    std::printf("\nreceived %llu datagrams (lost %llu, invalid %llu)\n",
+                static_cast<unsigned long long>(sub.stats().accepted),
+                static_cast<unsigned long long>(sub.stats().lost),
+                static_cast<unsigned long long>(sub.stats().bad_crc + sub.stats().bad_magic +
+                                                sub.stats().bad_size + sub.stats().bad_field));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ftimu-sub: %s\n%s", e.what(), kUsage);
+    return 64;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ftimu-sub: %s\n", e.what());
+    return 1;
+  }
+}
