@@ -59,6 +59,12 @@ endfunction()
 # Layer 1, core: pure (no I/O, no threads, no allocation on the step path).
 ftimu_layer(ftimu_core core)
 target_link_libraries(ftimu_core PUBLIC Eigen3::Eigen)
+# Eigen's explicit SIMD is off: at the filter's sizes (3-13) GCC assembles vectors
+# from scalar stores and reloads them as 16-byte packets, and the failed
+# store-to-load forwarding costs more than the packets save (ftimu-bench-ukf: full
+# step 1.69 -> 1.21 us, predict 0.93 -> 0.49 us; docs/BENCHMARKS.md). PUBLIC, so every
+# translation unit that sees our Eigen types agrees on the same Eigen configuration.
+target_compile_definitions(ftimu_core PUBLIC EIGEN_DONT_VECTORIZE)
 
 # Layer 2, sim: flights, sensor-error models, fault injection.
 ftimu_layer(ftimu_sim sim)

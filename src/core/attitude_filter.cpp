@@ -25,6 +25,14 @@ double dip_of(const Vec3& v_earth) { return std::asin(std::clamp(v_earth.z() / v
 // χ²-gate: inflate the noise so that an outlier's NIS sits on the gate.
 double gate_factor(double nis, double gate) { return nis > gate ? nis / gate : 1.0; }
 
+// exp(−x) for x ≥ 0. Per-sample ratios dt/τ are ~1e-2 to 1e-6, where six series
+// terms are exact to double precision (first omitted term x⁶/720 < 1.4e-15) and a
+// libm call would cost more than the arithmetic around it.
+double exp_neg(double x) {
+  if (x >= 1e-2) return std::exp(-x);
+  return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
+}
+
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const FilterConfig& config) : ukf_(config.unscented) { set_config(config); }
@@ -145,9 +153,7 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   // timestamp (its internal low-pass and decimation), so this sample's rate is held
   // over (t_prev, t]; eq. 3 is integrated exactly for that rate by the exponential map.
   const Vec3 omega = s.gyro;
-  // exp(−dt/τ_b); dt/τ_b is ~1e-6, where four series terms are exact to double precision.
-  const double x_decay = dt / config_.gyro_bias_time_constant;
-  const double decay = x_decay < 1e-3 ? 1.0 - x_decay * (1.0 - x_decay * (0.5 - x_decay / 6.0)) : std::exp(-x_decay);
+  const double decay = exp_neg(dt / config_.gyro_bias_time_constant);
   auto process = [&](const AttitudeState& x) {
     AttitudeState out;
     out.q = x.q * quat_exp((omega - x.b) * dt);  // unit × unit; normalised in ⊞ and at the end
@@ -161,10 +167,10 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   ukf_.predict(process, Q);
   {
     AttitudeState x = ukf_.state();  // keep |q| = 1 against rounding drift over hours
-    x.q.normalize();
+    x.q = unit(x.q);
     ukf_.set_state(x);
   }
-  strapdown_ = (strapdown_ * quat_exp((omega - ukf_.state().b) * dt)).normalized();
+  strapdown_ = unit(strapdown_ * quat_exp((omega - ukf_.state().b) * dt));
   last_t_ns_ = s.t_ns;
   last_gyro_ = s.gyro;
   const Mat3 Rt = earth_to_body(ukf_.state().q);
@@ -190,7 +196,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   // |‖a‖ − g|.
   Vec3 accel_used = s.accel;
   if (config_.accel_filter_time_constant > 0.0) {
-    const double k = 1.0 - std::exp(-dt_ / config_.accel_filter_time_constant);
+    const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
     accel_lp1_ += k * (body_to_earth(strapdown_) * s.accel - accel_lp1_);
     accel_lp2_ += k * (accel_lp1_ - accel_lp2_);
     accel_used = earth_to_body(strapdown_) * accel_lp2_;

@@ -49,7 +49,8 @@ void FaultTolerantVoter::learn_alignment() {
   if (std::popcount(h) < 2 || h != u) return;
   for (const auto& a : automata_)
     if (a.state != MonitorState::kNormal) return;
-  std::array<Quat, kMaxImus> q{};
+  std::array<Quat, kMaxImus> q;
+  q.fill(Quat::Identity());
   std::array<double, kMaxImus> w{};
   for (int i = 0; i < imu_count_; ++i) {
     q[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.estimate.q;
@@ -131,7 +132,8 @@ void FaultTolerantVoter::publish() {
   o.status =
       undecidable || (imu_count_ > 1 && nh == 1) ? OutputStatus::kDegraded : OutputStatus::kOk;
 
-  std::array<Quat, kMaxImus> q{};
+  std::array<Quat, kMaxImus> q;
+  q.fill(Quat::Identity());
   Vec3 rate = Vec3::Zero(), force = Vec3::Zero();
   double wsum = 0.0;
   int nw = 0, only = -1;

@@ -20,6 +20,10 @@ inline Mat3 body_to_earth(const Quat& q) { return q.toRotationMatrix(); }
 // C_BE(q) of the paper's eq. 1: earth to body.
 inline Mat3 earth_to_body(const Quat& q) { return q.toRotationMatrix().transpose(); }
 
+// q/|q| with one division (Eigen's normalized() divides each of the four
+// coefficients); for renormalising a quaternion that rounding has moved off |q| = 1.
+inline Quat unit(const Quat& q) { return Quat(q.coeffs() * (1.0 / std::sqrt(q.squaredNorm()))); }
+
 // Exponential map: rotation vector (axis × angle, rad) to unit quaternion.
 // Sigma-point spreads and per-sample rotations are small angles, where the Taylor
 // series is exact to double precision and several times cheaper than sin/cos:

@@ -114,6 +114,8 @@ struct UkfHealth {
 //   using State = ...;  static constexpr int kDim = N;
 //   static State plus(const State&, const VecM<N>&);          // x ⊞ δ
 //   static VecM<N> minus(const State& a, const State& b);     // a ⊟ b, so b ⊞ (a ⊟ b) = a
+// optionally, when x ⊞ δ and x ⊞ −δ share work (a norm, a square root):
+//   static void plus_pair(const State& x, const VecM<N>& d, State& plus_d, State& minus_d);
 template <class Manifold>
 class UnscentedKalmanFilter {
  public:
@@ -244,8 +246,12 @@ class UnscentedKalmanFilter {
     dev_.col(0).setZero();
     for (int i = 0; i < N; ++i) {
       const Tangent d = gamma_ * L.col(i);
-      sigma_[1 + i] = Manifold::plus(x_, d);
-      sigma_[1 + N + i] = Manifold::plus(x_, -d);
+      if constexpr (requires(State& out) { Manifold::plus_pair(x_, d, out, out); }) {
+        Manifold::plus_pair(x_, d, sigma_[1 + i], sigma_[1 + N + i]);
+      } else {
+        sigma_[1 + i] = Manifold::plus(x_, d);
+        sigma_[1 + N + i] = Manifold::plus(x_, -d);
+      }
       dev_.col(1 + i) = d;
       dev_.col(1 + N + i) = -d;
     }
