@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 
@@ -35,8 +36,7 @@ double angle_between(const std::array<double, 4>& a, const Quat& b) {
 
 // ftimu-replay on the same samples: the flight written as IMU logs, replayed in
 // `mode`. Returns the voted attitude by log time in µs.
-std::map<std::int64_t, Quat> replay(const DaemonHarness& h, io::ReplayMode mode,
-                                    std::string* used) {
+std::map<std::int64_t, Quat> replay(const DaemonHarness& h, io::ReplayMode mode) {
   sim::Flight flight(h.scenario());
   std::vector<std::unique_ptr<io::ImuLogWriter>> writers;
   std::vector<std::string> paths;
@@ -55,18 +55,7 @@ std::map<std::int64_t, Quat> replay(const DaemonHarness& h, io::ReplayMode mode,
   o.imu_paths = paths;
   o.out_path = h.dir().file("voted.csv");
   o.mode = mode;
-  *used = "the same mode";
-  try {
-    io::run_replay(o);
-  } catch (const std::invalid_argument& e) {
-    // This build's ftimu-replay may not vote yet: compare with IMU 1 alone,
-    // which the voted output must also be within 1° of.
-    WARN("ftimu-replay cannot run this mode (" << e.what() << "): reference = IMU 1 single");
-    *used = "single on IMU 1";
-    o.imu_paths = {paths.front()};
-    o.mode = io::ReplayMode::kSingle;
-    io::run_replay(o);
-  }
+  io::run_replay(o);
   std::map<std::int64_t, Quat> out;
   for (const io::AttitudeRow& r : io::read_attitude_log(o.out_path))
     out[std::llround(r.t * 1e6)] = r.q;
@@ -126,31 +115,27 @@ std::string timeline(const DaemonHarness& h, const std::vector<Received>& rx) {
   return out;
 }
 
-}  // namespace
-
-TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on IMU 2",
-          "[daemon_e2e]") {
-  sim::Scenario s = scenario(4.0);
-  s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=0.5"));
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+// A 4 s flight at 200 Hz with one fault scheduled at t = 2 s, streamed in real time.
+// The daemon's output must match ftimu-replay in the same mode (outside the half
+// second of isolation), name no IMU before the fault, and in the last half second
+// carry the isolation on every datagram (`isolated` says what that looks like).
+void fault_case(DaemonMode mode, ImuProtocol protocol, sim::Scenario s, io::ReplayMode replay_mode,
+                const std::function<bool(const Datagram&)>& isolated) {
+  DaemonHarness h(mode, protocol, s);
   const io::EmulatorStats st = h.run(1.0);
   const std::vector<Received> rx = h.received();
   INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
                        << h.daemon().voter().pair_rejected.load());
   REQUIRE(st.steps == 801);  // t = 0 .. 4 s inclusive
-  // One datagram per set: all of them (UDP on loopback does not lose at this rate).
+  // One datagram per set (UDP on loopback does not lose at this rate).
   CHECK(rx.size() >= 760);  // ~one per set; a loaded machine may merge a few late ones
 
-  std::string ref_kind;
-  const auto ref = replay(h, io::ReplayMode::kDuplex, &ref_kind);
+  const auto ref = replay(h, replay_mode);
   const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
-  INFO("reference: " << ref_kind << ", compared " << c.compared << ", worst " << c.worst_deg
-                     << " deg at t = " << c.worst_t << " s");
+  INFO("compared " << c.compared << ", worst " << c.worst_deg << " deg at t = " << c.worst_t << " s");
   CHECK(c.compared > 500);  // 3 s at 200 Hz compared
   CHECK(c.worst_deg < 1.0);
 
-  // No fault before t = 2 s; after it, the gyro automaton names IMU 2 and the
-  // output comes from IMU 1.
   sim::Flight timing(h.scenario());
   bool false_alarm = false;
   int declared = 0;
@@ -159,18 +144,27 @@ TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on 
     if (k < 0) continue;
     const double t = ns_to_seconds(timing.time_ns(k));
     if (t < 2.0 && r.d.faulty_mask != 0) false_alarm = true;
-    if (t > 3.5) {
-      declared += r.d.faulty_mask == 0x2 &&
-                  r.d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
-                  r.d.source == Datagram::Source::imu1;
-    }
+    if (t > 3.5) declared += isolated(r.d);
   }
   CHECK_FALSE(false_alarm);
   CHECK(declared > 80);  // the last half second: every datagram says so
   REQUIRE(!rx.empty());
-  CHECK(rx.back().d.imu[0].frames == 801);
-  CHECK(rx.back().d.imu[1].frames == 801);
+  for (int i = 0; i < h.daemon().imu_count(); ++i) CHECK(rx.back().d.imu[i].frames == 801);
+  CHECK(rx.back().d.imu_count == h.daemon().imu_count());
   CHECK(h.stop_time() < std::chrono::seconds(1));
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on IMU 2",
+          "[daemon_e2e]") {
+  sim::Scenario s = scenario(4.0);
+  s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=0.5"));
+  fault_case(DaemonMode::kDuplex, ImuProtocol::kMavlink, s, io::ReplayMode::kDuplex,
+             [](const Datagram& d) {
+               return d.faulty_mask == 0x2 && d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
+                      d.source == Datagram::Source::imu1;
+             });
 }
 
 TEST_CASE("daemon e2e: a closed link is a link fault, output goes on; reopened, re-admitted",
@@ -283,36 +277,9 @@ TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on 
           "[daemon_e2e]") {
   sim::Scenario s = scenario(4.0, 5);
   s.faults.push_back(sim::parse_fault("imu=3,sensor=accel,axis=y,type=bias,t=2,value=0.4"));
-  DaemonHarness h(DaemonMode::kTriplexUkf, ImuProtocol::kNative, s);
-  const io::EmulatorStats st = h.run(1.0);
-  const std::vector<Received> rx = h.received();
-  INFO(timeline(h, rx) << h.daemon().stats_line() << "\npair rejected "
-                       << h.daemon().voter().pair_rejected.load());
-  REQUIRE(st.steps == 801);  // t = 0 .. 4 s inclusive
-  CHECK(rx.size() >= 760);   // ~one per set; a loaded machine may merge a few late ones
-  std::string ref_kind;
-  const auto ref = replay(h, io::ReplayMode::kTriplexUkf, &ref_kind);
-  const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
-  INFO("reference: " << ref_kind << ", compared " << c.compared << ", worst " << c.worst_deg
-                     << " deg at t = " << c.worst_t << " s");
-  CHECK(c.compared > 500);  // 3 s at 200 Hz compared
-  CHECK(c.worst_deg < 1.0);
-  sim::Flight timing(h.scenario());
-  int declared = 0;
-  bool false_alarm = false;
-  for (const Received& r : rx) {
-    const std::int64_t k = h.step_of(r.d);
-    if (k < 0) continue;
-    const double t = ns_to_seconds(timing.time_ns(k));
-    if (t < 2.0 && r.d.faulty_mask != 0) false_alarm = true;
-    // (Other automata may name other IMUs too: that is the voter's tuning, checked
-    // against the replay above; here the daemon must carry IMU 3's isolation.)
-    if (t > 3.5)
-      declared += (r.d.faulty_mask & 0x4) != 0 &&
-                  r.d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
-                  r.d.source != Datagram::Source::imu3 && !r.d.imu[2].healthy;
-  }
-  CHECK_FALSE(false_alarm);
-  CHECK(declared > 80);
-  CHECK(rx.back().d.imu_count == 3);
+  fault_case(DaemonMode::kTriplexUkf, ImuProtocol::kNative, s, io::ReplayMode::kTriplexUkf,
+             [](const Datagram& d) {
+               return d.faulty_mask == 0x4 && d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
+                      d.source != Datagram::Source::imu3 && !d.imu[2].healthy;
+             });
 }

@@ -9,37 +9,28 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/evaluation.hpp"
 
 namespace {
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
-}
 
-int main(int argc, char** argv) {
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr const char* kUsage = "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n";
+
+int run(ftimu::cli::Args& args) {
   std::string data = ftimu::io::default_data_dir();
   std::string error_csv, error_trial;
   std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "ftimu-eval: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--data") data = value();
-    else if (a == "--error-csv") error_csv = value();
-    else if (a == "--trial") error_trial = value();
-    else if (a == "--config") config_path = value();
-    else {
-      std::fprintf(stderr, "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n");
-      return 2;
-    }
+  while (args.next()) {
+    if (args.is("--data")) data = args.value();
+    else if (args.is("--error-csv")) error_csv = args.value();
+    else if (args.is("--trial")) error_trial = args.value();
+    else if (args.is("--config")) config_path = args.value();
+    else args.unknown();
   }
-  try {
+  {
     ftimu::FilterConfig config;
     if (!config_path.empty()) config = ftimu::io::load_config(config_path).filter;
     std::printf("| BROAD trial | duration [s] | RMSE total [°] | RMSE inclination [°] | max [°] |\n");
@@ -75,12 +66,10 @@ int main(int argc, char** argv) {
     std::printf("|---|---:|---:|---:|---:|\n");
     std::printf("| px4-auav-x21 (%.0f s) | %zu | %.2f | %.2f | %.2f |\n", px4.duration_s, px4.rows,
                 px4.rms.roll * kDeg, px4.rms.pitch * kDeg, px4.rms.heading * kDeg);
-  } catch (const ftimu::io::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return ftimu::io::ConfigError::exit_code;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftimu-eval: %s\n", e.what());
-    return 1;
   }
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-eval", kUsage, argc, argv, run); }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/imu_emulator.hpp"
 #include "ftimu/io/sim_scenario.hpp"
 
@@ -40,15 +41,7 @@ void on_signal(int) {
   g_stop = true;
 }
 
-double number(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size())
-    throw std::invalid_argument(opt + ": '" + v + "' is not a number");
-  return d;
-}
-
-int run(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   bool use_sim = false, use_pty = false, loop = false;
   std::vector<std::string> logs, devices, symlinks;
   std::string scenario_file, profile;
@@ -58,63 +51,33 @@ int run(int argc, char** argv) {
   double rate = -1, duration = -1;
   long long seed = -1;
   std::vector<ftimu::sim::FaultSpec> faults;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--sim")
-      use_sim = true;
-    else if (a == "--log")
-      logs.push_back(value());
-    else if (a == "--pty")
-      use_pty = true;
-    else if (a == "--link")
-      symlinks.push_back(value());
-    else if (a == "--device")
-      devices.push_back(value());
-    else if (a == "--loop")
-      loop = true;
-    else if (a == "--protocol") {
-      const std::string p = value();
-      if (p == "mavlink")
-        protocol = ftimu::ImuProtocol::kMavlink;
-      else if (p == "native")
-        protocol = ftimu::ImuProtocol::kNative;
-      else
-        throw std::invalid_argument("--protocol must be mavlink or native");
-    } else if (a == "--rate-factor") {
-      factor = number(a, value());
-      if (!(factor > 0 && factor <= 1000))
-        throw std::invalid_argument("--rate-factor must be in (0, 1000]");
-    } else if (a == "--mag-to-gauss")
-      mag_to_gauss = number(a, value());
-    else if (a == "--baud")
-      baud = static_cast<int>(number(a, value()));
-    else if (a == "--scenario")
-      scenario_file = value();
-    else if (a == "--profile")
-      profile = value();
-    else if (a == "--imus")
-      imus = static_cast<int>(number(a, value()));
-    else if (a == "--rate")
-      rate = number(a, value());
-    else if (a == "--duration")
-      duration = number(a, value());
-    else if (a == "--seed")
-      seed = static_cast<long long>(number(a, value()));
-    else if (a == "--fault")
-      faults.push_back(ftimu::sim::parse_fault(value()));
-    else
-      throw std::invalid_argument("unknown option '" + a + "'");
+  while (args.next()) {
+    if (args.is("--sim")) use_sim = true;
+    else if (args.is("--log")) logs.push_back(args.value());
+    else if (args.is("--pty")) use_pty = true;
+    else if (args.is("--link")) symlinks.push_back(args.value());
+    else if (args.is("--device")) devices.push_back(args.value());
+    else if (args.is("--loop")) loop = true;
+    else if (args.is("--protocol")) {
+      const std::string p = args.value();
+      if (p == "mavlink") protocol = ftimu::ImuProtocol::kMavlink;
+      else if (p == "native") protocol = ftimu::ImuProtocol::kNative;
+      else throw ftimu::cli::UsageError("--protocol must be mavlink or native");
+    } else if (args.is("--rate-factor")) factor = args.number(1e-3, 1000.0);
+    else if (args.is("--mag-to-gauss")) mag_to_gauss = args.number(-1e9, 1e9);
+    else if (args.is("--baud")) baud = static_cast<int>(args.integer(50, 100000000));
+    else if (args.is("--scenario")) scenario_file = args.value();
+    else if (args.is("--profile")) profile = args.value();
+    else if (args.is("--imus")) imus = static_cast<int>(args.integer(1, 3));
+    else if (args.is("--rate")) rate = args.number(1.0, 100000.0);
+    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
+    else if (args.is("--seed")) seed = args.integer(0, (1LL << 53));
+    else if (args.is("--fault")) faults.push_back(ftimu::sim::parse_fault(args.value()));
+    else args.unknown();
   }
-  if (use_sim == !logs.empty()) throw std::invalid_argument("give either --sim or --log FILE...");
+  if (use_sim == !logs.empty()) throw ftimu::cli::UsageError("give either --sim or --log FILE...");
   if (use_pty == !devices.empty())
-    throw std::invalid_argument("give either --pty or --device PATH...");
+    throw ftimu::cli::UsageError("give either --pty or --device PATH...");
 
   std::unique_ptr<ftimu::io::SampleSource> source;
   if (use_sim) {
@@ -122,7 +85,7 @@ int run(int argc, char** argv) {
     if (!scenario_file.empty()) s = ftimu::io::load_sim_scenario(scenario_file);
     if (!profile.empty()) {
       const auto kind = ftimu::sim::profile_kind_from_string(profile);
-      if (!kind) throw std::invalid_argument("--profile: unknown profile '" + profile + "'");
+      if (!kind) throw ftimu::cli::UsageError("--profile: unknown profile '" + profile + "'");
       s.profile = ftimu::sim::ProfileSpec{};
       s.profile.kind = *kind;
     }
@@ -177,14 +140,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ftimu-imu-emu: %s\n%s", e.what(), kUsage);
-    return 64;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftimu-imu-emu: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-imu-emu", kUsage, argc, argv, run); }

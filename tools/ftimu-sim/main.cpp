@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/sim_scenario.hpp"
 #include "ftimu/sim/flight.hpp"
@@ -29,26 +31,7 @@ constexpr const char* kUsage =
     "sawtooth|zero|frozen|noise|spikes|dropout|stall), t, t_end, value, period, rate,\n"
     "probability, duration. Units: accel g, gyro rad/s, mag |M_E|; slopes per second.\n";
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double to_double(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size())
-    throw UsageError(opt + ": '" + v + "' is not a number");
-  return d;
-}
-
-std::uint64_t to_u64(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const unsigned long long u = std::strtoull(v.c_str(), &end, 10);
-  if (v.empty() || v[0] == '-' || end != v.c_str() + v.size()) {
-    throw UsageError(opt + ": '" + v + "' is not a non-negative integer");
-  }
-  return u;
-}
+using ftimu::cli::UsageError;
 
 void write_truth(ftimu::io::CsvWriter& w, const ftimu::sim::TruthState& t) {
   char buf[320];
@@ -79,7 +62,7 @@ class Progress {
   int last_ = -1;
 };
 
-int run(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   ftimu::sim::Scenario scenario;
   std::string out_dir, scenario_file, profile;
   std::vector<ftimu::sim::FaultSpec> faults;
@@ -89,60 +72,35 @@ int run(int argc, char** argv) {
   bool have_seed = false;
   std::uint64_t seed = 0;
 
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--scenario") {
-      scenario_file = value();
-    } else if (a == "--profile") {
-      profile = value();
-      if (!ftimu::sim::profile_kind_from_string(profile)) {
-        throw UsageError("--profile: '" + profile +
-                         "' is not paper, aggressive, hover or setpoints");
-      }
-    } else if (a == "--imus") {
-      const double d = to_double(a, value());
-      if (d != 1 && d != 2 && d != 3) throw UsageError("--imus must be 1, 2 or 3");
-      imus = static_cast<int>(d);
-    } else if (a == "--rate") {
-      rate = to_double(a, value());
-      if (!(rate >= 1.0 && rate <= 10000.0)) throw UsageError("--rate must be in [1, 10000] Hz");
-    } else if (a == "--duration") {
-      duration = to_double(a, value());
-      if (!(duration > 0.0 && duration <= 86400.0))
-        throw UsageError("--duration must be in (0, 86400] s");
-    } else if (a == "--seed") {
-      seed = to_u64(a, value());
+  while (args.next()) {
+    if (args.is("--scenario")) {
+      scenario_file = args.value();
+    } else if (args.is("--profile")) {
+      profile = args.value();
+      if (!ftimu::sim::profile_kind_from_string(profile))
+        throw UsageError("--profile: '" + profile + "' is not paper, aggressive, hover or setpoints");
+    } else if (args.is("--imus")) {
+      imus = static_cast<int>(args.integer(1, 3));
+    } else if (args.is("--rate")) {
+      rate = args.number(1.0, 10000.0);  // Hz
+    } else if (args.is("--duration")) {
+      duration = args.number(1e-3, 86400.0);  // s
+    } else if (args.is("--seed")) {
+      seed = static_cast<std::uint64_t>(args.integer(0, std::numeric_limits<long long>::max()));
       have_seed = true;
-    } else if (a == "--fault") {
-      try {
-        faults.push_back(ftimu::sim::parse_fault(value()));
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
-      }
-    } else if (a == "--out") {
-      out_dir = value();
-    } else if (a == "--gzip") {
+    } else if (args.is("--fault")) {
+      faults.push_back(ftimu::sim::parse_fault(args.value()));
+    } else if (args.is("--out")) {
+      out_dir = args.value();
+    } else if (args.is("--gzip")) {
       gzip = true;
     } else {
-      throw UsageError("unknown option '" + a + "'");
+      args.unknown();
     }
   }
   if (out_dir.empty()) throw UsageError("--out DIR is required");
 
-  if (!scenario_file.empty()) {
-    try {
-      scenario = ftimu::io::load_sim_scenario(scenario_file);
-    } catch (const ftimu::io::ScenarioError& e) {
-      throw UsageError(e.what());
-    }
-  }
+  if (!scenario_file.empty()) scenario = ftimu::io::load_sim_scenario(scenario_file);
   if (!profile.empty()) {
     const auto kind = *ftimu::sim::profile_kind_from_string(profile);
     if (kind != scenario.profile.kind) {
@@ -156,12 +114,7 @@ int run(int argc, char** argv) {
   if (have_seed) scenario.seed = seed;
   scenario.faults.insert(scenario.faults.end(), faults.begin(), faults.end());
 
-  std::unique_ptr<ftimu::sim::Flight> flight;
-  try {
-    flight = std::make_unique<ftimu::sim::Flight>(scenario);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  auto flight = std::make_unique<ftimu::sim::Flight>(scenario);  // invalid_argument: a usage error
 
   std::filesystem::create_directories(out_dir);
   const std::string ext = gzip ? ".csv.gz" : ".csv";
@@ -200,15 +153,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "ftimu-sim: %s\n", e.what());
-    std::fputs("(ftimu-sim --help for usage)\n", stderr);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftimu-sim: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-sim", kUsage, argc, argv, run); }

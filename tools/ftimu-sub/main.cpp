@@ -11,6 +11,7 @@
 #include <deque>
 #include <string>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/client.hpp"
 
 namespace {
@@ -143,35 +144,17 @@ void draw(const ftimu::Datagram& d, double rate, const ftimu::client::Subscriber
   std::fflush(stdout);
 }
 
-int run(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   ftimu::client::SubscriberOptions opt;
   bool csv = false;
   double duration = -1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--port") {
-      const int p = std::atoi(value().c_str());
-      if (p < 1 || p > 65535) throw std::invalid_argument("--port must be in 1..65535");
-      opt.port = static_cast<std::uint16_t>(p);
-    } else if (a == "--bind") {
-      opt.bind_address = value();
-    } else if (a == "--group") {
-      opt.multicast_group = value();
-    } else if (a == "--csv") {
-      csv = true;
-    } else if (a == "--duration") {
-      duration = std::atof(value().c_str());
-      if (!(duration > 0)) throw std::invalid_argument("--duration must be > 0");
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "'");
-    }
+  while (args.next()) {
+    if (args.is("--port")) opt.port = static_cast<std::uint16_t>(args.integer(1, 65535));
+    else if (args.is("--bind")) opt.bind_address = args.value();
+    else if (args.is("--group")) opt.multicast_group = args.value();
+    else if (args.is("--csv")) csv = true;
+    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
+    else args.unknown();
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -237,14 +220,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ftimu-sub: %s\n%s", e.what(), kUsage);
-    return 64;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftimu-sub: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-sub", kUsage, argc, argv, run); }

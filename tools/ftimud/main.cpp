@@ -12,6 +12,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/daemon.hpp"
 #include "ftimu/io/sim_imus.hpp"
@@ -29,46 +30,24 @@ constexpr const char* kUsage =
     "                  \"imu=2,sensor=gyro,axis=x,type=bias,t=10,value=1.74\" (t: s after start)\n"
     "  --check-config  validate the configuration and exit (0 ok, 78 invalid)\n";
 
-constexpr int kExitUsage = 64;  // EX_USAGE
-
-int run(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   std::string config_path;
   bool simulate = false, check = false;
   std::vector<ftimu::sim::FaultSpec> faults;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--config") {
-      config_path = value();
-    } else if (a == "--simulate") {
-      simulate = true;
-    } else if (a == "--fault") {
-      faults.push_back(ftimu::sim::parse_fault(value()));
-    } else if (a == "--check-config") {
-      check = true;
-    } else {
-      throw std::invalid_argument("unknown option '" + a + "'");
-    }
+  while (args.next()) {
+    if (args.is("--config")) config_path = args.value();
+    else if (args.is("--simulate")) simulate = true;
+    else if (args.is("--fault")) faults.push_back(ftimu::sim::parse_fault(args.value()));
+    else if (args.is("--check-config")) check = true;
+    else args.unknown();
   }
-  if (config_path.empty()) throw std::invalid_argument("--config FILE is required");
-  if (!faults.empty() && !simulate) throw std::invalid_argument("--fault needs --simulate");
+  if (config_path.empty()) throw ftimu::cli::UsageError("--config FILE is required");
+  if (!faults.empty() && !simulate) throw ftimu::cli::UsageError("--fault needs --simulate");
 
-  ftimu::Config config;
-  try {
-    config = ftimu::io::load_config(config_path);
-    if (config.daemon.devices.empty() && !simulate) {
-      throw ftimu::io::ConfigError({{config_path, 0, 0, "daemon.devices",
-                                     "no IMU devices configured (only --simulate runs without)"}});
-    }
-  } catch (const ftimu::io::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return ftimu::io::ConfigError::exit_code;
+  ftimu::Config config = ftimu::io::load_config(config_path);
+  if (config.daemon.devices.empty() && !simulate) {
+    throw ftimu::io::ConfigError({{config_path, 0, 0, "daemon.devices",
+                                   "no IMU devices configured (only --simulate runs without)"}});
   }
   if (check) {
     std::printf("%s: ok\n", config_path.c_str());
@@ -120,17 +99,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ftimud: %s\n%s", e.what(), kUsage);
-    return kExitUsage;
-  } catch (const ftimu::io::ScenarioError& e) {
-    std::fprintf(stderr, "ftimud: %s\n", e.what());
-    return ftimu::io::ConfigError::exit_code;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ftimud: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimud", kUsage, argc, argv, run); }
