@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FTIMU_SANITIZE_ADDRESS "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FTIMU_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(FTIMU_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(FTIMU_EIGEN_SIMD "Let Eigen use explicit SIMD (slower for the filter on x86-64; measure on your target)" OFF)
 
 if(FTIMU_SANITIZE_ADDRESS AND FTIMU_SANITIZE_THREAD)
   message(FATAL_ERROR "ASan and TSan cannot be combined; pick one")
@@ -59,12 +60,14 @@ endfunction()
 # Layer 1, core: pure (no I/O, no threads, no allocation on the step path).
 ftimu_layer(ftimu_core core)
 target_link_libraries(ftimu_core PUBLIC Eigen3::Eigen)
-# Eigen's explicit SIMD is off: at the filter's sizes (3-13) GCC assembles vectors
-# from scalar stores and reloads them as 16-byte packets, and the failed
-# store-to-load forwarding costs more than the packets save (ftimu-bench-ukf: full
-# step 1.69 -> 1.21 us, predict 0.93 -> 0.49 us; docs/BENCHMARKS.md). PUBLIC, so every
-# translation unit that sees our Eigen types agrees on the same Eigen configuration.
-target_compile_definitions(ftimu_core PUBLIC EIGEN_DONT_VECTORIZE)
+# Eigen's explicit SIMD is off by default: at the filter's sizes (3-13) GCC assembles
+# vectors from scalar stores and reloads them as 16-byte packets, and the failed
+# store-to-load forwarding costs more than the packets save (ftimu-bench-ukf, side by
+# side in docs/BENCHMARKS.md). PUBLIC, so every translation unit that sees our Eigen
+# types agrees on one Eigen configuration.
+if(NOT FTIMU_EIGEN_SIMD)
+  target_compile_definitions(ftimu_core PUBLIC EIGEN_DONT_VECTORIZE)
+endif()
 
 # Layer 2, sim: flights, sensor-error models, fault injection.
 ftimu_layer(ftimu_sim sim)
@@ -101,6 +104,10 @@ if(FTIMU_BUILD_TESTS)
   target_compile_definitions(ftimu_tests PRIVATE
     FTIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FTIMU_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(ftimu_tests
+  # The end-to-end tests run the daemon in real time and measure its timing: they
+  # run one at a time, with no other test competing for the two cores of CI.
+  catch_discover_tests(ftimu_tests TEST_SPEC "~[daemon_e2e]~[ftimud]" TEST_LIST ftimu_unit_tests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  catch_discover_tests(ftimu_tests TEST_SPEC "[daemon_e2e],[ftimud]" TEST_LIST ftimu_e2e_tests
+    PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
 endif()

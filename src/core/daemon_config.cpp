@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "ftimu/core/range_check.hpp"
+
 namespace ftimu {
 
 int imu_count(DaemonMode mode) {
@@ -21,12 +23,6 @@ int imu_count(DaemonMode mode) {
 }
 
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 bool is_ipv4(const std::string& s) {
   int parts = 0;
@@ -52,22 +48,16 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
   auto bad = [&](const std::string& key, const std::string& msg) {
     out.push_back({prefix + "." + key, msg});
   };
-  auto positive = [&](const std::string& key, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi && std::isfinite(v)))
-      bad(key, "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(v));
-  };
-  positive("sample_rate", c.sample_rate, 1.0, 10000.0);
-  positive("link_timeout", c.link_timeout, 0.001, 10.0);
-  positive("idle_output_period", c.idle_output_period, 0.001, 10.0);
-  positive("reopen_backoff_min", c.reopen_backoff_min, 0.001, 60.0);
-  positive("reopen_backoff_max", c.reopen_backoff_max, 0.001, 600.0);
-  if (c.reopen_backoff_max < c.reopen_backoff_min)
-    bad("reopen_backoff_max", "must be >= reopen_backoff_min (" + num(c.reopen_backoff_min) +
-                                  "), got " + num(c.reopen_backoff_max));
+  RangeChecker check(out, prefix);
+  check.closed("sample_rate", c.sample_rate, 1.0, 10000.0, "[1, 10000]");  // Hz
+  check.closed("link_timeout", c.link_timeout, 0.001, 10.0, "[0.001, 10]");  // s
+  check.closed("idle_output_period", c.idle_output_period, 0.001, 10.0, "[0.001, 10]");
+  check.closed("reopen_backoff_min", c.reopen_backoff_min, 0.001, 60.0, "[0.001, 60]");
+  check.closed("reopen_backoff_max", c.reopen_backoff_max, 0.001, 600.0, "[0.001, 600]");
+  check.not_above("reopen_backoff_min", c.reopen_backoff_min, "reopen_backoff_max", c.reopen_backoff_max);
   if (c.realtime_priority < 0 || c.realtime_priority > 99)
     bad("realtime_priority", "must be in [0, 99], got " + std::to_string(c.realtime_priority));
-  if (!(c.stats_period >= 0.0 && c.stats_period <= 86400.0))
-    bad("stats_period", "must be in [0, 86400] s, got " + num(c.stats_period));
+  check.closed("stats_period", c.stats_period, 0.0, 86400.0, "[0, 86400]");
   static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "off"};
   if (std::none_of(std::begin(kLevels), std::end(kLevels),
                    [&](const char* l) { return c.log_level == l; }))

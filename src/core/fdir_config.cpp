@@ -7,44 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ftimu/core/range_check.hpp"
+
 namespace ftimu {
 namespace {
 
-std::string number(double v) {
-  char buf[32];
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v || std::isnan(v)) break;
-  }
-  return buf;
-}
-
-class Checker {
- public:
-  Checker(std::vector<ConfigIssue>& issues, const std::string& prefix)
-      : issues_(issues), prefix_(prefix.empty() ? prefix : prefix + ".") {}
-  void fail(const std::string& key, const std::string& what, double v) {
-    issues_.push_back({prefix_ + key, what + ", got " + number(v)});
-  }
-  void positive(const std::string& key, double v) {
-    if (!(v > 0.0 && std::isfinite(v))) fail(key, "must be > 0 and finite", v);
-  }
-  void non_negative(const std::string& key, double v) {
-    if (!(v >= 0.0 && std::isfinite(v))) fail(key, "must be >= 0 and finite", v);
-  }
-  void closed(const std::string& key, double v, double lo, double hi, const char* range) {
-    if (!(v >= lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
-  }
-  // Hysteresis of the paper (δ_Z1 ≥ δ_Z2, δ_Z3 ≥ δ_Z4): a clear bound above the
-  // alert bound would let one reading both raise and clear the alert.
-  void not_above(const std::string& key, double v, const std::string& other, double bound) {
-    if (v > bound) fail(key, "must be <= " + prefix_ + other + " (" + number(bound) + ")", v);
-  }
-
- private:
-  std::vector<ConfigIssue>& issues_;
-  std::string prefix_;
-};
+using Checker = RangeChecker;
 
 void check_sensor(Checker& c, const std::string& s, const SensorFdirConfig& z) {
   c.positive(s + ".alert_threshold", z.alert_threshold);

@@ -6,43 +6,14 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ftimu/core/range_check.hpp"
+
 #include "ftimu/core/rotation.hpp"
 
 namespace ftimu {
 namespace {
 
-// Shortest text that reads back as the same double, so "got 0.05" quotes the user.
-std::string number(double v) {
-  char buf[32];
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v || std::isnan(v)) break;
-  }
-  return buf;
-}
-
-class Checker {
- public:
-  Checker(std::vector<ConfigIssue>& issues, const std::string& prefix)
-      : issues_(issues), prefix_(prefix.empty() ? prefix : prefix + ".") {}
-
-  void fail(const std::string& key, const std::string& what, double v) {
-    issues_.push_back({prefix_ + key, what + ", got " + number(v)});
-  }
-  void positive(const std::string& key, double v) {
-    if (!(v > 0.0 && std::isfinite(v))) fail(key, "must be > 0 and finite", v);
-  }
-  void non_negative(const std::string& key, double v) {
-    if (!(v >= 0.0 && std::isfinite(v))) fail(key, "must be >= 0 and finite", v);
-  }
-  void closed(const std::string& key, double v, double lo, double hi, const char* range) {
-    if (!(v >= lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
-  }
-
- private:
-  std::vector<ConfigIssue>& issues_;
-  std::string prefix_;
-};
+using Checker = RangeChecker;
 
 }  // namespace
 
@@ -84,11 +55,11 @@ std::vector<ConfigIssue> validate(const FilterConfig& c, const std::string& pref
   // de-weighting band entirely: every mildly disturbed sample would be thrown away.
   if (c.mag_reject_norm <= c.mag_norm_tolerance)
     check.fail("mag_reject_norm",
-               "must exceed mag_norm_tolerance (" + number(c.mag_norm_tolerance) + ")",
+               "must exceed mag_norm_tolerance (" + shortest_number(c.mag_norm_tolerance) + ")",
                c.mag_reject_norm);
   if (c.mag_reject_dip <= c.mag_dip_tolerance)
     check.fail("mag_reject_dip",
-               "must exceed mag_dip_tolerance (" + number(c.mag_dip_tolerance) + ")",
+               "must exceed mag_dip_tolerance (" + shortest_number(c.mag_dip_tolerance) + ")",
                c.mag_reject_dip);
 
   // σ beyond π is no longer an angle uncertainty: the sigma points would wrap around.
