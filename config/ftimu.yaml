@@ -77,6 +77,9 @@ fdir:
     recover_threshold: 0.25  # m/s^2, (0, fault_threshold]
     probation: 2.0           # s, >= 0
     stuck_window: 0.1        # s, >= 0
+    relative_threshold: 0.05  # 1, [0, 0.25]: alert/clear thresholds grow by this times
+                             # |f - f0| (f0: specific force where the offset was learned):
+                             # scale factor, cross-axis and mounting of two parts.
   gyro:
     alert_threshold: 0.08    # rad/s, > 0: bias-corrected rates (G - b_0) differ by more.
     alert_window: 0.02       # s, >= 0
@@ -88,6 +91,8 @@ fdir:
     recover_threshold: 0.015  # |M_E|, (0, fault_threshold]
     probation: 2.0           # s, >= 0
     stuck_window: 0.1        # s, >= 0
+    relative_threshold: 0.05  # 1, [0, 0.25]: alert/clear thresholds grow by this times
+                             # |w - w0| (w0 ~ 0: the rate where the offset was learned).
   mag:
     alert_threshold: 0.1     # |M_E|, > 0: fields differ by more (after their learned offset).
     alert_window: 0.02       # s, >= 0
@@ -98,6 +103,9 @@ fdir:
     recover_threshold: 0.04  # |M_E|, (0, fault_threshold]
     probation: 2.0           # s, >= 0
     stuck_window: 0.15       # s, >= 0 (the magnetometer runs slower: fewer samples per s)
+    relative_threshold: 0.08  # 1, [0, 0.25]: as for accel/gyro, times |m - m0| in |M_E|
+                             # (m0: the field where the offset was learned): soft iron and
+                             # the motor-current field, which follows thrust.
     norm_fault_threshold: 0.12    # |M_E|, > 0: eq. 30, | |M_i| - |M_E| | beyond it ...
     norm_fault_window: 0.05       # s, >= 0: ... for this long: fault on IMU i.
     norm_recover_threshold: 0.06  # |M_E|, (0, norm_fault_threshold]: eq. 31, re-admission.

@@ -204,7 +204,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
            a.clear_threshold == b.clear_threshold && a.clear_window == b.clear_window &&
            a.fault_threshold == b.fault_threshold && a.fault_window == b.fault_window &&
            a.recover_threshold == b.recover_threshold && a.probation == b.probation &&
-           a.stuck_window == b.stuck_window;
+           a.stuck_window == b.stuck_window && a.relative_threshold == b.relative_threshold;
   };
   CHECK(same(c.fdir.accel, d.accel));
   CHECK(same(c.fdir.gyro, d.gyro));
@@ -232,7 +232,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.pairing.tolerance == PairingConfig{}.tolerance);
   CHECK(c.pairing.max_wait == PairingConfig{}.max_wait);
   // Trip-wire: a new field changes the size; bind, document, validate and check it.
-  CHECK(sizeof(FdirConfig) == 47 * sizeof(double));
+  CHECK(sizeof(FdirConfig) == 50 * sizeof(double));
   CHECK(validate(d).empty());
 }
 

@@ -57,6 +57,9 @@ void check_sensor(Checker& c, const std::string& s, const SensorFdirConfig& z) {
   c.positive(s + ".recover_threshold", z.recover_threshold);
   c.non_negative(s + ".probation", z.probation);
   c.non_negative(s + ".stuck_window", z.stuck_window);
+  // A tolerance of a quarter of the reading would blind detection; MEMS parts of
+  // one type differ by a few %.
+  c.closed(s + ".relative_threshold", z.relative_threshold, 0.0, 0.25, "[0, 0.25]");
   c.not_above(s + ".clear_threshold", z.clear_threshold, s + ".alert_threshold", z.alert_threshold);
   c.not_above(s + ".recover_threshold", z.recover_threshold, s + ".fault_threshold",
               z.fault_threshold);

@@ -54,17 +54,22 @@ std::uint8_t FaultTolerantVoter::usable_mask() const {
   return m;
 }
 
+// Link Normal or Alert (not stalled, not lossy).
+std::uint8_t FaultTolerantVoter::link_healthy_mask() const {
+  std::uint8_t m = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    const MonitorState st = links_[static_cast<std::size_t>(i)].state;
+    if (st == MonitorState::kNormal || st == MonitorState::kAlert)
+      m |= static_cast<std::uint8_t>(1u << i);
+  }
+  return m;
+}
+
 // Not isolated by any automaton, link included.
 std::uint8_t FaultTolerantVoter::healthy_mask() const {
   std::uint8_t faulty = 0;
   for (const auto& a : automata_) faulty |= a.faulty;
-  for (int i = 0; i < imu_count_; ++i) {
-    const MonitorState st = links_[static_cast<std::size_t>(i)].state;
-    if (st != MonitorState::kNormal && st != MonitorState::kAlert)
-      faulty |= static_cast<std::uint8_t>(1u << i);
-  }
-  const std::uint8_t all = static_cast<std::uint8_t>((1u << imu_count_) - 1u);
-  return all & static_cast<std::uint8_t>(~faulty);
+  return link_healthy_mask() & static_cast<std::uint8_t>(~faulty);
 }
 
 // A recovered IMU rejoins only when its filter's tilt (the direction of gravity in

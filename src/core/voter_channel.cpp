@@ -104,40 +104,90 @@ void FaultTolerantVoter::update_biases() {
 // mounting: a few tenths of m/s² and a few % of |M_E| for MEMS parts) is learned
 // as each IMU's departure from their mean, while the automaton is Normal and
 // agreeing; a running mean at first, then a low-pass of offset_time_constant.
+// Per sensor, over the IMUs that sensor's automaton compares (not isolated by it,
+// link up): a fault of another sensor of IMU i says nothing about this sensor of
+// IMU i, which that automaton keeps comparing, so its offset must stay on the same
+// footing as the others' (otherwise an accelerometer fault on one IMU would shift
+// the gyro offsets of the others against its own).
 void FaultTolerantVoter::update_offsets() {
-  std::uint8_t m = usable_mask() & healthy_mask();
-  int n = 0;
-  Vec3 mean_a = Vec3::Zero(), mean_m = Vec3::Zero(), mean_g = Vec3::Zero();
-  bool mag_all = true;
-  for (int i = 0; i < imu_count_; ++i) {
-    if (!(m >> i & 1) || !ch_[static_cast<std::size_t>(i)].present) continue;
-    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    mean_a += c.frame.sample.accel;
-    mean_g += c.frame.sample.gyro;
-    if (c.frame.sample.mag_valid && c.field_norm > 0.0)
-      mean_m += c.frame.sample.mag / c.field_norm;
-    else
-      mag_all = false;
-    ++n;
+  const std::uint8_t base = usable_mask() & link_healthy_mask();
+  for (int z = 0; z < 3; ++z) {
+    const Sensor s = static_cast<Sensor>(z);
+    const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
+    if (a.state != MonitorState::kNormal || !a.agreeing) continue;
+    const std::uint8_t m = base & static_cast<std::uint8_t>(~a.faulty);
+    int n = 0;
+    Vec3 mean = Vec3::Zero();
+    bool complete = true;
+    for (int i = 0; i < imu_count_; ++i) {
+      if (!(m >> i & 1)) continue;
+      const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      if (s == Sensor::kAccel) {
+        mean += c.frame.sample.accel;
+      } else if (s == Sensor::kGyro) {
+        mean += c.frame.sample.gyro;
+      } else if (c.frame.sample.mag_valid && c.field_norm > 0.0) {
+        mean += c.frame.sample.mag / c.field_norm;
+      } else {
+        complete = false;
+      }
+      ++n;
+    }
+    if (n < 2 || !complete) continue;
+    mean /= n;
+    for (int i = 0; i < imu_count_; ++i) {
+      if (!(m >> i & 1)) continue;
+      detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      const double g = std::min(
+          1.0, c.dt / std::min(config_.offset_time_constant, std::max(c.offset_age + c.dt, c.dt)));
+      if (s == Sensor::kAccel) {
+        c.accel_offset += g * ((c.frame.sample.accel - mean) - c.accel_offset);
+        c.accel_op += g * (c.frame.sample.accel - c.accel_op);
+      } else if (s == Sensor::kGyro) {
+        c.gyro_offset += g * ((c.frame.sample.gyro - mean) - c.gyro_offset);
+        c.gyro_op += g * (c.frame.sample.gyro - c.gyro_op);
+      } else {
+        const Vec3 mi = c.frame.sample.mag / c.field_norm;
+        if (c.mag_op.isZero()) c.mag_op = mi;  // the magnetometer may start later
+        c.mag_offset += g * ((mi - mean) - c.mag_offset);
+        c.mag_op += g * (mi - c.mag_op);
+      }
+    }
   }
-  if (n < 2 || n != std::popcount(m)) return;
-  mean_a /= n;
-  mean_m /= n;
-  mean_g /= n;
-  const bool learn_a = automata_[0].state == MonitorState::kNormal && automata_[0].agreeing;
-  const bool learn_g = automata_[1].state == MonitorState::kNormal && automata_[1].agreeing;
-  const bool learn_m =
-      mag_all && automata_[2].state == MonitorState::kNormal && automata_[2].agreeing;
-  for (int i = 0; i < imu_count_; ++i) {
-    if (!(m >> i & 1)) continue;
-    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    c.offset_age += c.dt;
-    const double g =
-        std::min(1.0, c.dt / std::min(config_.offset_time_constant, std::max(c.offset_age, c.dt)));
-    if (learn_a) c.accel_offset += g * ((c.frame.sample.accel - mean_a) - c.accel_offset);
-    if (learn_g) c.gyro_offset += g * ((c.frame.sample.gyro - mean_g) - c.gyro_offset);
-    if (learn_m) c.mag_offset += g * ((c.frame.sample.mag / c.field_norm - mean_m) - c.mag_offset);
+  for (int i = 0; i < imu_count_; ++i)
+    if (base >> i & 1) ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
+
+}
+
+double FaultTolerantVoter::departure(Sensor s, int i) const {
+  const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+  switch (s) {
+    case Sensor::kAccel:
+      return (c.frame.sample.accel - c.accel_op).norm();
+    case Sensor::kGyro:
+      return (c.frame.sample.gyro - c.gyro_op).norm();
+    case Sensor::kMag:
+      return c.field_norm > 0.0 ? (c.frame.sample.mag / c.field_norm - c.mag_op).norm() : 0.0;
+    case Sensor::kLink:
+      break;
   }
+  return 0.0;
+}
+
+double FaultTolerantVoter::relative_threshold(Sensor s) const {
+  return s == Sensor::kAccel  ? config_.accel.relative_threshold
+         : s == Sensor::kGyro ? config_.gyro.relative_threshold
+         : s == Sensor::kMag  ? config_.mag.relative_threshold
+                              : 0.0;
+}
+
+double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {
+  const double d = (sensor_reading(s, i) - sensor_reading(s, j)).norm();
+  const double rel = relative_threshold(s);
+  if (rel <= 0.0) return d;
+  // The smaller departure: a faulty reading (a bias, a drift) cannot widen the
+  // tolerance it is judged by, and a zeroed one narrows it.
+  return std::max(0.0, d - rel * std::min(departure(s, i), departure(s, j)));
 }
 
 Vec3 FaultTolerantVoter::sensor_reading(Sensor s, int i) const {

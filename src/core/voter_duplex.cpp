@@ -42,20 +42,24 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     const bool stuck = s == Sensor::kAccel  ? c.accel_stuck
                        : s == Sensor::kGyro ? c.gyro_stuck
                                             : c.mag_stuck;
+    // Eq. 30 only once the magnetometers disagree (not in Normal): a field-norm
+    // change that both IMUs see alike (motor currents, a nearby magnet) never
+    // isolates one of them.
     const bool norm_bad =
-        s == Sensor::kMag && c.mag_norm_bad.since_ns >= 0 &&
+        s == Sensor::kMag && a.state != MonitorState::kNormal && c.mag_norm_bad.since_ns >= 0 &&
         t - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
     if (stuck || norm_bad) direct |= static_cast<std::uint8_t>(1u << i);
     if (s == Sensor::kMag && (active >> i & 1) && !c.frame.sample.mag_valid) fresh = false;
   }
 
-  // Eqs. 24-29: the largest pairwise distance of the offset-free readings.
+  // Eqs. 24-29: the largest pairwise distance of the offset-free readings, less the
+  // part tolerance that grows with the reading (pair_disagreement).
   double d = 0.0;
   if (fresh) {
     for (int i = 0; i < imu_count_; ++i)
       for (int j = i + 1; j < imu_count_; ++j)
         if ((active >> i & 1) && (active >> j & 1))
-          d = std::max(d, (sensor_reading(s, i) - sensor_reading(s, j)).norm());
+          d = std::max(d, pair_disagreement(s, i, j));
     a.disagreement = d;
   }
   const bool exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;
@@ -194,7 +198,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
         int others = 0;
         for (int j = 0; j < imu_count_; ++j) {
           if (j == i || !(active >> j & 1)) continue;
-          di = std::max(di, (sensor_reading(s, i) - sensor_reading(s, j)).norm());
+          di = std::max(di, pair_disagreement(s, i, j));
           ++others;
         }
         if (others > 0) ok = ok && di <= cfg.clear_threshold;

@@ -129,8 +129,12 @@ void FaultTolerantVoter::publish() {
     out_state_.last_t_ns = t_ns_;
     return;
   }
-  o.status =
-      undecidable || (imu_count_ > 1 && nh == 1) ? OutputStatus::kDegraded : OutputStatus::kOk;
+  // Degraded (docs/PROTOCOL.md: "a fault is isolated or suspected, output still
+  // valid"): any automaton Undecidable, any IMU isolated (redundancy reduced, in
+  // every mode: one of two in duplex, one of three in triplex), or one IMU left.
+  o.status = undecidable || o.faulty_mask != 0 || (imu_count_ > 1 && nh == 1)
+                 ? OutputStatus::kDegraded
+                 : OutputStatus::kOk;
 
   std::array<Quat, kMaxImus> q;
   q.fill(Quat::Identity());

@@ -42,7 +42,10 @@ void FaultTolerantVoter::step_triplex(Sensor s) {
       far = idx[1], voted = 0.5 * (z0 + z2), zf = z1;
     else if (d12 < d01 && d12 < d02)
       far = idx[0], voted = 0.5 * (z1 + z2), zf = z0;
-    const double dist = (zf - voted).norm();
+    // Part tolerance (relative_threshold of the sensor, as in duplex): the
+    // smallest departure of the three from their learned operating point.
+    const double dep = std::min({departure(s, idx[0]), departure(s, idx[1]), departure(s, idx[2])});
+    const double dist = std::max(0.0, (zf - voted).norm() - relative_threshold(s) * dep);
     a.disagreement = dist;
     a.statistic[static_cast<std::size_t>(far)] = dist;
     const bool exceed = dist > thr;
@@ -59,7 +62,7 @@ void FaultTolerantVoter::step_triplex(Sensor s) {
     }
   } else if (n == 2) {
     // Two left cannot outvote each other: a lasting disagreement is undecidable.
-    const double dist = (sensor_reading(s, idx[0]) - sensor_reading(s, idx[1])).norm();
+    const double dist = pair_disagreement(s, idx[0], idx[1]);
     a.disagreement = dist;
     const bool exceed = dist > thr;
     a.agreeing = !exceed;
@@ -80,7 +83,11 @@ void FaultTolerantVoter::step_triplex(Sensor s) {
     int m = 0;
     for (int k = 0; k < n; ++k) ref += sensor_reading(s, idx[k]), ++m;
     bool ok = m > 0 && (usable >> i & 1) && readmittable(i);
-    if (ok) ok = (sensor_reading(s, i) - ref / m).norm() <= 0.5 * thr;
+    if (ok) {
+      double dep = departure(s, i);
+      for (int k = 0; k < n; ++k) dep = std::min(dep, departure(s, idx[k]));
+      ok = (sensor_reading(s, i) - ref / m).norm() - relative_threshold(s) * dep <= 0.5 * thr;
+    }
     const SensorFdirConfig& zc = s == Sensor::kAccel  ? config_.accel
                                  : s == Sensor::kGyro ? config_.gyro
                                                       : config_.mag;

@@ -87,6 +87,7 @@ void bind(MapBinder& m, SensorFdirConfig& c) {
   m.field("recover_threshold", c.recover_threshold);
   m.field("probation", c.probation);
   m.field("stuck_window", c.stuck_window);
+  m.field("relative_threshold", c.relative_threshold);
 }
 
 void bind(MapBinder& m, MagFdirConfig& c) {

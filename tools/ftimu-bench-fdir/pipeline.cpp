@@ -1,6 +1,8 @@
 #include "pipeline.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "ftimu/core/attitude_filter.hpp"
 #include "ftimu/sim/flight.hpp"
@@ -21,6 +23,9 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   FaultTolerantVoter tukf(3, VoteMode::kTriplexUkf, config.fdir);
   std::array<FaultTolerantVoter*, kModes> voters{&duplex, &triplex, &tukf};
   RunResult r;
+  // Diagnostics: FTIMU_FDIR_TRACE=<mode 0-2> prints that mode's transitions.
+  const char* trace_env = std::getenv("FTIMU_FDIR_TRACE");
+  const int trace_mode = trace_env ? std::atoi(trace_env) : -1;
   sim::FlightStep step;
   std::size_t k = 0;
   if (record)
@@ -46,8 +51,22 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
         const VotedAttitude& v = voters[static_cast<std::size_t>(m)]->step(s);
         ModeResult& mr = r.mode[static_cast<std::size_t>(m)];
         const std::uint8_t faulty = m == 0 ? duplex_faulty : spec.faulty_mask;
-        for (const MonitorEvent& e : voters[static_cast<std::size_t>(m)]->events())
+        for (const MonitorEvent& e : voters[static_cast<std::size_t>(m)]->events()) {
           if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++mr.alerts;
+          if (trace_mode == m) {
+            const FaultTolerantVoter& vv = *voters[static_cast<std::size_t>(m)];
+            const Sensor es = e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor;
+            std::fprintf(stderr,
+                         "TRACE seed %llu prof %d tf %.2f mask %d | t %.3f s%d %d->%d imu %d d=%.4f "
+                         "st=[%.4f %.4f %.4f]\n",
+                         static_cast<unsigned long long>(spec.scenario.seed),
+                         static_cast<int>(spec.scenario.profile.kind), spec.t_fault,
+                         spec.faulty_mask, t, static_cast<int>(e.sensor), static_cast<int>(e.from),
+                         static_cast<int>(e.to), e.imu, vv.disagreement(es),
+                         vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),
+                         vv.isolation_statistic(es, 2));
+          }
+        }
         bool any_state = false;
         for (MonitorState st : v.states) any_state = any_state || st != MonitorState::kNormal;
         if (after && any_state && !mr.alerted) mr.alerted = true, mr.t_alert = t - spec.t_fault;

@@ -50,6 +50,13 @@ struct SensorFdirConfig {
   // A reading that repeats exactly (bit for bit, every axis checked alone) for
   // stuck_window is frozen or zero: a live MEMS output always carries noise.
   double stuck_window = 0.0;  // s; 0 disables
+  // Part tolerance of eqs. 24-29 (dimensionless): δ_Z1 and δ_Z2 of a pair of IMUs
+  // each grow by relative_threshold · ‖z − z̄‖, z̄ the reading at which their static
+  // difference was learned (the smaller of the two IMUs' departures from it). Two
+  // healthy parts differ by scale factor, cross-axis sensitivity and mounting, a
+  // difference proportional to the reading that the learned offset removes only at
+  // z̄ (gyro: rate ≈ 0; accel: specific force ≈ hover). 0: fixed thresholds.
+  double relative_threshold = 0.0;
 };
 
 struct MagFdirConfig : SensorFdirConfig {
@@ -89,9 +96,9 @@ struct VoterOutputConfig {
 };
 
 struct FdirConfig {
-  SensorFdirConfig accel{0.6, 0.02, 0.3, 0.5, 0.45, 0.03, 0.25, 2.0, 0.1};
-  SensorFdirConfig gyro{0.08, 0.02, 0.04, 0.5, 0.03, 0.03, 0.015, 2.0, 0.1};
-  MagFdirConfig mag{{0.1, 0.02, 0.05, 0.5, 0.08, 0.03, 0.04, 2.0, 0.15}, 0.12, 0.05, 0.06};
+  SensorFdirConfig accel{0.6, 0.02, 0.3, 0.5, 0.45, 0.03, 0.25, 2.0, 0.1, 0.05};
+  SensorFdirConfig gyro{0.08, 0.02, 0.04, 0.5, 0.03, 0.03, 0.015, 2.0, 0.1, 0.05};
+  MagFdirConfig mag{{0.1, 0.02, 0.05, 0.5, 0.08, 0.03, 0.04, 2.0, 0.15, 0.08}, 0.12, 0.05, 0.06};
   // s: the automata start this long after every filter is initialised; meanwhile
   // the static differences between the IMUs and the references are learned (the
   // paper's "initial time" at which b̂_0i is taken; the vehicle is on the ground).

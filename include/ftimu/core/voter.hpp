@@ -115,6 +115,12 @@ class FaultTolerantVoter {
   void emit(Sensor s, MonitorState from, MonitorState to, int imu);
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
+  // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the
+  // two readings from their learned operating point (eqs. 24-29, sensor units).
+  double pair_disagreement(Sensor s, int i, int j) const;
+  double departure(Sensor s, int i) const;  // ‖z_i − z̄_i‖, sensor units
+  double relative_threshold(Sensor s) const;
+  std::uint8_t link_healthy_mask() const;
 
   int imu_count_;
   VoteMode mode_;

@@ -50,6 +50,11 @@ struct ImuChannel {
   Vec3 mag_offset = Vec3::Zero();
   Vec3 gyro_offset = Vec3::Zero();  // rad/s: b̂_0i − mean b̂_0 (eq. 26), see sensor_reading()
   double offset_age = 0.0;          // s of learning (running mean until offset_time_constant)
+  // The reading at which those offsets were learned (same low-pass, same units):
+  // the part-tolerance term of eqs. 24-29 grows with the departure from it.
+  Vec3 accel_op = Vec3::Zero();
+  Vec3 mag_op = Vec3::Zero();
+  Vec3 gyro_op = Vec3::Zero();
 
   // Isolation residuals (eqs. 32-35), low-passed, and their baselines from the
   // last moment the IMUs agreed.
