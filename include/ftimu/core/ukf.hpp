@@ -81,6 +81,22 @@ double cholesky_nis(const MatRC<N, N>& L, const VecM<N>& v) {
   return y.squaredNorm();
 }
 
+// Σ_i w_i e_i e_iᵀ for the columns e_i of E: the lower triangle only, mirrored, so
+// the result is exactly symmetric and costs (R+1)/2R of the full product.
+template <int R, int C>
+MatRC<R, R> weighted_gram(const MatRC<R, C>& E, const VecM<C>& w) {
+  MatRC<R, R> G;
+  for (int j = 0; j < R; ++j) {
+    for (int i = j; i < R; ++i) {
+      double s = 0.0;
+      for (int k = 0; k < C; ++k) s += w(k) * E(i, k) * E(j, k);
+      G(i, j) = s;
+      G(j, i) = s;
+    }
+  }
+  return G;
+}
+
 // What the filter predicts for one measurement, before it is applied.
 template <int N, int M>
 struct Innovation {
@@ -170,11 +186,7 @@ class UnscentedKalmanFilter {
     const Tangent mean = dev_.lazyProduct(wm_);
     x_ = Manifold::plus(centre, mean);
     dev_.colwise() -= mean;
-    // Σ W_c e eᵀ as one fixed-size product; lazyProduct keeps Eigen on its
-    // coefficient-wise kernel (its blocked GEMM packs more than it multiplies here).
-    const MatRC<N, kSigma> weighted = dev_ * wc_.asDiagonal();
-    const Cov P = weighted.lazyProduct(dev_.transpose());
-    P_ = 0.5 * (P + P.transpose()) + Q;
+    P_ = weighted_gram<N, kSigma>(dev_, wc_) + Q;  // exactly symmetric (Q is a covariance)
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
@@ -195,7 +207,7 @@ class UnscentedKalmanFilter {
     inn.predicted = y0 + mean_dev;
     inn.residual = residual(y, y0) - mean_dev;
     const MatRC<M, kSigma> weighted = ey * wc_.asDiagonal();
-    inn.spread = weighted.lazyProduct(ey.transpose());
+    inn.spread = weighted_gram<M, kSigma>(ey, wc_);
     // Sigma point ⊟ x⁻ is exactly ±γ L_i by construction, so P_xy needs no ⊟ here.
     inn.cross = dev_.lazyProduct(weighted.transpose());
     inn.set_noise(R);
