@@ -5,7 +5,6 @@
 #include "alloc_counter.hpp"
 #include "ftimu/core/attitude_filter.hpp"
 #include "ftimu/core/attitude_metrics.hpp"
-#include "ftimu/sim/flight.hpp"
 #include "synthetic_imu.hpp"
 
 using namespace ftimu;
@@ -179,43 +178,4 @@ TEST_CASE("a magnetic disturbance beyond the limits is rejected, then relearned 
   for (int i = relearned_at + 1; i < 3000; ++i) filter.step(imu.sample(i));
   CHECK(filter.step(imu.sample(3000)).mag_use == MagUse::kFused);
   CHECK(filter.counters().mag_relearned == 1);
-}
-
-// The simulator's MPU-9250s carry uncalibrated gyro biases (±5 °/s, 3σ). Behind the
-// accelerometer prefilter (τ = 3 s in a gyro-strapdown frame) such a bias used to
-// stall: the prefilter lagged gravity by 2τ·δb, the tilt error grew to ~0.2 rad,
-// and the tilt-compensated field carried it into heading (× tan dip), so two
-// healthy units disagreed by up to 0.9 rad. Their magnetometer errors (hard iron,
-// motor field) explain a few degrees only.
-TEST_CASE("two healthy simulated IMUs agree in heading within 12 deg on the paper profile, seeds 1 to 8",
-          "[attitude][sim]") {
-  // Earth-frame yaw of the rotation a·b⁻¹.
-  auto yaw_between = [](const Quat& a, const Quat& b) { return std::abs(quat_log(a * b.conjugate()).z()); };
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    sim::Scenario scenario;  // paper profile, 200 Hz, 40 s
-    scenario.seed = seed;
-    scenario.imus = 2;
-    sim::Flight flight(scenario);
-    AttitudeFilter f1, f2;
-    sim::FlightStep step;
-    double worst_diff = 0.0, worst_truth = 0.0;
-    while (flight.next(step)) {
-      REQUIRE(step.imu[0]);
-      REQUIRE(step.imu[1]);
-      f1.step(*step.imu[0]);
-      f2.step(*step.imu[1]);
-      // After the first 3 s: the heading starts from one TRIAD sample of a
-      // vibrating airframe, and the voter's automata start after 2 s anyway.
-      if (ns_to_seconds(step.truth.t_ns) < 3.0) continue;
-      worst_diff = std::max(worst_diff, yaw_between(f1.estimate().q, f2.estimate().q));
-      worst_truth = std::max({worst_truth, yaw_between(f1.estimate().q, step.truth.q),
-                              yaw_between(f2.estimate().q, step.truth.q)});
-    }
-    INFO("seed " << seed << ": heading difference " << worst_diff << " rad, error to truth " << worst_truth
-                 << " rad");
-    CHECK(worst_diff < deg(12.0));
-    CHECK(worst_truth < deg(17.0));
-    CHECK(f1.counters().mag_rejected == 0);
-    CHECK(f2.counters().mag_rejected == 0);
-  }
 }

@@ -10,14 +10,6 @@ namespace {
 // or a sensor reading zero): the step is gyro-only.
 constexpr double kMinAccelFraction = 0.2;
 
-// rad: largest lag of gravity that the accelerometer prefilter may add through a
-// gyro-bias error (1σ), 2τ·σ_b. 0.01 rad is the tilt noise of a quarter second of
-// accelerometer samples at the default noise density (0.05 m/s²/√Hz): the lag
-// stays below what the update resolves anyway, so the bias is learned as from raw
-// samples, and the full τ (with its rejection of linear acceleration) returns
-// once σ_b < 0.01 / 2τ (1.7e-3 rad/s for τ = 3 s).
-constexpr double kPrefilterLagBudget = 0.01;
-
 Vec3 gravity_specific_force(double g) { return Vec3(0.0, 0.0, -g); }
 
 // C_BE(q)·(0, 0, −g) (eq. 4): −g times the third row of R(q), without forming R.
@@ -106,7 +98,6 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   est_.accel_predicted = R.transpose() * gravity_specific_force(g);
   strapdown_ = x.q;
   accel_lp1_ = accel_lp2_ = R * s.accel;
-  accel_age1_ = accel_age2_ = 0.0;
   est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
   est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
   last_t_ns_ = s.t_ns;
@@ -205,42 +196,11 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   // |‖a‖ − g|.
   Vec3 accel_used = s.accel;
   if (config_.accel_filter_time_constant > 0.0) {
-    // q_g is only as inertial as the bias estimate: a bias error δb turns it at
-    // δb, and the two stages (mean age 2τ) then lag gravity by 2τ·δb, an error
-    // that the gyro propagation reproduces and the update therefore cannot see.
-    // An uncalibrated MEMS gyro (±5 °/s) behind τ = 3 s would lag ~0.3 rad and
-    // the bias would stall there. So the time constant is held to what the
-    // bias uncertainty across gravity (its earth-horizontal part; a turn about
-    // the vertical does not move gravity) allows, 2τ·σ_b ≤ kPrefilterLagBudget,
-    // and grows to the configured τ as the bias is learned.
-    const Mat3 Pb_earth = R_prior * ukf_.covariance().bottomRightCorner<3, 3>() * R_prior.transpose();
-    const double bias_sigma_h = std::sqrt(std::max(Pb_earth(0, 0) + Pb_earth(1, 1), 0.0));
-    const double tau = 2.0 * bias_sigma_h * config_.accel_filter_time_constant > kPrefilterLagBudget
-                           ? kPrefilterLagBudget / (2.0 * bias_sigma_h)
-                           : config_.accel_filter_time_constant;
-    const double k = 1.0 - exp_neg(dt_ / tau);
+    const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
     accel_lp1_ += k * (body_to_earth(strapdown_) * s.accel - accel_lp1_);
     accel_lp2_ += k * (accel_lp1_ - accel_lp2_);
     accel_used = earth_to_body(strapdown_) * accel_lp2_;
-    // Mean age of the samples in each stage (the new one has age 0): ~τ and ~2τ
-    // in the steady state, less just after initialisation.
-    accel_age1_ = (1.0 - k) * (accel_age1_ + dt_);
-    accel_age2_ = (1.0 - k) * (accel_age2_ + dt_) + k * accel_age1_;
   }
-  // The prefiltered direction is a gyro-propagated average of past samples, and
-  // q_g is propagated with the bias estimate: a bias error δb turns every sample
-  // of age a by −δb·a on its way to the present body frame. The output model
-  // carries that turn (mean age ā of the second stage), so the filter knows the
-  // prefilter hides a bias error instead of reading the hidden error as
-  // agreement: without it the bias (and the tilt, and through the tilt-compensated
-  // field the heading) of an uncalibrated gyro stalls at several °/s.
-  const double accel_age = config_.accel_filter_time_constant > 0.0 ? accel_age2_ : 0.0;
-  const Vec3 b_prior = ukf_.state().b;
-  auto accel_model = [&](const AttitudeState& x) {
-    const Vec3 f = specific_force_at_rest(x.q, g);
-    if (accel_age <= 0.0) return f;
-    return Vec3(quat_exp((b_prior - x.b) * accel_age) * f);
-  };
   const double accel_dev = std::abs(accel_norm - g) / g;
   const double accel_scale = 1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
   const double accel_var = config_.accel_noise_density * config_.accel_noise_density * rate * accel_scale;
@@ -299,7 +259,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
     auto h = [&](const AttitudeState& x) {
       VecM<4> y;
-      y.head<3>() = accel_model(x);
+      y.head<3>() = specific_force_at_rest(x.q, g);
       // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
       y(3) = up_in_body.dot(AttitudeManifold::chart_log(q_prior_conj * x.q));
       return y;
@@ -330,7 +290,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     est_.mag_noise_scale *= fm;
     pending_ = 4;
   } else {
-    auto h = [&](const AttitudeState& x) { return VecM<3>(accel_model(x)); };
+    auto h = [&](const AttitudeState& x) { return VecM<3>(specific_force_at_rest(x.q, g)); };
     const Mat3 R = Mat3::Identity() * accel_var;
     inn3_ = ukf_.innovation<3>(h, accel_dir, R);
     est_.accel_nis = inn3_.nis;

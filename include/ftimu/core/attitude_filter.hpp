@@ -23,11 +23,6 @@
 //   linear acceleration, which averages out over a manoeuvre in an inertial frame
 //   but not in the body frame, is attenuated at 40 dB/decade (the idea of VQF,
 //   Laidig & Seel 2023, expressed as a measurement prefilter for the UKF).
-//   q_g is propagated with the bias estimate, so a bias error turns it and the
-//   prefilter then lags gravity by ~2τ·δb, which the gyro propagation repeats
-//   and the update cannot see: τ is therefore held to 2τ·σ_b ≤ 0.01 rad (σ_b the
-//   bias uncertainty across gravity) until the bias is learned, and the output
-//   model turns gravity by the bias offset times the prefilter's mean age.
 // - Both outputs share one sigma-point set (one joint 4-D update), which is the
 //   same as two sequential updates for a linear-Gaussian model at half the cost.
 // - Outlier-robust: when an innovation's NIS exceeds its χ² gate the noise is
@@ -169,12 +164,10 @@ class AttitudeFilter {
   std::int64_t last_t_ns_ = 0;
   Vec3 last_gyro_ = Vec3::Zero();
   double dt_ = 0.0;
-  double mag_disturbed_s_ = 0.0;  // how long the field has been rejected without a break
+  double mag_disturbed_s_ = 0.0;
   Quat strapdown_ = Quat::Identity();  // q_g: gyro-only attitude, frame of the accel prefilter
   Vec3 accel_lp1_ = Vec3::Zero();      // prefilter stages, in q_g's frame, m/s²
-  Vec3 accel_lp2_ = Vec3::Zero();
-  double accel_age1_ = 0.0;  // s: mean age of the samples in each prefilter stage
-  double accel_age2_ = 0.0;
+  Vec3 accel_lp2_ = Vec3::Zero();  // how long the field has been rejected without a break
   bool mag_learned_ = false;
   double mag_ref_norm_ = 1.0;     // |M_E|
   double mag_ref_dip_ = 0.0;      // dip of M_E, rad
