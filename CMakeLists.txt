@@ -46,6 +46,12 @@ if(FTIMU_SANITIZE_ADDRESS OR FTIMU_SANITIZE_THREAD)
   # build keeps the warning as an error.
   target_compile_options(ftimu_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
+if(FTIMU_SANITIZE_THREAD)
+  # GCC 12 warns (-Wtsan) that TSan does not model the std::atomic_thread_fence in
+  # Boost.Asio's fenced_block; it is a note about possible false positives inside
+  # Asio, not about our code, and our own synchronisation uses no standalone fences.
+  target_compile_options(ftimu_warnings INTERFACE -Wno-tsan)
+endif()
 
 # A layer's static library from the sources under src/<layer>/ (globbed, so a new
 # file needs no edit here).
