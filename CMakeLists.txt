@@ -112,8 +112,12 @@ if(FTIMU_BUILD_TESTS)
     FTIMU_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # The end-to-end tests run the daemon in real time and measure its timing: they
   # run one at a time, with no other test competing for the two cores of CI.
+  # `--warn NoTests`: a ctest entry whose name no longer selects its Catch test (a ';'
+  # in a test name splits it into two entries) fails instead of passing empty.
   catch_discover_tests(ftimu_tests TEST_SPEC "~[daemon_e2e]~[ftimud]" TEST_LIST ftimu_unit_tests
+    EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}")
   catch_discover_tests(ftimu_tests TEST_SPEC "[daemon_e2e],[ftimud]" TEST_LIST ftimu_e2e_tests
+    EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
 endif()

@@ -21,7 +21,7 @@ std::string error_text(const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("daemon config: the shipped ftimud.yaml loads; its values are the defaults",
+TEST_CASE("daemon config: the shipped ftimud.yaml loads and its values are the defaults",
           "[daemon_config]") {
   const Config c = load_config(kShipped);
   const DaemonConfig d;

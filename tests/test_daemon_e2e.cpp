@@ -167,7 +167,7 @@ TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on 
              });
 }
 
-TEST_CASE("daemon e2e: a closed link is a link fault, output goes on; reopened, re-admitted",
+TEST_CASE("daemon e2e: a closed link is a link fault and output goes on, reopened it is re-admitted",
           "[daemon_e2e]") {
   DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
   // Unplug IMU 2 at t = 1.5 s, plug it back (a new pty behind the same path) at 2.5 s.

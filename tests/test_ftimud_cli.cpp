@@ -64,7 +64,7 @@ TEST_CASE("ftimud: --check-config accepts the shipped file and refuses bad ones 
   CHECK(wait_exit(spawn({"--config", none, "--bogus"}, out)) == 64);
 }
 
-TEST_CASE("ftimud: --simulate publishes; SIGTERM and SIGINT stop it within 1 s", "[ftimud]") {
+TEST_CASE("ftimud: --simulate publishes, and SIGTERM and SIGINT stop it within 1 s", "[ftimud]") {
   for (const int sig : {SIGTERM, SIGINT}) {
     boost::asio::io_context io;
     ftimu::client::Subscriber sub(io, {"127.0.0.1", 0, "", "0.0.0.0"});

@@ -224,7 +224,7 @@ TEST_CASE("encoder output matches independently built IMU frames", "[mavlink]") 
         kScaledImuTruncatedV2);
 }
 
-TEST_CASE("HIGHRES_IMU decodes to an SI sample; mag_valid follows fields_updated", "[mavlink]") {
+TEST_CASE("HIGHRES_IMU decodes to an SI sample and mag_valid follows fields_updated", "[mavlink]") {
   MavlinkImuStream stream;
   std::vector<MavlinkImuReading> got;
   stream.feed(cat({kHighresV2, kHighresNoMagV2}), 42'000, [&](const auto& r) { got.push_back(r); });

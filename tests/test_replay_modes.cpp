@@ -97,7 +97,7 @@ TEST_CASE("replay duplex: byte-identical output for the same input", "[replay_mo
         std::string::npos);
 }
 
-TEST_CASE("replay: a row one IMU lacks is a missed sample; a stall is a link fault",
+TEST_CASE("replay: a row one IMU lacks is a missed sample, a stall is a link fault",
           "[replay_modes]") {
   TempDir dir;
   const auto imus = write_flight(dir, 2, {sim::parse_fault("imu=1,type=stall,t=4,t_end=4.5")});
