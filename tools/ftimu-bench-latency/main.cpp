@@ -22,6 +22,7 @@
 #include <spdlog/spdlog.h>
 
 #include "ftimu/client.hpp"
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/clock.hpp"
 #include "ftimu/io/daemon.hpp"
 #include "ftimu/io/imu_emulator.hpp"
@@ -52,34 +53,25 @@ double pct(const std::vector<std::int64_t>& v, double p) {
   return static_cast<double>(v[i]) * 1e-3;
 }
 
-}  // namespace
+constexpr const char* kUsage =
+    "usage: ftimu-bench-latency [--rate HZ] [--duration S] [--imus 2|3] [--protocol mavlink|native]\n"
+    "                           [--priority N]\n";
 
-int main(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   double rate = 200.0, duration = 60.0;
   int imus = 2, priority = 0;
   ftimu::ImuProtocol protocol = ftimu::ImuProtocol::kMavlink;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--rate")
-      rate = std::atof(v.c_str());
-    else if (a == "--duration")
-      duration = std::atof(v.c_str());
-    else if (a == "--imus")
-      imus = std::atoi(v.c_str());
-    else if (a == "--priority")
-      priority = std::atoi(v.c_str());
-    else if (a == "--protocol")
-      protocol = v == "native" ? ftimu::ImuProtocol::kNative : ftimu::ImuProtocol::kMavlink;
-    else {
-      std::fprintf(stderr,
-                   "usage: ftimu-bench-latency [--rate HZ] [--duration S] [--imus 2|3] "
-                   "[--protocol mavlink|native] [--priority N]\n");
-      return 64;
-    }
-  }
-  if (!(rate >= 10 && rate <= 4000) || !(duration > 0) || imus < 2 || imus > 3) {
-    std::fprintf(stderr, "ftimu-bench-latency: rate 10..4000 Hz, duration > 0, imus 2 or 3\n");
-    return 64;
+  while (args.next()) {
+    if (args.is("--rate")) rate = args.number(10.0, 4000.0);
+    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
+    else if (args.is("--imus")) imus = static_cast<int>(args.integer(2, 3));
+    else if (args.is("--priority")) priority = static_cast<int>(args.integer(0, 99));
+    else if (args.is("--protocol")) {
+      const std::string v = args.value();
+      if (v == "mavlink") protocol = ftimu::ImuProtocol::kMavlink;
+      else if (v == "native") protocol = ftimu::ImuProtocol::kNative;
+      else throw ftimu::cli::UsageError("--protocol must be mavlink or native");
+    } else args.unknown();
   }
 
   boost::asio::io_context io;
@@ -183,4 +175,10 @@ int main(int argc, char** argv) {
       lat.empty() ? 0.0 : static_cast<double>(lat.back()) * 1e-3);
   std::printf("daemon: %s\n", daemon.stats_line().c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-bench-latency", kUsage, argc, argv, run);
 }
