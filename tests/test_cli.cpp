@@ -53,24 +53,33 @@ TEST_CASE("cli: a missing, malformed or out-of-range value is a usage error nami
     return std::string("no error");
   };
   CHECK(error_of({"--rate"}, [](Args& x) { x.value(); }) == "--rate needs a value");
-  CHECK(error_of({"--rate", "2OO"}, [](Args& x) { x.number(1, 1000); }) == "--rate: '2OO' is not a number");
-  CHECK(error_of({"--rate", "nan"}, [](Args& x) { x.number(1, 1000); }) == "--rate: 'nan' is not a number");
-  CHECK(error_of({"--rate", "0"}, [](Args& x) { x.number(1, 1000); }).find("outside") != std::string::npos);
-  CHECK(error_of({"--imus", "2.5"}, [](Args& x) { x.integer(1, 3); }) == "--imus: '2.5' is not an integer");
-  CHECK(error_of({"--imus", "4"}, [](Args& x) { x.integer(1, 3); }).find("outside [1, 3]") != std::string::npos);
+  CHECK(error_of({"--rate", "2OO"}, [](Args& x) { x.number(1, 1000); }) ==
+        "--rate: '2OO' is not a number");
+  CHECK(error_of({"--rate", "nan"}, [](Args& x) { x.number(1, 1000); }) ==
+        "--rate: 'nan' is not a number");
+  CHECK(error_of({"--rate", "0"}, [](Args& x) { x.number(1, 1000); }).find("outside") !=
+        std::string::npos);
+  CHECK(error_of({"--imus", "2.5"}, [](Args& x) { x.integer(1, 3); }) ==
+        "--imus: '2.5' is not an integer");
+  CHECK(error_of({"--imus", "4"}, [](Args& x) { x.integer(1, 3); }).find("outside [1, 3]") !=
+        std::string::npos);
   CHECK(error_of({"--bogus"}, [](Args& x) { x.unknown(); }) == "unknown option '--bogus'");
 }
 
 TEST_CASE("cli: run_tool maps what escapes to sysexits-style exit statuses", "[cli]") {
   Argv a({"--x"});
-  auto status = [&](auto&& body) { return ftimu::cli::run_tool("ftimu-test", "usage\n", a.argc(), a.argv(), body); };
+  auto status = [&](auto&& body) {
+    return ftimu::cli::run_tool("ftimu-test", "usage\n", a.argc(), a.argv(), body);
+  };
   CHECK(status([](Args&) { return 0; }) == 0);
   CHECK(status([](Args&) -> int { throw UsageError("bad"); }) == ftimu::cli::kExitUsage);
-  CHECK(status([](Args&) -> int { throw std::invalid_argument("bad value"); }) == ftimu::cli::kExitUsage);
+  CHECK(status([](Args&) -> int { throw std::invalid_argument("bad value"); }) ==
+        ftimu::cli::kExitUsage);
   CHECK(status([](Args&) -> int {
           throw ftimu::io::ConfigError({{"f.yaml", 3, 7, "filter.x", "out of range"}});
         }) == ftimu::io::ConfigError::exit_code);
-  CHECK(status([](Args&) -> int { throw std::runtime_error("disk full"); }) == ftimu::cli::kExitFailure);
+  CHECK(status([](Args&) -> int { throw std::runtime_error("disk full"); }) ==
+        ftimu::cli::kExitFailure);
   Argv h({"--rate", "1", "--help"});
   CHECK(ftimu::cli::run_tool("ftimu-test", "usage\n", h.argc(), h.argv(),
                              [](Args&) -> int { throw std::runtime_error("must not run"); }) == 0);

@@ -132,7 +132,8 @@ void fault_case(DaemonMode mode, ImuProtocol protocol, sim::Scenario s, io::Repl
 
   const auto ref = replay(h, replay_mode);
   const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
-  INFO("compared " << c.compared << ", worst " << c.worst_deg << " deg at t = " << c.worst_t << " s");
+  INFO("compared " << c.compared << ", worst " << c.worst_deg << " deg at t = " << c.worst_t
+                   << " s");
   CHECK(c.compared > 500);  // 3 s at 200 Hz compared
   CHECK(c.worst_deg < 1.0);
 
@@ -162,13 +163,15 @@ TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on 
   s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=0.5"));
   fault_case(DaemonMode::kDuplex, ImuProtocol::kMavlink, s, io::ReplayMode::kDuplex,
              [](const Datagram& d) {
-               return d.faulty_mask == 0x2 && d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
+               return d.faulty_mask == 0x2 &&
+                      d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
                       d.source == Datagram::Source::imu1;
              });
 }
 
-TEST_CASE("daemon e2e: a closed link is a link fault and output goes on, reopened it is re-admitted",
-          "[daemon_e2e]") {
+TEST_CASE(
+    "daemon e2e: a closed link is a link fault and output goes on, reopened it is re-admitted",
+    "[daemon_e2e]") {
   DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
   // Unplug IMU 2 at t = 1.5 s, plug it back (a new pty behind the same path) at 2.5 s.
   const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
@@ -279,7 +282,8 @@ TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on 
   s.faults.push_back(sim::parse_fault("imu=3,sensor=accel,axis=y,type=bias,t=2,value=0.4"));
   fault_case(DaemonMode::kTriplexUkf, ImuProtocol::kNative, s, io::ReplayMode::kTriplexUkf,
              [](const Datagram& d) {
-               return d.faulty_mask == 0x4 && d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
+               return d.faulty_mask == 0x4 &&
+                      d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
                       d.source != Datagram::Source::imu3 && !d.imu[2].healthy;
              });
 }

@@ -80,7 +80,8 @@ TEST_CASE("replay duplex: contract columns, faulty bitmask and events", "[replay
   CHECK(std::regex_search(ev, fault));
   // Every line is one JSON object of the contract's keys.
   std::istringstream evl(ev);
-  const std::regex shape(R"re(\{"t": [0-9]+\.[0-9]+, "sensor": "(accel|gyro|mag|link)", "from": "[a-z]+", "to": "[a-z]+", "imu": [0-3](, "unit": [1-3])?\})re");
+  const std::regex shape(
+      R"re(\{"t": [0-9]+\.[0-9]+, "sensor": "(accel|gyro|mag|link)", "from": "[a-z]+", "to": "[a-z]+", "imu": [0-3](, "unit": [1-3])?\})re");
   for (std::string l; std::getline(evl, l);) CHECK(std::regex_match(l, shape));
 }
 

@@ -34,8 +34,7 @@ TEST_CASE("triplex: one IMU of three isolated reports degraded, as duplex does",
     INFO(static_cast<int>(m));
     VoterHarness h(3, m);
     CHECK(h.run(3.0).status == OutputStatus::kOk);
-    const VotedAttitude& v =
-        h.run(0.5, [](VoterHarness& x) { x.frame(1).sample.gyro.z() += 0.5; });
+    const VotedAttitude& v = h.run(0.5, [](VoterHarness& x) { x.frame(1).sample.gyro.z() += 0.5; });
     CHECK(v.faulty_mask == 2);
     CHECK(v.status == OutputStatus::kDegraded);  // redundancy reduced: two of three left
     CHECK(v.source == OutputSource::kBlend);     // the output still comes from IMUs 1 and 3

@@ -10,7 +10,9 @@ namespace {
 // or a sensor reading zero): the step is gyro-only.
 constexpr double kMinAccelFraction = 0.2;
 
-Vec3 gravity_specific_force(double g) { return Vec3(0.0, 0.0, -g); }
+Vec3 gravity_specific_force(double g) {
+  return Vec3(0.0, 0.0, -g);
+}
 
 // C_BE(q)·(0, 0, −g) (eq. 4): −g times the third row of R(q), without forming R.
 Vec3 specific_force_at_rest(const Quat& q, double g) {
@@ -18,12 +20,18 @@ Vec3 specific_force_at_rest(const Quat& q, double g) {
   return -g * Vec3(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z);
 }
 
-double heading_of(const Vec3& v_earth) { return std::atan2(v_earth.y(), v_earth.x()); }
+double heading_of(const Vec3& v_earth) {
+  return std::atan2(v_earth.y(), v_earth.x());
+}
 
-double dip_of(const Vec3& v_earth) { return std::asin(std::clamp(v_earth.z() / v_earth.norm(), -1.0, 1.0)); }
+double dip_of(const Vec3& v_earth) {
+  return std::asin(std::clamp(v_earth.z() / v_earth.norm(), -1.0, 1.0));
+}
 
 // χ²-gate: inflate the noise so that an outlier's NIS sits on the gate.
-double gate_factor(double nis, double gate) { return nis > gate ? nis / gate : 1.0; }
+double gate_factor(double nis, double gate) {
+  return nis > gate ? nis / gate : 1.0;
+}
 
 // exp(−x) for x ≥ 0. Per-sample ratios dt/τ are ~1e-2 to 1e-6, where six series
 // terms are exact to double precision (first omitted term x⁶/720 < 1.4e-15) and a
@@ -35,7 +43,9 @@ double exp_neg(double x) {
 
 }  // namespace
 
-AttitudeFilter::AttitudeFilter(const FilterConfig& config) : ukf_(config.unscented) { set_config(config); }
+AttitudeFilter::AttitudeFilter(const FilterConfig& config) : ukf_(config.unscented) {
+  set_config(config);
+}
 
 void AttitudeFilter::set_config(const FilterConfig& config) {
   config_ = config;
@@ -47,13 +57,16 @@ const AttitudeFilterCounters& AttitudeFilter::counters() const {
   return counters_;
 }
 
-void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference) {
+void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
+                           const Vec3& mag_reference) {
   AttitudeState x;
   x.q = q.normalized();
   x.b = bias;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
-  P.topLeftCorner<3, 3>().diagonal().setConstant(config_.initial_tilt_sigma * config_.initial_tilt_sigma);
-  P.bottomRightCorner<3, 3>().diagonal().setConstant(config_.initial_bias_sigma * config_.initial_bias_sigma);
+  P.topLeftCorner<3, 3>().diagonal().setConstant(config_.initial_tilt_sigma *
+                                                 config_.initial_tilt_sigma);
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(config_.initial_bias_sigma *
+                                                     config_.initial_bias_sigma);
   ukf_.reset(x, P);
   est_ = AttitudeEstimate{};
   est_.initialized = true;
@@ -69,7 +82,8 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, c
 
 void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   const double g = config_.gravity;
-  if (!s.accel.allFinite() || s.accel.norm() < kMinAccelFraction * g) return;  // wait for a usable sample
+  if (!s.accel.allFinite() || s.accel.norm() < kMinAccelFraction * g)
+    return;  // wait for a usable sample
   const bool use_mag = s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0 &&
                        s.accel.normalized().cross(s.mag.normalized()).norm() > 0.1;
   AttitudeState x;
@@ -84,9 +98,10 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
       config_.initial_tilt_sigma * config_.initial_tilt_sigma, heading_sigma * heading_sigma;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
   P.topLeftCorner<3, 3>() = R.transpose() * P_earth * R;
-  const double bias_sigma = keep_bias && est_.initialized
-                                ? std::sqrt(ukf_.covariance().bottomRightCorner<3, 3>().trace() / 3.0)
-                                : config_.initial_bias_sigma;
+  const double bias_sigma =
+      keep_bias && est_.initialized
+          ? std::sqrt(ukf_.covariance().bottomRightCorner<3, 3>().trace() / 3.0)
+          : config_.initial_bias_sigma;
   P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_sigma * bias_sigma);
   ukf_.reset(x, P);
   ++counters_.initialisations;
@@ -161,7 +176,8 @@ bool AttitudeFilter::predict(const ImuSample& s) {
     return out;
   };
   AttitudeUkf::Cov Q = AttitudeUkf::Cov::Zero();
-  Q.topLeftCorner<3, 3>().diagonal().setConstant(config_.gyro_noise_density * config_.gyro_noise_density * dt);
+  Q.topLeftCorner<3, 3>().diagonal().setConstant(config_.gyro_noise_density *
+                                                 config_.gyro_noise_density * dt);
   Q.bottomRightCorner<3, 3>().diagonal().setConstant(config_.gyro_bias_random_walk *
                                                      config_.gyro_bias_random_walk * dt);
   ukf_.predict(process, Q);
@@ -202,8 +218,10 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     accel_used = earth_to_body(strapdown_) * accel_lp2_;
   }
   const double accel_dev = std::abs(accel_norm - g) / g;
-  const double accel_scale = 1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
-  const double accel_var = config_.accel_noise_density * config_.accel_noise_density * rate * accel_scale;
+  const double accel_scale =
+      1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
+  const double accel_var =
+      config_.accel_noise_density * config_.accel_noise_density * rate * accel_scale;
   const double used_norm = accel_used.norm();
   if (used_norm < kMinAccelFraction * g) return;
   const Vec3 accel_dir = accel_used * (g / used_norm);
@@ -219,7 +237,8 @@ void AttitudeFilter::innovation(const ImuSample& s) {
       const Vec3 m_earth = R_prior * s.mag;
       const double m_norm = s.mag.norm();
       double norm_dev = std::abs(m_norm - mag_ref_norm_) / mag_ref_norm_;
-      double dip_dev = std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
+      double dip_dev =
+          std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
       const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
       if (disturbed) {
         mag_disturbed_s_ += dt_;
@@ -239,7 +258,8 @@ void AttitudeFilter::innovation(const ImuSample& s) {
         est_.mag_use = MagUse::kFused;
       }
       if (est_.mag_use == MagUse::kFused || est_.mag_use == MagUse::kRelearned) {
-        const double kn = norm_dev / config_.mag_norm_tolerance, kd = dip_dev / config_.mag_dip_tolerance;
+        const double kn = norm_dev / config_.mag_norm_tolerance,
+                     kd = dip_dev / config_.mag_dip_tolerance;
         const double mag_scale = 1.0 + kn * kn + kd * kd;
         // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
         mag_var = config_.mag_noise_density * config_.mag_noise_density * rate * mag_scale /

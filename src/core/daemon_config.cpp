@@ -49,12 +49,13 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
     out.push_back({prefix + "." + key, msg});
   };
   RangeChecker check(out, prefix);
-  check.closed("sample_rate", c.sample_rate, 1.0, 10000.0, "[1, 10000]");  // Hz
+  check.closed("sample_rate", c.sample_rate, 1.0, 10000.0, "[1, 10000]");    // Hz
   check.closed("link_timeout", c.link_timeout, 0.001, 10.0, "[0.001, 10]");  // s
   check.closed("idle_output_period", c.idle_output_period, 0.001, 10.0, "[0.001, 10]");
   check.closed("reopen_backoff_min", c.reopen_backoff_min, 0.001, 60.0, "[0.001, 60]");
   check.closed("reopen_backoff_max", c.reopen_backoff_max, 0.001, 600.0, "[0.001, 600]");
-  check.not_above("reopen_backoff_min", c.reopen_backoff_min, "reopen_backoff_max", c.reopen_backoff_max);
+  check.not_above("reopen_backoff_min", c.reopen_backoff_min, "reopen_backoff_max",
+                  c.reopen_backoff_max);
   if (c.realtime_priority < 0 || c.realtime_priority > 99)
     bad("realtime_priority", "must be in [0, 99], got " + std::to_string(c.realtime_priority));
   check.closed("stats_period", c.stats_period, 0.0, 86400.0, "[0, 86400]");

@@ -23,12 +23,15 @@ void RangeChecker::non_negative(const std::string& key, double v) {
   if (!(v >= 0.0 && std::isfinite(v))) fail(key, "must be >= 0 and finite", v);
 }
 
-void RangeChecker::closed(const std::string& key, double v, double lo, double hi, const char* range) {
+void RangeChecker::closed(const std::string& key, double v, double lo, double hi,
+                          const char* range) {
   if (!(v >= lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
 }
 
-void RangeChecker::not_above(const std::string& key, double v, const std::string& other, double bound) {
-  if (v > bound) fail(key, "must be <= " + prefix_ + other + " (" + shortest_number(bound) + ")", v);
+void RangeChecker::not_above(const std::string& key, double v, const std::string& other,
+                             double bound) {
+  if (v > bound)
+    fail(key, "must be <= " + prefix_ + other + " (" + shortest_number(bound) + ")", v);
 }
 
 }  // namespace ftimu

@@ -155,8 +155,8 @@ void FaultTolerantVoter::update_offsets() {
     }
   }
   for (int i = 0; i < imu_count_; ++i)
-    if (base >> i & 1) ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
-
+    if (base >> i & 1)
+      ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
 }
 
 double FaultTolerantVoter::departure(Sensor s, int i) const {

@@ -58,8 +58,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   if (fresh) {
     for (int i = 0; i < imu_count_; ++i)
       for (int j = i + 1; j < imu_count_; ++j)
-        if ((active >> i & 1) && (active >> j & 1))
-          d = std::max(d, pair_disagreement(s, i, j));
+        if ((active >> i & 1) && (active >> j & 1)) d = std::max(d, pair_disagreement(s, i, j));
     a.disagreement = d;
   }
   const bool exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;

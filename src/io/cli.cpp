@@ -30,7 +30,8 @@ double Args::number(double lo, double hi) {
   if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE || !std::isfinite(d))
     throw UsageError(option_ + ": '" + v + "' is not a number");
   if (d < lo || d > hi)
-    throw UsageError(option_ + ": " + v + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(option_ + ": " + v + " is outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   return d;
 }
 
@@ -42,11 +43,14 @@ long long Args::integer(long long lo, long long hi) {
   if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE)
     throw UsageError(option_ + ": '" + v + "' is not an integer");
   if (n < lo || n > hi)
-    throw UsageError(option_ + ": " + v + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(option_ + ": " + v + " is outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
   return n;
 }
 
-void Args::unknown() const { throw UsageError("unknown option '" + option_ + "'"); }
+void Args::unknown() const {
+  throw UsageError("unknown option '" + option_ + "'");
+}
 
 int run_tool(const char* tool, const char* usage, int argc, char** argv,
              const std::function<int(Args&)>& body) {

@@ -55,8 +55,10 @@ void bind(MapBinder& m, DaemonEndpointConfig& c) {
 
 void bind(MapBinder& m, DaemonConfig& c) {
   m.field("mode", c.mode,
-          {{"single", DaemonMode::kSingle}, {"duplex", DaemonMode::kDuplex},
-           {"triplex", DaemonMode::kTriplex}, {"triplex-ukf", DaemonMode::kTriplexUkf}});
+          {{"single", DaemonMode::kSingle},
+           {"duplex", DaemonMode::kDuplex},
+           {"triplex", DaemonMode::kTriplex},
+           {"triplex-ukf", DaemonMode::kTriplexUkf}});
   m.sequence("devices", c.devices, [](MapBinder& s, DaemonDeviceConfig& d) { bind(s, d); });
   m.sequence("outputs", c.outputs, [](MapBinder& s, DaemonEndpointConfig& e) { bind(s, e); });
   m.field("sample_rate", c.sample_rate);

@@ -262,13 +262,14 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
       const VotedAttitude& v = duplex.step(set);
       for (const MonitorEvent& e : duplex.events()) {
         if (std::getenv("FTIMU_FDIR_TRACE"))
-          std::fprintf(stderr, "%s %.3f %s %d->%d imu %d d=%.4f s=[%.4f %.4f] |w|=%.3f |f|=%.3f\n",
-                       name.c_str(), ns_to_seconds(e.t_ns), sensor_text(e.sensor),
-                       static_cast<int>(e.from), static_cast<int>(e.to), e.imu,
-                       duplex.disagreement(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor),
-                       duplex.isolation_statistic(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor, 0),
-                       duplex.isolation_statistic(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor, 1),
-                       a.sample.gyro.norm(), a.sample.accel.norm());
+          std::fprintf(
+              stderr, "%s %.3f %s %d->%d imu %d d=%.4f s=[%.4f %.4f] |w|=%.3f |f|=%.3f\n",
+              name.c_str(), ns_to_seconds(e.t_ns), sensor_text(e.sensor), static_cast<int>(e.from),
+              static_cast<int>(e.to), e.imu,
+              duplex.disagreement(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor),
+              duplex.isolation_statistic(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor, 0),
+              duplex.isolation_statistic(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor, 1),
+              a.sample.gyro.norm(), a.sample.accel.norm());
         if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++out.duplex_alerts;
         if (e.to != MonitorState::kNormal && e.to != MonitorState::kAlert && out.first.empty()) {
           char desc[96];

@@ -56,15 +56,15 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           if (trace_mode == m) {
             const FaultTolerantVoter& vv = *voters[static_cast<std::size_t>(m)];
             const Sensor es = e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor;
-            std::fprintf(stderr,
-                         "TRACE seed %llu prof %d tf %.2f mask %d | t %.3f s%d %d->%d imu %d d=%.4f "
-                         "st=[%.4f %.4f %.4f]\n",
-                         static_cast<unsigned long long>(spec.scenario.seed),
-                         static_cast<int>(spec.scenario.profile.kind), spec.t_fault,
-                         spec.faulty_mask, t, static_cast<int>(e.sensor), static_cast<int>(e.from),
-                         static_cast<int>(e.to), e.imu, vv.disagreement(es),
-                         vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),
-                         vv.isolation_statistic(es, 2));
+            std::fprintf(
+                stderr,
+                "TRACE seed %llu prof %d tf %.2f mask %d | t %.3f s%d %d->%d imu %d d=%.4f "
+                "st=[%.4f %.4f %.4f]\n",
+                static_cast<unsigned long long>(spec.scenario.seed),
+                static_cast<int>(spec.scenario.profile.kind), spec.t_fault, spec.faulty_mask, t,
+                static_cast<int>(e.sensor), static_cast<int>(e.from), static_cast<int>(e.to), e.imu,
+                vv.disagreement(es), vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),
+                vv.isolation_statistic(es, 2));
           }
         }
         bool any_state = false;

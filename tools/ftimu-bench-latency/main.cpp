@@ -54,7 +54,8 @@ double pct(const std::vector<std::int64_t>& v, double p) {
 }
 
 constexpr const char* kUsage =
-    "usage: ftimu-bench-latency [--rate HZ] [--duration S] [--imus 2|3] [--protocol mavlink|native]\n"
+    "usage: ftimu-bench-latency [--rate HZ] [--duration S] [--imus 2|3] [--protocol "
+    "mavlink|native]\n"
     "                           [--priority N]\n";
 
 int run(ftimu::cli::Args& args) {
@@ -62,16 +63,24 @@ int run(ftimu::cli::Args& args) {
   int imus = 2, priority = 0;
   ftimu::ImuProtocol protocol = ftimu::ImuProtocol::kMavlink;
   while (args.next()) {
-    if (args.is("--rate")) rate = args.number(10.0, 4000.0);
-    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
-    else if (args.is("--imus")) imus = static_cast<int>(args.integer(2, 3));
-    else if (args.is("--priority")) priority = static_cast<int>(args.integer(0, 99));
+    if (args.is("--rate"))
+      rate = args.number(10.0, 4000.0);
+    else if (args.is("--duration"))
+      duration = args.number(1e-3, 1e9);
+    else if (args.is("--imus"))
+      imus = static_cast<int>(args.integer(2, 3));
+    else if (args.is("--priority"))
+      priority = static_cast<int>(args.integer(0, 99));
     else if (args.is("--protocol")) {
       const std::string v = args.value();
-      if (v == "mavlink") protocol = ftimu::ImuProtocol::kMavlink;
-      else if (v == "native") protocol = ftimu::ImuProtocol::kNative;
-      else throw ftimu::cli::UsageError("--protocol must be mavlink or native");
-    } else args.unknown();
+      if (v == "mavlink")
+        protocol = ftimu::ImuProtocol::kMavlink;
+      else if (v == "native")
+        protocol = ftimu::ImuProtocol::kNative;
+      else
+        throw ftimu::cli::UsageError("--protocol must be mavlink or native");
+    } else
+      args.unknown();
   }
 
   boost::asio::io_context io;

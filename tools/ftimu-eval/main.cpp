@@ -17,44 +17,55 @@
 namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
-constexpr const char* kUsage = "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n";
+constexpr const char* kUsage =
+    "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n";
 
 int run(ftimu::cli::Args& args) {
   std::string data = ftimu::io::default_data_dir();
   std::string error_csv, error_trial;
   std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
   while (args.next()) {
-    if (args.is("--data")) data = args.value();
-    else if (args.is("--error-csv")) error_csv = args.value();
-    else if (args.is("--trial")) error_trial = args.value();
-    else if (args.is("--config")) config_path = args.value();
-    else args.unknown();
+    if (args.is("--data"))
+      data = args.value();
+    else if (args.is("--error-csv"))
+      error_csv = args.value();
+    else if (args.is("--trial"))
+      error_trial = args.value();
+    else if (args.is("--config"))
+      config_path = args.value();
+    else
+      args.unknown();
   }
   {
     ftimu::FilterConfig config;
     if (!config_path.empty()) config = ftimu::io::load_config(config_path).filter;
-    std::printf("| BROAD trial | duration [s] | RMSE total [°] | RMSE inclination [°] | max [°] |\n");
+    std::printf(
+        "| BROAD trial | duration [s] | RMSE total [°] | RMSE inclination [°] | max [°] |\n");
     std::printf("|---|---:|---:|---:|---:|\n");
     double sum = 0.0, worst = 0.0;
     int n = 0;
     for (const std::string& dir : ftimu::io::broad_trials(data + "/broad")) {
       std::vector<ftimu::AttitudeEstimate> trace;
       const ftimu::io::TrialResult r = ftimu::io::evaluate_broad_trial(dir, config, &trace);
-      std::printf("| %s | %.0f | %.2f | %.2f | %.1f |\n", r.name.c_str(), r.duration_s, r.error.rmse_rad * kDeg,
-                  r.error.inclination_rmse_rad * kDeg, r.error.max_rad * kDeg);
+      std::printf("| %s | %.0f | %.2f | %.2f | %.1f |\n", r.name.c_str(), r.duration_s,
+                  r.error.rmse_rad * kDeg, r.error.inclination_rmse_rad * kDeg,
+                  r.error.max_rad * kDeg);
       sum += r.error.rmse_rad * kDeg;
       worst = std::max(worst, r.error.rmse_rad * kDeg);
       ++n;
       if (!error_csv.empty() && r.name.find(error_trial) != std::string::npos) {
-        ftimu::io::CsvWriter w(error_csv, {"t", "error_deg", "roll", "pitch", "yaw", "roll_ref", "pitch_ref",
-                                           "yaw_ref", "bx", "by", "bz", "mag_use", "accel_scale", "mag_scale",
-                                           "accel_nis", "heading_nis"});
+        ftimu::io::CsvWriter w(error_csv, {"t", "error_deg", "roll", "pitch", "yaw", "roll_ref",
+                                           "pitch_ref", "yaw_ref", "bx", "by", "bz", "mag_use",
+                                           "accel_scale", "mag_scale", "accel_nis", "heading_nis"});
         for (std::size_t k = 0; k < r.t.size(); ++k) {
           const ftimu::AttitudeEstimate& e = trace[k];
-          const ftimu::Vec3 ref = r.truth[k].coeffs().allFinite() ? ftimu::euler_zyx(r.truth[k]) : ftimu::Vec3::Constant(NAN);
-          w.row({r.t[k], r.error_all[k] * kDeg, e.euler.x() * kDeg, e.euler.y() * kDeg, e.euler.z() * kDeg,
-                 ref.x() * kDeg, ref.y() * kDeg, ref.z() * kDeg, e.bias.x(), e.bias.y(), e.bias.z(),
-                 double(e.mag_use), e.accel_noise_scale, e.mag_noise_scale, e.accel_nis, e.heading_nis}, 6);
+          const ftimu::Vec3 ref = r.truth[k].coeffs().allFinite() ? ftimu::euler_zyx(r.truth[k])
+                                                                  : ftimu::Vec3::Constant(NAN);
+          w.row({r.t[k], r.error_all[k] * kDeg, e.euler.x() * kDeg, e.euler.y() * kDeg,
+                 e.euler.z() * kDeg, ref.x() * kDeg, ref.y() * kDeg, ref.z() * kDeg, e.bias.x(),
+                 e.bias.y(), e.bias.z(), double(e.mag_use), e.accel_noise_scale, e.mag_noise_scale,
+                 e.accel_nis, e.heading_nis},
+                6);
         }
         w.commit();
       }
@@ -62,7 +73,9 @@ int run(ftimu::cli::Args& args) {
     std::printf("| **mean** | | **%.2f** | | (worst trial %.2f) |\n\n", n ? sum / n : NAN, worst);
     const ftimu::io::ReferenceFlightResult px4 =
         ftimu::io::evaluate_reference_flight(data + "/px4-auav-x21", config);
-    std::printf("| PX4 flight (vs autopilot estimate) | rows | roll RMS [°] | pitch RMS [°] | heading RMS [°] |\n");
+    std::printf(
+        "| PX4 flight (vs autopilot estimate) | rows | roll RMS [°] | pitch RMS [°] | heading RMS "
+        "[°] |\n");
     std::printf("|---|---:|---:|---:|---:|\n");
     std::printf("| px4-auav-x21 (%.0f s) | %zu | %.2f | %.2f | %.2f |\n", px4.duration_s, px4.rows,
                 px4.rms.roll * kDeg, px4.rms.pitch * kDeg, px4.rms.heading * kDeg);
@@ -72,4 +85,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-eval", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-eval", kUsage, argc, argv, run);
+}

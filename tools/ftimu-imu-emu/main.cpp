@@ -52,28 +52,48 @@ int run(ftimu::cli::Args& args) {
   long long seed = -1;
   std::vector<ftimu::sim::FaultSpec> faults;
   while (args.next()) {
-    if (args.is("--sim")) use_sim = true;
-    else if (args.is("--log")) logs.push_back(args.value());
-    else if (args.is("--pty")) use_pty = true;
-    else if (args.is("--link")) symlinks.push_back(args.value());
-    else if (args.is("--device")) devices.push_back(args.value());
-    else if (args.is("--loop")) loop = true;
+    if (args.is("--sim"))
+      use_sim = true;
+    else if (args.is("--log"))
+      logs.push_back(args.value());
+    else if (args.is("--pty"))
+      use_pty = true;
+    else if (args.is("--link"))
+      symlinks.push_back(args.value());
+    else if (args.is("--device"))
+      devices.push_back(args.value());
+    else if (args.is("--loop"))
+      loop = true;
     else if (args.is("--protocol")) {
       const std::string p = args.value();
-      if (p == "mavlink") protocol = ftimu::ImuProtocol::kMavlink;
-      else if (p == "native") protocol = ftimu::ImuProtocol::kNative;
-      else throw ftimu::cli::UsageError("--protocol must be mavlink or native");
-    } else if (args.is("--rate-factor")) factor = args.number(1e-3, 1000.0);
-    else if (args.is("--mag-to-gauss")) mag_to_gauss = args.number(-1e9, 1e9);
-    else if (args.is("--baud")) baud = static_cast<int>(args.integer(50, 100000000));
-    else if (args.is("--scenario")) scenario_file = args.value();
-    else if (args.is("--profile")) profile = args.value();
-    else if (args.is("--imus")) imus = static_cast<int>(args.integer(1, 3));
-    else if (args.is("--rate")) rate = args.number(1.0, 100000.0);
-    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
-    else if (args.is("--seed")) seed = args.integer(0, (1LL << 53));
-    else if (args.is("--fault")) faults.push_back(ftimu::sim::parse_fault(args.value()));
-    else args.unknown();
+      if (p == "mavlink")
+        protocol = ftimu::ImuProtocol::kMavlink;
+      else if (p == "native")
+        protocol = ftimu::ImuProtocol::kNative;
+      else
+        throw ftimu::cli::UsageError("--protocol must be mavlink or native");
+    } else if (args.is("--rate-factor"))
+      factor = args.number(1e-3, 1000.0);
+    else if (args.is("--mag-to-gauss"))
+      mag_to_gauss = args.number(-1e9, 1e9);
+    else if (args.is("--baud"))
+      baud = static_cast<int>(args.integer(50, 100000000));
+    else if (args.is("--scenario"))
+      scenario_file = args.value();
+    else if (args.is("--profile"))
+      profile = args.value();
+    else if (args.is("--imus"))
+      imus = static_cast<int>(args.integer(1, 3));
+    else if (args.is("--rate"))
+      rate = args.number(1.0, 100000.0);
+    else if (args.is("--duration"))
+      duration = args.number(1e-3, 1e9);
+    else if (args.is("--seed"))
+      seed = args.integer(0, (1LL << 53));
+    else if (args.is("--fault"))
+      faults.push_back(ftimu::sim::parse_fault(args.value()));
+    else
+      args.unknown();
   }
   if (use_sim == !logs.empty()) throw ftimu::cli::UsageError("give either --sim or --log FILE...");
   if (use_pty == !devices.empty())
@@ -140,4 +160,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-imu-emu", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-imu-emu", kUsage, argc, argv, run);
+}

@@ -21,13 +21,20 @@ int run(ftimu::cli::Args& args) {
   std::string config_path, mode_text;
   bool check_only = false;
   while (args.next()) {
-    if (args.is("--config")) config_path = args.value();
-    else if (args.is("--check-config")) config_path = args.value(), check_only = true;
-    else if (args.is("--imu")) options.imu_paths.push_back(args.value());
-    else if (args.is("--out")) options.out_path = args.value();
-    else if (args.is("--events")) options.events_path = args.value();
-    else if (args.is("--mode")) mode_text = args.value();
-    else args.unknown();
+    if (args.is("--config"))
+      config_path = args.value();
+    else if (args.is("--check-config"))
+      config_path = args.value(), check_only = true;
+    else if (args.is("--imu"))
+      options.imu_paths.push_back(args.value());
+    else if (args.is("--out"))
+      options.out_path = args.value();
+    else if (args.is("--events"))
+      options.events_path = args.value();
+    else if (args.is("--mode"))
+      mode_text = args.value();
+    else
+      args.unknown();
   }
   if (config_path.empty()) throw ftimu::cli::UsageError("--config is required");
   options.config = ftimu::io::load_config(config_path);
@@ -45,4 +52,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-replay", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-replay", kUsage, argc, argv, run);
+}

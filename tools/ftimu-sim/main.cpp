@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <stdexcept>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -78,7 +78,8 @@ int run(ftimu::cli::Args& args) {
     } else if (args.is("--profile")) {
       profile = args.value();
       if (!ftimu::sim::profile_kind_from_string(profile))
-        throw UsageError("--profile: '" + profile + "' is not paper, aggressive, hover or setpoints");
+        throw UsageError("--profile: '" + profile +
+                         "' is not paper, aggressive, hover or setpoints");
     } else if (args.is("--imus")) {
       imus = static_cast<int>(args.integer(1, 3));
     } else if (args.is("--rate")) {
@@ -153,4 +154,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-sim", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-sim", kUsage, argc, argv, run);
+}

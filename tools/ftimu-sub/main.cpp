@@ -11,8 +11,8 @@
 #include <deque>
 #include <string>
 
-#include "ftimu/io/cli.hpp"
 #include "ftimu/client.hpp"
+#include "ftimu/io/cli.hpp"
 
 namespace {
 
@@ -149,12 +149,18 @@ int run(ftimu::cli::Args& args) {
   bool csv = false;
   double duration = -1.0;
   while (args.next()) {
-    if (args.is("--port")) opt.port = static_cast<std::uint16_t>(args.integer(1, 65535));
-    else if (args.is("--bind")) opt.bind_address = args.value();
-    else if (args.is("--group")) opt.multicast_group = args.value();
-    else if (args.is("--csv")) csv = true;
-    else if (args.is("--duration")) duration = args.number(1e-3, 1e9);
-    else args.unknown();
+    if (args.is("--port"))
+      opt.port = static_cast<std::uint16_t>(args.integer(1, 65535));
+    else if (args.is("--bind"))
+      opt.bind_address = args.value();
+    else if (args.is("--group"))
+      opt.multicast_group = args.value();
+    else if (args.is("--csv"))
+      csv = true;
+    else if (args.is("--duration"))
+      duration = args.number(1e-3, 1e9);
+    else
+      args.unknown();
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -220,4 +226,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-sub", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-sub", kUsage, argc, argv, run);
+}

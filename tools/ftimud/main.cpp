@@ -35,11 +35,16 @@ int run(ftimu::cli::Args& args) {
   bool simulate = false, check = false;
   std::vector<ftimu::sim::FaultSpec> faults;
   while (args.next()) {
-    if (args.is("--config")) config_path = args.value();
-    else if (args.is("--simulate")) simulate = true;
-    else if (args.is("--fault")) faults.push_back(ftimu::sim::parse_fault(args.value()));
-    else if (args.is("--check-config")) check = true;
-    else args.unknown();
+    if (args.is("--config"))
+      config_path = args.value();
+    else if (args.is("--simulate"))
+      simulate = true;
+    else if (args.is("--fault"))
+      faults.push_back(ftimu::sim::parse_fault(args.value()));
+    else if (args.is("--check-config"))
+      check = true;
+    else
+      args.unknown();
   }
   if (config_path.empty()) throw ftimu::cli::UsageError("--config FILE is required");
   if (!faults.empty() && !simulate) throw ftimu::cli::UsageError("--fault needs --simulate");
@@ -99,4 +104,6 @@ int run(ftimu::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimud", kUsage, argc, argv, run); }
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimud", kUsage, argc, argv, run);
+}

@@ -102,10 +102,10 @@ struct AttitudeEstimate {
   Vec3 accel_predicted = Vec3::Zero();  // C_BE(q⁻)·g, m/s² (specific force, reads −g down)
   Vec3 mag_predicted = Vec3::Zero();    // C_BE(q⁻)·M_E, magnetometer units
   Vec3 mag_reference = Vec3::Zero();    // M_E in NED, magnetometer units (zero until learned)
-  double accel_nis = 0.0;       // NIS of the accelerometer direction (3 dof)
-  double heading_residual = 0.0;  // rad, magnetometer heading innovation
-  double heading_nis = 0.0;     // NIS of the heading (1 dof)
-  double accel_noise_scale = 1.0;  // R / R_nominal actually used (1: full trust)
+  double accel_nis = 0.0;               // NIS of the accelerometer direction (3 dof)
+  double heading_residual = 0.0;        // rad, magnetometer heading innovation
+  double heading_nis = 0.0;             // NIS of the heading (1 dof)
+  double accel_noise_scale = 1.0;       // R / R_nominal actually used (1: full trust)
   double mag_noise_scale = 1.0;
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
@@ -113,13 +113,13 @@ struct AttitudeEstimate {
 
 // Counters over the filter's life (cumulative, never reset by re-initialisation).
 struct AttitudeFilterCounters {
-  std::uint32_t initialisations = 0;   // first start and every re-initialisation
-  std::uint32_t gaps = 0;              // sample gaps longer than max_sample_gap
-  std::uint32_t out_of_order = 0;      // samples with t ≤ previous t (dropped)
-  std::uint32_t bad_samples = 0;       // non-finite gyro (dropped)
+  std::uint32_t initialisations = 0;  // first start and every re-initialisation
+  std::uint32_t gaps = 0;             // sample gaps longer than max_sample_gap
+  std::uint32_t out_of_order = 0;     // samples with t ≤ previous t (dropped)
+  std::uint32_t bad_samples = 0;      // non-finite gyro (dropped)
   std::uint32_t mag_rejected = 0;
   std::uint32_t mag_relearned = 0;
-  std::uint32_t accel_gated = 0;       // accelerometer innovations beyond the gate
+  std::uint32_t accel_gated = 0;  // accelerometer innovations beyond the gate
   UkfHealth ukf;
 };
 
@@ -155,7 +155,7 @@ class AttitudeFilter {
   void initialise(const ImuSample& s, bool keep_bias);
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
-  void finish();  // fills the a-posteriori fields of est_
+  void finish();                                // fills the a-posteriori fields of est_
 
   FilterConfig config_;
   AttitudeUkf ukf_;
@@ -167,10 +167,10 @@ class AttitudeFilter {
   double mag_disturbed_s_ = 0.0;
   Quat strapdown_ = Quat::Identity();  // q_g: gyro-only attitude, frame of the accel prefilter
   Vec3 accel_lp1_ = Vec3::Zero();      // prefilter stages, in q_g's frame, m/s²
-  Vec3 accel_lp2_ = Vec3::Zero();  // how long the field has been rejected without a break
+  Vec3 accel_lp2_ = Vec3::Zero();      // how long the field has been rejected without a break
   bool mag_learned_ = false;
-  double mag_ref_norm_ = 1.0;     // |M_E|
-  double mag_ref_dip_ = 0.0;      // dip of M_E, rad
+  double mag_ref_norm_ = 1.0;  // |M_E|
+  double mag_ref_dip_ = 0.0;   // dip of M_E, rad
   double mag_ref_cos_dip_ = 1.0;
 
   // The pending innovation between innovation() and update().

@@ -21,7 +21,7 @@ struct Config {
   FilterConfig filter;    // section `filter:`
   PairingConfig pairing;  // section `pairing:`
   FdirConfig fdir;        // section `fdir:`
-  DaemonConfig daemon;  // section `daemon:` (ftimud only; config/ftimud.yaml)
+  DaemonConfig daemon;    // section `daemon:` (ftimud only; config/ftimud.yaml)
 };
 
 // Every range and cross-field problem of every section; key paths are rooted at

@@ -16,13 +16,19 @@ inline constexpr double kStandardGravity = 9.80665;  // m/s²
 inline constexpr double kPi = 3.14159265358979323846;
 
 // R(q): body to earth.
-inline Mat3 body_to_earth(const Quat& q) { return q.toRotationMatrix(); }
+inline Mat3 body_to_earth(const Quat& q) {
+  return q.toRotationMatrix();
+}
 // C_BE(q) of the paper's eq. 1: earth to body.
-inline Mat3 earth_to_body(const Quat& q) { return q.toRotationMatrix().transpose(); }
+inline Mat3 earth_to_body(const Quat& q) {
+  return q.toRotationMatrix().transpose();
+}
 
 // q/|q| with one division (Eigen's normalized() divides each of the four
 // coefficients); for renormalising a quaternion that rounding has moved off |q| = 1.
-inline Quat unit(const Quat& q) { return Quat(q.coeffs() * (1.0 / std::sqrt(q.squaredNorm()))); }
+inline Quat unit(const Quat& q) {
+  return Quat(q.coeffs() * (1.0 / std::sqrt(q.squaredNorm())));
+}
 
 // Exponential map: rotation vector (axis × angle, rad) to unit quaternion.
 // Sigma-point spreads and per-sample rotations are small angles, where the Taylor
@@ -33,8 +39,10 @@ inline Quat quat_exp(const Vec3& v) {
   double w;
   double s;  // sin(θ/2)/θ
   if (t2 < 0.25) {
-    w = 1.0 + t2 * (-1.0 / 8.0 + t2 * (1.0 / 384.0 + t2 * (-1.0 / 46080.0 + t2 * (1.0 / 10321920.0))));
-    s = 0.5 + t2 * (-1.0 / 48.0 + t2 * (1.0 / 3840.0 + t2 * (-1.0 / 645120.0 + t2 * (1.0 / 185794560.0))));
+    w = 1.0 +
+        t2 * (-1.0 / 8.0 + t2 * (1.0 / 384.0 + t2 * (-1.0 / 46080.0 + t2 * (1.0 / 10321920.0))));
+    s = 0.5 + t2 * (-1.0 / 48.0 +
+                    t2 * (1.0 / 3840.0 + t2 * (-1.0 / 645120.0 + t2 * (1.0 / 185794560.0))));
   } else {
     const double angle = std::sqrt(t2);
     w = std::cos(0.5 * angle);
@@ -56,7 +64,8 @@ inline Vec3 quat_log(const Quat& q_in) {
   if (s2 < 0.0225 * w * w) {
     const double x2 = s2 / (w * w);
     // 2·atan(x)/x ÷ w, with atan(x)/x = Σ (−x²)ⁿ/(2n+1), n = 0..8
-    constexpr double c[9] = {1.0, 1.0 / 3, 1.0 / 5, 1.0 / 7, 1.0 / 9, 1.0 / 11, 1.0 / 13, 1.0 / 15, 1.0 / 17};
+    constexpr double c[9] = {1.0,      1.0 / 3,  1.0 / 5,  1.0 / 7, 1.0 / 9,
+                             1.0 / 11, 1.0 / 13, 1.0 / 15, 1.0 / 17};
     double series = c[8];
     for (int n = 7; n >= 0; --n) series = c[n] - x2 * series;
     return v * (2.0 / w * series);
@@ -94,7 +103,9 @@ inline Quat quat_from_euler_zyx(double roll, double pitch, double yaw) {
 }
 
 // Wrap an angle to (−π, π].
-inline double wrap_pi(double a) { return a - 2.0 * kPi * std::ceil((a - kPi) / (2.0 * kPi)); }
+inline double wrap_pi(double a) {
+  return a - 2.0 * kPi * std::ceil((a - kPi) / (2.0 * kPi));
+}
 
 // Attitude from one specific-force and one magnetic reading (TRIAD): roll and
 // pitch from the accelerometer (it reads −g, so body "down" is −a/|a|), heading

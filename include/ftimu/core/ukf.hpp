@@ -100,8 +100,8 @@ MatRC<R, R> weighted_gram(const MatRC<R, C>& E, const VecM<C>& w) {
 // What the filter predicts for one measurement, before it is applied.
 template <int N, int M>
 struct Innovation {
-  VecM<M> predicted = VecM<M>::Zero();      // ŷ, eq. 19
-  VecM<M> residual = VecM<M>::Zero();       // ν = y − ŷ (the caller's ⊟ for angles)
+  VecM<M> predicted = VecM<M>::Zero();       // ŷ, eq. 19
+  VecM<M> residual = VecM<M>::Zero();        // ν = y − ŷ (the caller's ⊟ for angles)
   MatRC<M, M> spread = MatRC<M, M>::Zero();  // Σ W_c (y_i − ŷ)(y_i − ŷ)ᵀ, eq. 20 without R
   MatRC<M, M> noise = MatRC<M, M>::Zero();   // R
   MatRC<M, M> S = MatRC<M, M>::Zero();       // spread + R, eq. 20
@@ -121,7 +121,7 @@ struct Innovation {
 
 // Health of the covariance: how often a factorisation had to be rescued.
 struct UkfHealth {
-  std::uint32_t cholesky_repairs = 0;  // P symmetrised and regularised, then factorised
+  std::uint32_t cholesky_repairs = 0;   // P symmetrised and regularised, then factorised
   std::uint32_t covariance_resets = 0;  // P replaced by the reset covariance
   std::uint32_t rejected_updates = 0;   // update() called with an invalid innovation
 };
@@ -150,7 +150,7 @@ class UnscentedKalmanFilter {
     const double wi = 1.0 / (2.0 * (n + lambda));  // eq. 11; W_m0 + 2n·W_i = 1 exactly
     wm_.setConstant(wi);
     wc_.setConstant(wi);
-    wm_(0) = lambda / (n + lambda);                                        // eq. 10
+    wm_(0) = lambda / (n + lambda);                                       // eq. 10
     wc_(0) = wm_(0) + (1.0 - config.alpha * config.alpha + config.beta);  // eq. 10
   }
 
@@ -216,7 +216,8 @@ class UnscentedKalmanFilter {
 
   template <int M, class Measure>
   Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R) {
-    return innovation<M>(h, y, R, [](const VecM<M>& a, const VecM<M>& b) { return VecM<M>(a - b); });
+    return innovation<M>(h, y, R,
+                         [](const VecM<M>& a, const VecM<M>& b) { return VecM<M>(a - b); });
   }
 
   // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ = P⁻ − K P_xyᵀ (K S = P_xy,
@@ -258,7 +259,7 @@ class UnscentedKalmanFilter {
     dev_.col(0).setZero();
     for (int i = 0; i < N; ++i) {
       const Tangent d = gamma_ * L.col(i);
-      if constexpr (requires(State& out) { Manifold::plus_pair(x_, d, out, out); }) {
+      if constexpr (requires(State & out) { Manifold::plus_pair(x_, d, out, out); }) {
         Manifold::plus_pair(x_, d, sigma_[1 + i], sigma_[1 + N + i]);
       } else {
         sigma_[1 + i] = Manifold::plus(x_, d);

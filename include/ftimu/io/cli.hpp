@@ -9,7 +9,8 @@
 //     }
 //     ...
 //   }
-//   int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-x", kUsage, argc, argv, run); }
+//   int main(int argc, char** argv) { return ftimu::cli::run_tool("ftimu-x", kUsage, argc, argv,
+//   run); }
 #include <functional>
 #include <stdexcept>
 #include <string>
