@@ -150,7 +150,10 @@ daemon:
   idle_output_period: 0.1    # s, [0.001, 10]: "no valid output" datagram period when all are silent
   reopen_backoff_min: 0.1    # s, [0.001, 60]: first retry after a device is lost
   reopen_backoff_max: 2.0    # s, [0.001, 600], >= reopen_backoff_min: retries double up to this
-  realtime_priority: 0       # [0, 99]: SCHED_FIFO priority of reader/voter threads; 0 = off
+  threads:                   # scheduling; config/ftimud.yaml explains each key
+    readers: {priority: 0, cpus: []}       # SCHED_FIFO [0, 99] (0 = normal), CPU list ([] = any)
+    voter: {priority: 0, cpus: []}
+    housekeeping: {priority: 0, cpus: []}
   lock_memory: false         # mlockall() at start-up
   stats_period: 10.0         # s, [0, 86400]: counters logged this often; 0 = never
   log_level: info            # trace | debug | info | warn | error | off

@@ -5,6 +5,12 @@
 # config/ftimu.yaml, and `daemon:` below. Sections and keys left out keep their
 # built-in defaults; unknown or misspelt keys are errors.
 # Check a file with `ftimud --config FILE --check-config` (exit 78 on error).
+#
+# Reload (SIGHUP, `systemctl reload ftimud`): the file is read and validated
+# again; on any error the running settings stay and every error is logged. The
+# `filter:`, `pairing:` and `fdir:` sections and daemon.log_level and
+# daemon.stats_period change live; every other daemon key needs a restart, and a
+# reload that changes one names it in the log.
 
 daemon:
   # Voting scheme, one of:
@@ -61,9 +67,24 @@ daemon:
                               # or cannot be opened
   reopen_backoff_max: 2.0     # s, [0.001, 600] and >= reopen_backoff_min, default 2: retries
                               # double their wait up to this
-  realtime_priority: 0        # SCHED_FIFO priority of the reader and voter threads, [0, 99];
-                              # 0 = normal scheduling (default). Needs CAP_SYS_NICE; on failure
-                              # a warning is logged and the daemon runs on.
+  # Scheduling of the daemon's threads. `priority`: SCHED_FIFO priority, [0, 99],
+  # 0 = normal scheduling (default). Needs RLIMIT_RTPRIO >= priority (the unit's
+  # LimitRTPRIO=) or CAP_SYS_NICE; under RT group scheduling the cgroup also needs
+  # an RT budget (cpu.rt_runtime_us). `cpus`: the CPUs the thread may run on, e.g.
+  # [3] (a core kept free with isolcpus=3); [] = any (default). Where the system
+  # refuses either, one warning says why and what to change, and the daemon runs on.
+  # A sensible flight setting on a 4-core computer: readers 80 on [2, 3], voter 79
+  # on [2, 3], housekeeping 0 on [0, 1]. None of these change on a reload.
+  threads:
+    readers:                  # the reader thread of every IMU: serial bytes -> UKF
+      priority: 0
+      cpus: []
+    voter:                    # automata, voter and the UDP output
+      priority: 0
+      cpus: []
+    housekeeping:             # log text, counters, systemd notifications and watchdog
+      priority: 0
+      cpus: []
   lock_memory: false          # bool, default false: mlockall() at start-up so that no page
                               # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK)
   stats_period: 10.0          # s, [0, 86400], default 10: log the frame/error/datagram counters

@@ -68,7 +68,8 @@ class DaemonHarness {
     config_.daemon.stats_period = 0;
     // The readers and the voter must not starve behind a parallel build: the test
     // asserts timing-dependent outcomes. Without the privilege the daemon logs and goes on.
-    config_.daemon.realtime_priority = 10;
+    config_.daemon.threads.readers.priority = 10;
+    config_.daemon.threads.voter.priority = 10;
     for (int i = 0; i < n; ++i) {
       links_.push_back(io::EmuLink::pty(dir_.file("imu" + std::to_string(i + 1))));
       DaemonDeviceConfig d;
@@ -89,6 +90,8 @@ class DaemonHarness {
   const TempDir& dir() const { return dir_; }
   io::EmuLink& link(int i) { return *links_[static_cast<std::size_t>(i)]; }
   io::Daemon& daemon() { return *daemon_; }
+  // systemd notifications of the next run() (none by default).
+  void set_notifier(std::shared_ptr<const io::SdNotifier> n) { notifier_ = std::move(n); }
   std::string log_text() const { return log_.str(); }
 
   // Plays the flight (at `factor` × real time) through the daemon. The
@@ -98,7 +101,7 @@ class DaemonHarness {
     auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_);
     auto logger = std::make_shared<spdlog::logger>("e2e", sink);
     logger->set_level(spdlog::level::debug);
-    daemon_ = std::make_unique<io::Daemon>(config_, logger);
+    daemon_ = std::make_unique<io::Daemon>(config_, logger, notifier_);
     daemon_->start();
     // Frames written before the daemon has the port open would be flushed, so wait.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -161,6 +164,7 @@ class DaemonHarness {
   Config config_;
   std::vector<std::unique_ptr<io::EmuLink>> links_;
   std::vector<io::ImuFrameEncoderOptions> encoders_;
+  std::shared_ptr<const io::SdNotifier> notifier_;
   std::unique_ptr<io::Daemon> daemon_;
   std::ostringstream log_;
   std::mutex mutex_;

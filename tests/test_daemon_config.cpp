@@ -49,7 +49,7 @@ TEST_CASE("daemon config: the shipped ftimud.yaml loads and its values are the d
   CHECK(l.idle_output_period == d.idle_output_period);
   CHECK(l.reopen_backoff_min == d.reopen_backoff_min);
   CHECK(l.reopen_backoff_max == d.reopen_backoff_max);
-  CHECK(l.realtime_priority == d.realtime_priority);
+  CHECK(l.threads == d.threads);
   CHECK(l.lock_memory == d.lock_memory);
   CHECK(l.stats_period == d.stats_period);
   CHECK(l.log_level == d.log_level);

@@ -2,50 +2,22 @@
 // to a loopback subscriber and stops cleanly within a second on SIGTERM/SIGINT.
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <thread>
 #include <vector>
 
 #include "ftimu/client.hpp"
+#include "process.hpp"
 #include "temp_dir.hpp"
 
-extern char** environ;
-
 using namespace std::chrono_literals;
+using ftimu::test::spawn;
+using ftimu::test::wait_exit;
 
 namespace {
-
-const std::string kFtimud = std::string(FTIMU_BINARY_DIR) + "/ftimud";
-
-pid_t spawn(const std::vector<std::string>& args, const std::string& err_file) {
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(kFtimud.c_str()));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (err_file + ".err").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int e = posix_spawn(&pid, kFtimud.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(e == 0);
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
+const std::string kFtimud = ftimu::test::tool_path("ftimud");
 }  // namespace
 
 TEST_CASE("ftimud: --check-config accepts the shipped file and refuses bad ones with 78",
@@ -53,15 +25,16 @@ TEST_CASE("ftimud: --check-config accepts the shipped file and refuses bad ones 
   ftimu::test::TempDir dir;
   const std::string out = dir.file("out");
   CHECK(wait_exit(spawn(
+            kFtimud,
             {"--config", std::string(FTIMU_SOURCE_DIR) + "/config/ftimud.yaml", "--check-config"},
             out)) == 0);
   const std::string bad = dir.write("bad.yaml", "daemon:\n  mode: quadruplex\n");
-  CHECK(wait_exit(spawn({"--config", bad, "--check-config"}, out)) == 78);
+  CHECK(wait_exit(spawn(kFtimud, {"--config", bad, "--check-config"}, out)) == 78);
   CHECK(ftimu::test::slurp(out + ".err").find("daemon.mode") != std::string::npos);
   const std::string none = dir.write("none.yaml", "daemon:\n  mode: duplex\n");
-  CHECK(wait_exit(spawn({"--config", none, "--check-config"}, out)) == 78);
-  CHECK(wait_exit(spawn({"--config", none, "--simulate", "--check-config"}, out)) == 0);
-  CHECK(wait_exit(spawn({"--config", none, "--bogus"}, out)) == 64);
+  CHECK(wait_exit(spawn(kFtimud, {"--config", none, "--check-config"}, out)) == 78);
+  CHECK(wait_exit(spawn(kFtimud, {"--config", none, "--simulate", "--check-config"}, out)) == 0);
+  CHECK(wait_exit(spawn(kFtimud, {"--config", none, "--bogus"}, out)) == 64);
 }
 
 TEST_CASE("ftimud: --simulate publishes, and SIGTERM and SIGINT stop it within 1 s", "[ftimud]") {
@@ -72,7 +45,8 @@ TEST_CASE("ftimud: --simulate publishes, and SIGTERM and SIGINT stop it within 1
     const std::string cfg =
         dir.write("sim.yaml", "daemon:\n  mode: duplex\n  outputs:\n    - port: " +
                                   std::to_string(sub.local_port()) + "\n");
-    const pid_t pid = spawn({"--config", cfg, "--simulate", "--fault",
+    const pid_t pid = spawn(kFtimud,
+                            {"--config", cfg, "--simulate", "--fault",
                              "imu=2,sensor=gyro,axis=x,type=bias,t=1,value=0.5"},
                             dir.file("out"));
     int received = 0;
@@ -97,4 +71,46 @@ TEST_CASE("ftimud: --simulate publishes, and SIGTERM and SIGINT stop it within 1
     CHECK(log.find("stopping") != std::string::npos);
     CHECK(log.find("ftimud stopped") != std::string::npos);
   }
+}
+
+TEST_CASE("ftimud: every class of configuration error names its place, exits 78, starts nothing",
+          "[ftimud]") {
+  ftimu::test::TempDir dir;
+  const std::string out = dir.file("out");
+  struct Case {
+    const char* what;
+    std::string text;
+    std::vector<std::string> expected;  // every line must be in stderr
+  };
+  const std::vector<Case> cases = {
+      {"syntax", "daemon: [\n", {"e.yaml:2:1: end of sequence flow not found"}},
+      {"unknown key", "daemon:\n  bogus: 1\n", {"e.yaml:2:3: daemon.bogus: unknown key"}},
+      {"duplicate key",
+       "daemon:\n  mode: duplex\n  mode: single\n",
+       {"e.yaml:3:3: daemon.mode: duplicate key (first at line 2:3)"}},
+      {"wrong type",
+       "daemon:\n  sample_rate: fast\n",
+       {"e.yaml:2:16: daemon.sample_rate: expected number, got string \"fast\""}},
+      {"out of range, all at once",
+       "daemon:\n  sample_rate: 0\n  threads:\n    voter:\n      priority: 120\n"
+       "      cpus: [1, 1]\n",
+       {"e.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0",
+        "e.yaml:5:17: daemon.threads.voter.priority: must be in [0, 99]",
+        "e.yaml:6:13: daemon.threads.voter.cpus: CPU 1 listed twice"}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const std::string file = dir.write("e.yaml", c.text);
+    for (const bool check : {true, false}) {
+      std::vector<std::string> args = {"--config", file, "--simulate"};
+      if (check) args.push_back("--check-config");
+      CHECK(wait_exit(spawn(kFtimud, args, out)) == 78);
+      const std::string err = ftimu::test::slurp(out + ".err");
+      INFO(err);
+      for (const std::string& e : c.expected) CHECK(err.find(e) != std::string::npos);
+      CHECK(ftimu::test::slurp(out).find("running") == std::string::npos);
+    }
+  }
+  CHECK(wait_exit(spawn(kFtimud, {"--config", dir.file("missing.yaml")}, out)) == 78);
+  CHECK(ftimu::test::slurp(out + ".err").find("missing.yaml: cannot open") != std::string::npos);
 }

@@ -43,6 +43,26 @@ bool is_ipv4(const std::string& s) {
 
 }  // namespace
 
+std::vector<std::string> restart_only_changes(const DaemonConfig& a, const DaemonConfig& b,
+                                              const std::string& prefix) {
+  std::vector<std::string> out;
+  auto note = [&](bool differs, const char* key) {
+    if (differs) out.push_back(prefix + "." + key);
+  };
+  note(a.mode != b.mode, "mode");
+  note(a.devices != b.devices, "devices");
+  note(a.outputs != b.outputs, "outputs");
+  note(a.sample_rate != b.sample_rate, "sample_rate");
+  note(a.link_timeout != b.link_timeout, "link_timeout");
+  note(a.idle_output_period != b.idle_output_period, "idle_output_period");
+  note(a.reopen_backoff_min != b.reopen_backoff_min, "reopen_backoff_min");
+  note(a.reopen_backoff_max != b.reopen_backoff_max, "reopen_backoff_max");
+  note(a.threads != b.threads, "threads");
+  note(a.lock_memory != b.lock_memory, "lock_memory");
+  note(a.simulate_scenario != b.simulate_scenario, "simulate_scenario");
+  return out;
+}
+
 std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& prefix) {
   std::vector<ConfigIssue> out;
   auto bad = [&](const std::string& key, const std::string& msg) {
@@ -56,8 +76,25 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
   check.closed("reopen_backoff_max", c.reopen_backoff_max, 0.001, 600.0, "[0.001, 600]");
   check.not_above("reopen_backoff_min", c.reopen_backoff_min, "reopen_backoff_max",
                   c.reopen_backoff_max);
-  if (c.realtime_priority < 0 || c.realtime_priority > 99)
-    bad("realtime_priority", "must be in [0, 99], got " + std::to_string(c.realtime_priority));
+  const std::pair<const char*, const DaemonThreadConfig*> threads[] = {
+      {"threads.readers.", &c.threads.readers},
+      {"threads.voter.", &c.threads.voter},
+      {"threads.housekeeping.", &c.threads.housekeeping}};
+  for (const auto& [key, t] : threads) {
+    if (t->priority < 0 || t->priority > 99)
+      bad(std::string(key) + "priority",
+          "must be in [0, 99] (0 = normal scheduling), got " + std::to_string(t->priority));
+    for (std::size_t i = 0; i < t->cpus.size(); ++i) {
+      // CPU_SETSIZE: the kernel's affinity mask has 1024 bits. Whether the CPU
+      // exists is known only on the target, where start-up warns.
+      if (t->cpus[i] < 0 || t->cpus[i] > 1023)
+        bad(std::string(key) + "cpus",
+            "CPU numbers are 0..1023, got " + std::to_string(t->cpus[i]));
+      for (std::size_t j = 0; j < i; ++j)
+        if (t->cpus[j] == t->cpus[i])
+          bad(std::string(key) + "cpus", "CPU " + std::to_string(t->cpus[i]) + " listed twice");
+    }
+  }
   check.closed("stats_period", c.stats_period, 0.0, 86400.0, "[0, 86400]");
   static const char* kLevels[] = {"trace", "debug", "info", "warn", "error", "off"};
   if (std::none_of(std::begin(kLevels), std::end(kLevels),

@@ -53,6 +53,17 @@ void bind(MapBinder& m, DaemonEndpointConfig& c) {
   m.field("multicast_loopback", c.multicast_loopback);
 }
 
+void bind(MapBinder& m, DaemonThreadConfig& c) {
+  m.field("priority", c.priority);
+  m.field("cpus", c.cpus);
+}
+
+void bind(MapBinder& m, DaemonThreadsConfig& c) {
+  m.section("readers", [&](MapBinder& s) { bind(s, c.readers); });
+  m.section("voter", [&](MapBinder& s) { bind(s, c.voter); });
+  m.section("housekeeping", [&](MapBinder& s) { bind(s, c.housekeeping); });
+}
+
 void bind(MapBinder& m, DaemonConfig& c) {
   m.field("mode", c.mode,
           {{"single", DaemonMode::kSingle},
@@ -66,7 +77,7 @@ void bind(MapBinder& m, DaemonConfig& c) {
   m.field("idle_output_period", c.idle_output_period);
   m.field("reopen_backoff_min", c.reopen_backoff_min);
   m.field("reopen_backoff_max", c.reopen_backoff_max);
-  m.field("realtime_priority", c.realtime_priority);
+  m.section("threads", [&](MapBinder& s) { bind(s, c.threads); });
   m.field("lock_memory", c.lock_memory);
   m.field("stats_period", c.stats_period);
   m.field("log_level", c.log_level);

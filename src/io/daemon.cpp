@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "ftimu/io/clock.hpp"
+#include "ftimu/io/thread_setup.hpp"
 
 namespace ftimu::io {
 
@@ -24,7 +26,7 @@ VoterSetup voter_setup(const Config& c) {
   v.sample_rate = c.daemon.sample_rate;
   v.link_timeout = c.daemon.link_timeout;
   v.idle_output_period = c.daemon.idle_output_period;
-  v.realtime_priority = c.daemon.realtime_priority;
+  v.thread = c.daemon.threads.voter;
   return v;
 }
 
@@ -50,11 +52,24 @@ spdlog::level::level_enum to_spdlog(RtLogLevel l) {
 }
 }  // namespace
 
-Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger)
+Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
+               std::shared_ptr<const SdNotifier> notifier)
     : config_(config),
       logger_(logger ? std::move(logger) : spdlog::default_logger()),
+      notifier_(std::move(notifier)),
       log_(static_cast<std::size_t>(ftimu::imu_count(config.daemon.mode)) + 1) {
   const DaemonConfig& d = config_.daemon;
+  stats_period_ns_ = seconds_to_ns(d.stats_period);
+  // What the system allows, asked once here so that a refusal is one warning
+  // with its reason; the threads then apply only what was granted.
+  auto grant = [&](const DaemonThreadConfig& t, const char* name) {
+    ThreadGrant g = grant_thread_setup(t, name);
+    grant_warnings_.insert(grant_warnings_.end(), g.warnings.begin(), g.warnings.end());
+    return g.granted;
+  };
+  const DaemonThreadConfig reader_thread = grant(d.threads.readers, "reader threads");
+  const DaemonThreadConfig voter_thread = grant(d.threads.voter, "voter thread");
+  housekeeping_thread_ = grant(d.threads.housekeeping, "housekeeping thread");
   const int n = ftimu::imu_count(d.mode);
   if (static_cast<int>(d.devices.size()) != n)
     throw std::invalid_argument("daemon.devices: the mode needs " + std::to_string(n) +
@@ -73,15 +88,19 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger)
     s.link_timeout = d.link_timeout;
     s.backoff_min = d.reopen_backoff_min;
     s.backoff_max = d.reopen_backoff_max;
-    s.realtime_priority = d.realtime_priority;
+    s.thread = reader_thread;
     readers_.push_back(std::make_unique<ImuReader>(
         s, *rings_.back(), log_.channel(static_cast<std::size_t>(i)), wake_fd_, stop_fd_));
     rings.push_back(rings_.back().get());
     links.push_back(&readers_.back()->status());
   }
-  voter_ =
-      std::make_unique<VoterLoop>(voter_setup(config_), rings, links, *publisher_,
-                                  log_.channel(static_cast<std::size_t>(n)), wake_fd_, stop_fd_);
+  VoterSetup vs = voter_setup(config_);
+  vs.thread = voter_thread;
+  voter_ = std::make_unique<VoterLoop>(
+      vs, rings, links, *publisher_, log_.channel(static_cast<std::size_t>(n)), wake_fd_, stop_fd_);
+  last_beats_.assign(static_cast<std::size_t>(n) + 1, 0);
+  last_beat_ns_.assign(static_cast<std::size_t>(n) + 1, 0);
+  status_frames_.assign(static_cast<std::size_t>(n), 0);
 }
 
 Daemon::~Daemon() {
@@ -94,7 +113,12 @@ void Daemon::start() {
   if (running_) return;
   if (config_.daemon.lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     logger_->warn("mlockall failed ({}); pages may fault in later", std::strerror(errno));
+  for (const std::string& w : grant_warnings_) logger_->warn("{}", w);
   running_ = true;
+  const std::int64_t now = monotonic_ns();
+  std::fill(last_beat_ns_.begin(), last_beat_ns_.end(), now);
+  next_watchdog_ns_ = next_status_ns_ = status_time_ns_ = now;
+  if (notifier_) notifier_->status("starting: waiting for every IMU to stream");
   for (auto& r : readers_) threads_.emplace_back([p = r.get()] { p->run(); });
   threads_.emplace_back([this] { voter_->run(); });
   threads_.emplace_back([this] { housekeeping(); });
@@ -103,6 +127,7 @@ void Daemon::start() {
 
 void Daemon::stop() {
   if (!running_) return;
+  if (notifier_) notifier_->stopping();
   const std::uint64_t one = 1;
   (void)::write(stop_fd_, &one, sizeof one);  // readable from now on: every thread sees it
   for (auto& t : threads_) t.join();
@@ -135,16 +160,176 @@ std::string Daemon::stats_line() const {
   return s;
 }
 
+const ThreadHealth& Daemon::health(int thread) const {
+  return thread < imu_count() ? readers_[static_cast<std::size_t>(thread)]->health()
+                              : voter_->health();
+}
+
+void Daemon::freeze_thread(int thread, std::int64_t ns) {
+  ThreadHealth& h = thread < imu_count() ? readers_[static_cast<std::size_t>(thread)]->health()
+                                         : voter_->health();
+  h.freeze_request_ns.store(std::max<std::int64_t>(ns, 1));
+}
+
+ReloadReport Daemon::reload(const Config& next, std::int64_t ack_timeout_ns) {
+  ReloadReport r;
+  r.generation = ++reload_generation_;
+  if (!(next.filter == config_.filter)) r.changed.push_back("filter");
+  if (!(next.pairing == config_.pairing)) r.changed.push_back("pairing");
+  const FdirConfig& a = config_.fdir;
+  const FdirConfig& b = next.fdir;
+  const std::pair<bool, const char*> fdir[] = {{a.accel == b.accel, "fdir.accel"},
+                                               {a.gyro == b.gyro, "fdir.gyro"},
+                                               {a.mag == b.mag, "fdir.mag"},
+                                               {a.link == b.link, "fdir.link"},
+                                               {a.triplex == b.triplex, "fdir.triplex"},
+                                               {a.output == b.output, "fdir.output"}};
+  for (const auto& [same, key] : fdir)
+    if (!same) r.changed.push_back(key);
+  if (a.startup_time != b.startup_time || a.undecidable_after != b.undecidable_after ||
+      a.residual_time_constant != b.residual_time_constant ||
+      a.offset_time_constant != b.offset_time_constant ||
+      a.bias_time_constant != b.bias_time_constant)
+    r.changed.push_back("fdir (time constants)");
+  if (next.daemon.log_level != config_.daemon.log_level) r.changed.push_back("daemon.log_level");
+  if (next.daemon.stats_period != config_.daemon.stats_period)
+    r.changed.push_back("daemon.stats_period");
+  r.needs_restart = restart_only_changes(config_.daemon, next.daemon);
+
+  // Every thread gets the new set, changed or not, so that the acknowledgement
+  // proves each one is taking reloads.
+  std::vector<std::pair<std::string, const ThreadHealth*>> waiting;
+  for (int i = 0; i < imu_count(); ++i) {
+    ImuReader& reader = *readers_[static_cast<std::size_t>(i)];
+    if (!reader.tunings().push(ReaderTuning{next.filter, r.generation}))
+      r.pending.push_back("reader thread of imu " + std::to_string(i + 1) + " (queue full)");
+    else
+      waiting.emplace_back("reader thread of imu " + std::to_string(i + 1), &reader.health());
+  }
+  if (!voter_->tunings().push(VoterTuning{next.fdir, next.pairing, r.generation}))
+    r.pending.push_back("voter thread (queue full)");
+  else
+    waiting.emplace_back("voter thread", &voter_->health());
+  config_.filter = next.filter;
+  config_.pairing = next.pairing;
+  config_.fdir = next.fdir;
+  config_.daemon.log_level = next.daemon.log_level;
+  config_.daemon.stats_period = next.daemon.stats_period;
+  logger_->set_level(spdlog::level::from_str(next.daemon.log_level));
+  stats_period_ns_ = seconds_to_ns(next.daemon.stats_period);
+
+  const std::int64_t deadline = monotonic_ns() + ack_timeout_ns;
+  auto acked = [&](const ThreadHealth* h) {
+    return h->tuning_generation.load(std::memory_order_acquire) >= r.generation;
+  };
+  while (
+      running_ && monotonic_ns() < deadline &&
+      !std::all_of(waiting.begin(), waiting.end(), [&](const auto& w) { return acked(w.second); }))
+    sleep_until_ns(monotonic_ns() + 1'000'000);
+  for (const auto& [name, h] : waiting)
+    if (running_ && !acked(h)) r.pending.push_back(name);
+  return r;
+}
+
+std::string Daemon::status_text(std::int64_t now) {
+  static const char* kStatus[] = {"normal", "degraded", "no valid output"};
+  const auto rel = std::memory_order_relaxed;
+  const unsigned st = voter().status.load(rel);
+  std::string s = ready_ ? std::string(st < 3 ? kStatus[st] : "?") : "starting";
+  const unsigned faulty = voter().faulty_mask.load(rel);
+  if (faulty != 0) {
+    s += " (isolated:";
+    for (int i = 0; i < imu_count(); ++i)
+      if (faulty & (1u << i)) s += " imu " + std::to_string(i + 1);
+    s += ")";
+  }
+  const double span_s = std::max(static_cast<double>(now - status_time_ns_) * 1e-9, 1e-3);
+  status_time_ns_ = now;
+  for (int i = 0; i < imu_count(); ++i) {
+    const ImuLinkStatus& l = link(i);
+    const std::uint64_t frames = l.frames.load(rel);
+    const std::int64_t last = l.last_frame_ns.load(rel);
+    s += "; imu " + std::to_string(i + 1) + ": ";
+    if (!l.open.load(rel))
+      s += "no device (" + config_.daemon.devices[static_cast<std::size_t>(i)].path + ")";
+    else if (last < 0 || now - last > seconds_to_ns(config_.daemon.link_timeout))
+      s += "silent";
+    else
+      s +=
+          std::to_string(static_cast<long>(
+              static_cast<double>(frames - status_frames_[static_cast<std::size_t>(i)]) / span_s)) +
+          " Hz";
+    status_frames_[static_cast<std::size_t>(i)] = frames;
+  }
+  return s;
+}
+
+void Daemon::notify_systemd(std::int64_t now) {
+  if (!ready_) {
+    const std::int64_t timeout = seconds_to_ns(config_.daemon.link_timeout);
+    bool streaming = true;
+    for (int i = 0; i < imu_count(); ++i) {
+      const std::int64_t last = link(i).last_frame_ns.load(std::memory_order_relaxed);
+      streaming = streaming && link(i).open.load() && last >= 0 && now - last <= timeout;
+    }
+    if (streaming) {
+      ready_ = true;
+      logger_->info("every IMU streams: ready");
+      if (notifier_) notifier_->ready();
+      next_status_ns_ = now;
+    }
+  }
+  if (notifier_ && now >= next_status_ns_) {
+    next_status_ns_ = now + 1'000'000'000;
+    std::string s = status_text(now);
+    if (s != last_status_) notifier_->status(s);
+    last_status_ = std::move(s);
+  }
+  // The watchdog is fed only while every real-time thread has gone round its
+  // loop since the last ping: a thread stuck in a driver or a livelock stops
+  // the pings, and systemd restarts the service (Restart=on-failure).
+  if (!notifier_ || notifier_->watchdog_ns() <= 0 || now < next_watchdog_ns_) return;
+  next_watchdog_ns_ = now + notifier_->watchdog_ns() / 2;
+  std::string stalled;
+  for (int t = 0; t <= imu_count(); ++t) {
+    const std::uint64_t beats = health(t).beats.load(std::memory_order_relaxed);
+    const auto k = static_cast<std::size_t>(t);
+    if (beats != last_beats_[k]) {
+      last_beats_[k] = beats;
+      last_beat_ns_[k] = now;
+    } else {
+      stalled += (stalled.empty() ? "" : ", ") +
+                 (t < imu_count() ? "reader thread of imu " + std::to_string(t + 1)
+                                  : std::string("voter thread")) +
+                 " (no heartbeat for " + std::to_string((now - last_beat_ns_[k]) / 1'000'000) +
+                 " ms)";
+    }
+  }
+  if (stalled.empty()) {
+    notifier_->watchdog();
+    if (watchdog_starved_) logger_->info("every thread runs again: watchdog fed");
+    watchdog_starved_ = false;
+  } else if (!watchdog_starved_) {
+    watchdog_starved_ = true;
+    logger_->error("watchdog not fed: {}", stalled);
+  }
+}
+
 void Daemon::housekeeping() {
-  const std::int64_t stats_ns = seconds_to_ns(config_.daemon.stats_period);
-  std::int64_t next_stats = monotonic_ns() + stats_ns;
+  (void)apply_thread_setup(housekeeping_thread_);  // granted at start-up; best effort
+  std::int64_t next_stats = monotonic_ns() + stats_period_ns_.load();
   // 20 ms: log lines appear promptly, and the rings (1024 records) cannot fill
   // in that time unless something floods them, which they count.
   while (!wait_readable(stop_fd_, 20'000'000)) {
     drain_log();
-    if (stats_ns > 0 && monotonic_ns() >= next_stats) {
+    const std::int64_t now = monotonic_ns();
+    notify_systemd(now);
+    const std::int64_t stats_ns = stats_period_ns_.load();
+    if (stats_ns > 0 && now >= next_stats) {
       logger_->info("{}", stats_line());
-      next_stats += stats_ns;
+      next_stats = now + stats_ns;
+    } else if (stats_ns > 0 && next_stats - now > stats_ns) {
+      next_stats = now + stats_ns;  // a reload shortened the period
     }
   }
 }

@@ -1,13 +1,12 @@
 #include "ftimu/io/imu_reader.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
 
 #include "ftimu/io/clock.hpp"
+#include "ftimu/io/thread_setup.hpp"
 
 namespace ftimu::io {
 
@@ -38,7 +37,25 @@ ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel&
 }
 
 bool ImuReader::wait(std::int64_t ns) {
-  return !wait_readable(stop_, ns);
+  const std::int64_t until = monotonic_ns() + ns;
+  for (std::int64_t left = ns; left > 0; left = until - monotonic_ns()) {
+    if (wait_readable(stop_, std::min(left, kMaxSleepNs))) return false;
+    beat();
+  }
+  return true;
+}
+
+void ImuReader::beat() {
+  health_.beat();
+  ReaderTuning t;
+  bool got = false;
+  while (tunings_.pop(t)) got = true;  // only the newest matters
+  if (!got) return;
+  filter_.set_config(t.filter);  // state kept; new tunings from the next sample
+  setup_.filter = t.filter;
+  health_.tuning_generation.store(t.generation, std::memory_order_release);
+  log_.post(RtLogCode::kTuningApplied, RtLogLevel::kDebug, frame_.imu,
+            static_cast<std::int64_t>(t.generation));
 }
 
 void ImuReader::reset_parsers() {
@@ -121,12 +138,8 @@ void ImuReader::process(std::span<const std::uint8_t> bytes, std::int64_t t_ns) 
 }
 
 void ImuReader::run() {
-  if (setup_.realtime_priority > 0) {
-    sched_param p{};
-    p.sched_priority = setup_.realtime_priority;
-    if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p); e != 0)
-      log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, frame_.imu, e);
-  }
+  if (const int e = apply_thread_setup(setup_.thread); e != 0)
+    log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, frame_.imu, e, 1);
   log_.post(RtLogCode::kThreadStarted, RtLogLevel::kDebug, frame_.imu, 1);
   const std::uint64_t kWake = 1;
   std::array<std::uint8_t, 1024> buf{};
@@ -136,6 +149,7 @@ void ImuReader::run() {
   std::int64_t backoff = backoff_min;
   bool failed_before = false;
   for (;;) {
+    beat();
     if (!port_.is_open()) {
       if (const std::error_code e = port_.open(setup_.device.path, setup_.device.baud)) {
         // Log the first failure of a series and then only when the wait grows.
@@ -158,7 +172,7 @@ void ImuReader::run() {
       log_.post(RtLogCode::kLinkOpened, RtLogLevel::kInfo, frame_.imu);
       (void)::write(wake_voter_, &kWake, sizeof kWake);
     }
-    const SerialPort::ReadResult r = port_.read(buf, timeout, stop_);
+    const SerialPort::ReadResult r = port_.read(buf, std::min(timeout, kMaxSleepNs), stop_);
     if (r.status == SerialPort::ReadStatus::kWoken) break;
     if (r.status == SerialPort::ReadStatus::kLost) {
       port_.close();

@@ -43,7 +43,12 @@ std::string format(const RtLogRecord& r) {
     case RtLogCode::kThreadStarted:
       return std::string(r.a == 1 ? "reader thread of " + imu : "voter thread") + " started";
     case RtLogCode::kRealtimeFailed:
-      return "cannot set SCHED_FIFO (" + err(r.a) + "); running with normal priority";
+      return std::string(r.b == 1 ? "reader thread of " + imu : "voter thread") +
+             ": the scheduling granted at start-up failed (" + err(r.a) +
+             "); running with what the system gave it";
+    case RtLogCode::kTuningApplied:
+      return std::string(r.b == 2 ? "voter thread" : "reader thread of " + imu) +
+             " applied reload " + std::to_string(r.a);
     case RtLogCode::kLinkOpened:
       return imu + " link open";
     case RtLogCode::kLinkOpenFailed:

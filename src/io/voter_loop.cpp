@@ -1,13 +1,12 @@
 #include "ftimu/io/voter_loop.hpp"
 
 #include <poll.h>
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
 
 #include "ftimu/io/clock.hpp"
+#include "ftimu/io/thread_setup.hpp"
 
 namespace ftimu::io {
 
@@ -113,20 +112,34 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   }
 }
 
+void VoterLoop::beat() {
+  health_.beat();
+  VoterTuning t;
+  bool got = false;
+  while (tunings_.pop(t)) got = true;  // only the newest matters
+  if (!got) return;
+  // Automaton states, filters' alignment and pending sets are kept: the new
+  // thresholds judge the next set.
+  voter_.set_config(t.fdir);
+  pairer_.set_config(t.pairing);
+  setup_.fdir = t.fdir;
+  setup_.pairing = t.pairing;
+  health_.tuning_generation.store(t.generation, std::memory_order_release);
+  log_.post(RtLogCode::kTuningApplied, RtLogLevel::kDebug, 0,
+            static_cast<std::int64_t>(t.generation), 2);
+}
+
 void VoterLoop::run() {
-  if (setup_.realtime_priority > 0) {
-    sched_param p{};
-    p.sched_priority = setup_.realtime_priority;
-    if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p); e != 0)
-      log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, 0, e);
-  }
+  if (const int e = apply_thread_setup(setup_.thread); e != 0)
+    log_.post(RtLogCode::kRealtimeFailed, RtLogLevel::kWarn, 0, e, 2);
   log_.post(RtLogCode::kThreadStarted, RtLogLevel::kDebug, 0, 2);
-  const std::int64_t half_period =
-      std::max<std::int64_t>(static_cast<std::int64_t>(5e8 / setup_.sample_rate), 100'000);
+  const std::int64_t half_period = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>(5e8 / setup_.sample_rate), 100'000, kMaxSleepNs);
   const std::int64_t idle_period = seconds_to_ns(setup_.idle_output_period);
   last_publish_ns_ = last_voted_ns_ = monotonic_ns();
   AlignedFrames set;
   for (;;) {
+    beat();
     pollfd fds[2] = {{wake_, POLLIN, 0}, {stop_, POLLIN, 0}};
     const timespec ts = to_timespec(half_period);
     (void)::ppoll(fds, 2, &ts, nullptr);

@@ -91,7 +91,8 @@ int run(ftimu::cli::Args& args) {
   config.daemon.mode = imus == 2 ? ftimu::DaemonMode::kDuplex : ftimu::DaemonMode::kTriplexUkf;
   config.daemon.sample_rate = rate;
   config.daemon.outputs.front().port = sub.local_port();
-  config.daemon.realtime_priority = priority;
+  config.daemon.threads.readers.priority = priority;
+  config.daemon.threads.voter.priority = priority;
   config.daemon.stats_period = 0;
   config.pairing.tolerance = 0.5 / rate;
   config.pairing.max_wait = 2.0 / rate;

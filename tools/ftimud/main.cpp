@@ -1,7 +1,12 @@
 // ftimud: the real-time daemon. Reads 2 or 3 IMUs over serial/USB (or, with
 // --simulate, virtual IMUs played from the simulator into pseudo-terminals),
 // runs one UKF per IMU, the fault monitor and voter, and publishes the voted
-// attitude over UDP (docs/PROTOCOL.md). SIGINT/SIGTERM stop it cleanly.
+// attitude over UDP (docs/PROTOCOL.md).
+//
+// Signals: SIGHUP reloads the configuration file (the live part is swapped in,
+// the rest named in the log; on any error the running settings stay);
+// SIGINT/SIGTERM stop cleanly. Under systemd (Type=notify) it reports
+// READY=1, STATUS=, RELOADING=1 and STOPPING=1, and feeds the watchdog.
 #include <signal.h>
 
 #include <cstdio>
@@ -15,6 +20,8 @@
 #include "ftimu/io/cli.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/daemon.hpp"
+#include "ftimu/io/logging.hpp"
+#include "ftimu/io/sd_notify.hpp"
 #include "ftimu/io/sim_imus.hpp"
 #include "ftimu/io/sim_scenario.hpp"
 #include "ftimu/sim/fault.hpp"
@@ -28,7 +35,41 @@ constexpr const char* kUsage =
     "                  into private pseudo-terminals; daemon.devices may be left out\n"
     "  --fault SPEC    with --simulate: a scheduled fault, as ftimu-sim's --fault, e.g.\n"
     "                  \"imu=2,sensor=gyro,axis=x,type=bias,t=10,value=1.74\" (t: s after start)\n"
-    "  --check-config  validate the configuration and exit (0 ok, 78 invalid)\n";
+    "  --check-config  validate the configuration and exit (0 ok, 78 invalid)\n"
+    "signals: SIGHUP reloads FILE, SIGINT/SIGTERM stop\n";
+
+// SIGHUP: read and validate the file again (on this, the main thread: the
+// real-time threads only ever see a finished, valid set), then hand the live
+// part to the daemon. Any error keeps the running configuration.
+void reload(const std::string& path, ftimu::io::Daemon& daemon, const ftimu::io::SdNotifier& sd,
+            bool simulate) {
+  sd.reloading();
+  spdlog::info("SIGHUP: reloading {}", path);
+  try {
+    ftimu::Config next = ftimu::io::load_config(path);
+    // --simulate supplies the devices: the file's (usually none) are not a change.
+    if (simulate) next.daemon.devices = daemon.config().daemon.devices;
+    const ftimu::io::ReloadReport r = daemon.reload(next);
+    if (r.changed.empty()) {
+      spdlog::info("reload {}: no live setting changed", r.generation);
+    } else {
+      std::string keys;
+      for (const std::string& k : r.changed) keys += (keys.empty() ? "" : ", ") + k;
+      spdlog::info("reload {}: applied {}", r.generation, keys);
+    }
+    for (const std::string& k : r.needs_restart)
+      spdlog::warn("reload {}: {} changed but cannot change while running: restart to apply",
+                   r.generation, k);
+    for (const std::string& t : r.pending)
+      spdlog::error("reload {}: the {} has not applied it yet", r.generation, t);
+  } catch (const ftimu::io::ConfigError& e) {
+    for (const auto& d : e.diagnostics())
+      spdlog::error("reload refused, running configuration kept: {}", d.to_string());
+  } catch (const std::exception& e) {
+    spdlog::error("reload refused, running configuration kept: {}", e.what());
+  }
+  if (daemon.ready()) sd.ready();
+}
 
 int run(ftimu::cli::Args& args) {
   std::string config_path;
@@ -59,16 +100,16 @@ int run(ftimu::cli::Args& args) {
     return 0;
   }
 
-  spdlog::set_level(spdlog::level::from_str(config.daemon.log_level));
-  spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+  ftimu::io::configure_logging(config.daemon.log_level);
 
   // Signals go to the main thread only: block them before any thread starts
   // (threads inherit the mask), then wait for them synchronously.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   std::unique_ptr<ftimu::io::SimulatedImus> sim;
   if (simulate) {
@@ -90,13 +131,25 @@ int run(ftimu::cli::Args& args) {
     }
   }
 
-  ftimu::io::Daemon daemon(config);
+  auto sd = std::make_shared<ftimu::io::SdNotifier>(ftimu::io::SdNotifier::from_environment());
+  if (sd->enabled())
+    spdlog::info("systemd notifications on{}",
+                 sd->watchdog_ns() > 0
+                     ? ", watchdog " + std::to_string(sd->watchdog_ns() / 1'000'000) + " ms"
+                     : std::string());
+  ftimu::io::Daemon daemon(config, spdlog::default_logger(), sd);
   daemon.start();
   if (sim) sim->start();
-  int sig = 0;
-  while (sigwait(&stop_signals, &sig) != 0) {
+  for (;;) {
+    int sig = 0;
+    if (sigwait(&signals, &sig) != 0) continue;
+    if (sig == SIGHUP) {
+      reload(config_path, daemon, *sd, simulate);
+      continue;
+    }
+    spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    break;
   }
-  spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
   if (sim) sim->stop();
   daemon.stop();
   return 0;

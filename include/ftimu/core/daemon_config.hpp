@@ -27,6 +27,7 @@ struct DaemonDeviceConfig {
   int sysid = -1;     // MAVLink system id to accept, 0..255; -1 any
   int compid = -1;    // MAVLink component id to accept, 0..255; -1 any
   std::vector<std::string> messages = {"highres", "scaled", "scaled2", "scaled3"};
+  bool operator==(const DaemonDeviceConfig&) const = default;
 };
 
 // One UDP destination of the output datagram.
@@ -36,6 +37,22 @@ struct DaemonEndpointConfig {
   std::string multicast_interface = "0.0.0.0";  // local address to send multicast from
   int multicast_ttl = 1;                        // hops, 0..255 (multicast only)
   bool multicast_loopback = true;               // deliver multicast to this host too
+  bool operator==(const DaemonEndpointConfig&) const = default;
+};
+
+// Scheduling of one kind of thread. Applied by the thread itself at start; where
+// the system refuses, the daemon warns once (saying why) and runs on.
+struct DaemonThreadConfig {
+  int priority = 0;       // SCHED_FIFO priority, [0, 99]; 0 = normal scheduling (SCHED_OTHER)
+  std::vector<int> cpus;  // CPUs the thread may run on (affinity); empty = any
+  bool operator==(const DaemonThreadConfig&) const = default;
+};
+
+struct DaemonThreadsConfig {
+  DaemonThreadConfig readers;       // the reader thread of every IMU (serial + UKF)
+  DaemonThreadConfig voter;         // automata, voter, UDP output
+  DaemonThreadConfig housekeeping;  // log text, counters, systemd notifications
+  bool operator==(const DaemonThreadsConfig&) const = default;
 };
 
 struct DaemonConfig {
@@ -49,12 +66,19 @@ struct DaemonConfig {
                                     // "no valid output" datagram at this period
   double reopen_backoff_min = 0.1;  // s: first retry after a device is lost
   double reopen_backoff_max = 2.0;  // s: retries back off (doubling) up to this
-  int realtime_priority = 0;        // SCHED_FIFO priority of reader/voter threads, 0 = off
+  DaemonThreadsConfig threads;      // priorities and CPU affinity per thread
   bool lock_memory = false;         // mlockall() at start-up (no page faults later)
   double stats_period = 10.0;       // s: housekeeping logs the counters; 0 = never
   std::string log_level = "info";   // trace, debug, info, warn, error, off
   std::string simulate_scenario;    // --simulate: simulator scenario YAML; empty = paper profile
 };
+
+// The keys of `daemon:` that differ between two configurations and that a
+// running daemon cannot change (devices, thread layout, sockets): a reload
+// names them in its log and leaves them as they are until a restart. The live
+// ones (log_level, stats_period) are not listed.
+std::vector<std::string> restart_only_changes(const DaemonConfig& running, const DaemonConfig& next,
+                                              const std::string& prefix = "daemon");
 
 std::vector<ConfigIssue> validate(const DaemonConfig& config, const std::string& prefix = "daemon");
 

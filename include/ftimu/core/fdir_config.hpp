@@ -25,6 +25,7 @@ namespace ftimu {
 struct PairingConfig {
   double tolerance = 0.0025;  // s: half a sample period at 200 Hz
   double max_wait = 0.010;    // s: two sample periods
+  bool operator==(const PairingConfig&) const = default;
 };
 
 // One automaton Z ∈ {A, G, M} (paper Fig. 1, eqs. 24-35).
@@ -57,6 +58,7 @@ struct SensorFdirConfig {
   // difference proportional to the reading that the learned offset removes only at
   // z̄ (gyro: rate ≈ 0; accel: specific force ≈ hover). 0: fixed thresholds.
   double relative_threshold = 0.0;
+  bool operator==(const SensorFdirConfig&) const = default;
 };
 
 struct MagFdirConfig : SensorFdirConfig {
@@ -65,6 +67,7 @@ struct MagFdirConfig : SensorFdirConfig {
   double norm_fault_window = 0.0;     // s
   // Eq. 31: | ‖M_i‖ − |M_E| | ≤ norm_recover_threshold (part of the re-admission).
   double norm_recover_threshold = 0.0;  // fraction of |M_E|
+  bool operator==(const MagFdirConfig&) const = default;
 };
 
 // The link automaton of each IMU: missing and stalled samples.
@@ -73,6 +76,7 @@ struct LinkFdirConfig {
   double missed_fraction = 0.2;  // fraction of missed samples (averaged over window) → fault
   double window = 1.0;           // s: time constant of that average
   double probation = 1.0;        // s of continuous samples before re-admission
+  bool operator==(const LinkFdirConfig&) const = default;
 };
 
 // Hardware voting (VoteMode::kTriplex): per sensor, the far reading from the mean
@@ -82,6 +86,7 @@ struct TriplexFdirConfig {
   double gyro_threshold = 0.1;   // rad/s (after the initial-bias correction)
   double mag_threshold = 0.15;   // fraction of |M_E|
   double persistence = 0.05;     // s
+  bool operator==(const TriplexFdirConfig&) const = default;
 };
 
 // What is published and how source switches stay bumpless.
@@ -93,6 +98,7 @@ struct VoterOutputConfig {
   double readmit_attitude = 0.15;
   double max_step = 0.5;  // rad: a switch offset beyond this is not blended but stepped
                           // (reset_counter / delta_q_reset published)
+  bool operator==(const VoterOutputConfig&) const = default;
 };
 
 struct FdirConfig {
@@ -117,6 +123,7 @@ struct FdirConfig {
   LinkFdirConfig link;
   TriplexFdirConfig triplex;
   VoterOutputConfig output;
+  bool operator==(const FdirConfig&) const = default;
 };
 
 std::vector<ConfigIssue> validate(const PairingConfig& config,

@@ -15,15 +15,16 @@ struct UnscentedConfig {
   double alpha = 1.0;  // spread of the sigma points, (0, 1]. 1 with κ=0 puts them at ±√n σ.
   double beta = 2.0;   // prior knowledge of the distribution, ≥ 0; 2 is optimal for Gaussians.
   double kappa = 0.0;  // secondary scaling, ≥ 0 (n + κ > 0).
+  bool operator==(const UnscentedConfig&) const = default;
 };
 
 struct FilterConfig {
   UnscentedConfig unscented;
 
   // Process model (paper eq. 3). The gyro is the process input.
-  double gyro_noise_density = 2.0e-3;  // rad/s/√Hz: gyro white noise plus integration and
-                                       // timing error; drives attitude process noise.
-  double gyro_bias_random_walk = 5.0e-5;  // rad/s/√s: how fast the bias may wander.
+  double gyro_noise_density = 2.0e-3;       // rad/s/√Hz: gyro white noise plus integration and
+                                            // timing error; drives attitude process noise.
+  double gyro_bias_random_walk = 5.0e-5;    // rad/s/√s: how fast the bias may wander.
   double gyro_bias_time_constant = 3600.0;  // s: τ_b, first-order Markov bias (eq. 3).
 
   // Accelerometer output C_BE(q)·g (eq. 4), valid without acceleration: its noise is
@@ -31,9 +32,9 @@ struct FilterConfig {
   double accel_filter_time_constant = 3.0;  // s: linear acceleration is low-passed (2nd order)
                                             // in a gyro-strapdown frame before fusion; gravity
                                             // passes with no lag. 0: raw samples.
-  double accel_noise_density = 0.05;   // m/s²/√Hz: per-sample σ² = density² · rate.
-  double accel_norm_tolerance = 0.05;  // fraction of g: |‖a‖−g|/g at which σ² doubles
-                                       // (σ² scales with 1 + (dev/tol)²).
+  double accel_noise_density = 0.05;        // m/s²/√Hz: per-sample σ² = density² · rate.
+  double accel_norm_tolerance = 0.05;       // fraction of g: |‖a‖−g|/g at which σ² doubles
+                                            // (σ² scales with 1 + (dev/tol)²).
   double accel_gate = 16.27;  // NIS (χ², 3 dof; 16.27 = 99.9 %) beyond which the accelerometer
                               // noise is inflated until NIS equals the gate (robust update).
 
@@ -51,18 +52,20 @@ struct FilterConfig {
   double declination = 0.0;          // rad: magnetic declination, added to the heading.
 
   // Initialisation and time.
-  double initial_tilt_sigma = 0.05;     // rad: roll/pitch σ after the accelerometer levelling.
-  double initial_heading_sigma = 0.2;   // rad: heading σ after the magnetometer alignment.
-  double initial_bias_sigma = 0.05;     // rad/s: gyro bias σ at start (uncalibrated MEMS:
-                                        // zero-rate tolerance up to ±5 °/s = 0.09 rad/s).
-  double max_sample_gap = 0.25;         // s: a longer gap re-initialises the filter.
-  double gravity = 9.80665;             // m/s²: local gravity magnitude.
+  double initial_tilt_sigma = 0.05;    // rad: roll/pitch σ after the accelerometer levelling.
+  double initial_heading_sigma = 0.2;  // rad: heading σ after the magnetometer alignment.
+  double initial_bias_sigma = 0.05;    // rad/s: gyro bias σ at start (uncalibrated MEMS:
+                                       // zero-rate tolerance up to ±5 °/s = 0.09 rad/s).
+  double max_sample_gap = 0.25;        // s: a longer gap re-initialises the filter.
+  double gravity = 9.80665;            // m/s²: local gravity magnitude.
+  bool operator==(const FilterConfig&) const = default;
 };
 
 // One validation problem: dotted key path below `filter` and what is wrong.
 struct ConfigIssue {
   std::string key;
   std::string message;
+  bool operator==(const ConfigIssue&) const = default;
 };
 
 // Range checks of every field (pure; the YAML layer adds file:line:col).

@@ -81,7 +81,8 @@ std::vector<AttitudeRow> read_attitude_log(const std::string& path,
                                            std::vector<std::string>* extra_names = nullptr);
 
 // Whole IMU log in memory (for replay and evaluation tools, not for the hot path).
-std::vector<ImuSample> read_imu_log(const std::string& path, std::vector<double>* t_seconds = nullptr);
+std::vector<ImuSample> read_imu_log(const std::string& path,
+                                    std::vector<double>* t_seconds = nullptr);
 
 // Writes CSV atomically: rows go to PATH.tmp.PID, commit() renames onto PATH.
 // Destroyed without commit(): the temporary file is removed. `.gz` paths are gzipped.

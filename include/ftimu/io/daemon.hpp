@@ -1,17 +1,20 @@
 // ftimud's threads, assembled: one reader per IMU, the voter, and the
-// housekeeping thread that drains the RT log rings into spdlog and logs the
-// counters periodically. Everything is allocated and opened in the
-// constructor and start(); after that, only the housekeeping thread
-// allocates or formats text.
+// housekeeping thread that drains the RT log rings into spdlog, logs the
+// counters periodically and talks to systemd (READY=1 once every IMU streams,
+// STATUS=, and WATCHDOG=1 only while every real-time thread's heartbeat
+// advances). Everything is allocated and opened in the constructor and
+// start(); after that, only the housekeeping thread and reload() (on the
+// caller's thread) allocate or format text.
 //
-//   Daemon d(config);     // throws on a bad setup (UDP socket, thread start)
+//   Daemon d(config, logger, notifier);  // throws on a bad setup (UDP socket)
 //   d.start();
-//   ...                   // signals are the caller's business (tools/ftimud)
-//   d.stop();             // joins every thread; well under a second
+//   d.reload(next);       // SIGHUP: live tunings swapped in, acknowledged
+//   d.stop();             // STOPPING=1, joins every thread; well under a second
 #pragma once
 
 #include <atomic>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -21,6 +24,7 @@
 #include "ftimu/io/imu_reader.hpp"
 #include "ftimu/io/rings.hpp"
 #include "ftimu/io/rt_log.hpp"
+#include "ftimu/io/sd_notify.hpp"
 #include "ftimu/io/udp_publisher.hpp"
 #include "ftimu/io/voter_loop.hpp"
 
@@ -29,11 +33,22 @@ namespace ftimu::io {
 // The voter's part of a Config (pairing and fdir sections, daemon timing).
 VoterSetup voter_setup(const Config& config);
 
+// What a reload did. Only filter:, pairing:, fdir: and daemon.log_level /
+// daemon.stats_period change live; the rest waits for a restart.
+struct ReloadReport {
+  std::uint64_t generation = 0;            // 1 for the first reload
+  std::vector<std::string> changed;        // live sections whose values changed
+  std::vector<std::string> needs_restart;  // daemon keys that differ, not applied
+  std::vector<std::string> pending;        // threads that had not applied it in time
+};
+
 class Daemon {
  public:
   // `config.daemon.devices` must list the mode's IMUs. `logger`: where the
-  // housekeeping thread writes (null: spdlog's default logger).
-  explicit Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger = nullptr);
+  // housekeeping thread writes (null: spdlog's default logger). `notifier`:
+  // systemd notifications (null: none).
+  explicit Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger = nullptr,
+                  std::shared_ptr<const SdNotifier> notifier = nullptr);
   ~Daemon();
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
@@ -41,6 +56,18 @@ class Daemon {
   void start();
   void stop();  // idempotent
   bool running() const { return running_; }
+
+  // Swaps in the live part of `next` (already validated): posted to every
+  // real-time thread by value, applied between two samples, acknowledged.
+  // Waits up to `ack_timeout` for the acknowledgements. Call from one thread.
+  ReloadReport reload(const Config& next, std::int64_t ack_timeout_ns = 1'000'000'000);
+  const Config& config() const { return config_; }
+
+  // Fault injection for the watchdog tests: freezes thread `thread` (0..n-1 the
+  // readers, n the voter) once, for `ns`, at its next heartbeat.
+  void freeze_thread(int thread, std::int64_t ns);
+  // Whether READY=1 has been sent (every IMU has streamed).
+  bool ready() const { return ready_.load(); }
 
   int imu_count() const { return static_cast<int>(readers_.size()); }
   const ImuLinkStatus& link(int imu) const {
@@ -55,9 +82,27 @@ class Daemon {
  private:
   void housekeeping();
   void drain_log();
+  void notify_systemd(std::int64_t now);
+  std::string status_text(std::int64_t now);
+  const ThreadHealth& health(int thread) const;
 
   Config config_;
   std::shared_ptr<spdlog::logger> logger_;
+  std::shared_ptr<const SdNotifier> notifier_;
+  std::vector<std::string> grant_warnings_;  // scheduling the system refused
+  DaemonThreadConfig housekeeping_thread_;
+  std::atomic<std::int64_t> stats_period_ns_{0};  // live: changed by reload()
+  std::uint64_t reload_generation_ = 0;
+  std::atomic<bool> ready_{false};
+  // Housekeeping's view of the heartbeats (that thread only).
+  std::vector<std::uint64_t> last_beats_;
+  std::vector<std::int64_t> last_beat_ns_;
+  std::int64_t next_watchdog_ns_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  std::int64_t status_time_ns_ = 0;  // when status_frames_ were counted
+  std::vector<std::uint64_t> status_frames_;
+  std::string last_status_;
+  bool watchdog_starved_ = false;
   int wake_fd_ = -1;  // readers → voter
   int stop_fd_ = -1;  // main → everyone
   RtLog log_;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/attitude_metrics.hpp"
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/attitude_metrics.hpp"
 #include "ftimu/core/filter_config.hpp"
 
 namespace ftimu::io {
@@ -18,10 +18,11 @@ std::string default_data_dir();
 struct TrialResult {
   std::string name;
   double duration_s = 0.0;
-  HeadingFreeError error;        // over the rows marked `moving`
-  std::vector<double> t;         // per IMU row, s
+  HeadingFreeError error;  // over the rows marked `moving`
+  std::vector<double> t;   // per IMU row, s
   std::vector<double> error_all;
-  std::vector<Quat> truth;        // per IMU row (NaN where tracking was lost)  // total error (heading offset removed) on every tracked row, rad
+  std::vector<Quat> truth;  // per IMU row (NaN where tracking was lost)  // total error (heading
+                            // offset removed) on every tracked row, rad
 };
 
 // One BROAD trial folder: imu1.csv.gz + truth.csv.gz (t,qw,qx,qy,qz,moving).
@@ -33,7 +34,7 @@ TrialResult evaluate_broad_trial(const std::string& dir, const FilterConfig& con
 std::vector<std::string> broad_trials(const std::string& broad_dir);
 
 struct ReferenceFlightResult {
-  EulerRms rms;          // roll, pitch, heading against the reference, rad
+  EulerRms rms;  // roll, pitch, heading against the reference, rad
   double duration_s = 0.0;
   std::size_t rows = 0;
 };

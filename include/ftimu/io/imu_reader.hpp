@@ -20,6 +20,7 @@
 #include "ftimu/io/rings.hpp"
 #include "ftimu/io/rt_log.hpp"
 #include "ftimu/io/serial_port.hpp"
+#include "ftimu/io/thread_health.hpp"
 
 namespace ftimu::io {
 
@@ -50,7 +51,7 @@ struct ImuReaderSetup {
   double link_timeout = 0.1;
   double backoff_min = 0.1;
   double backoff_max = 2.0;
-  int realtime_priority = 0;
+  DaemonThreadConfig thread;  // what the system granted of daemon.threads.readers
 };
 
 class ImuReader {
@@ -61,13 +62,22 @@ class ImuReader {
             int stop);
   void run();  // the thread body
   const ImuLinkStatus& status() const { return status_; }
+  ThreadHealth& health() { return health_; }
+  const ThreadHealth& health() const { return health_; }
+  // The main thread's end of the reload path (filter tunings).
+  TuningRing<ReaderTuning>& tunings() { return tunings_; }
+
+  // The thread never sleeps longer than this between heartbeats (waiting for
+  // bytes, or between retries to open a lost device).
+  static constexpr std::int64_t kMaxSleepNs = 50'000'000;
 
  private:
   void on_sample(const ImuSample& s);
   void process(std::span<const std::uint8_t> bytes, std::int64_t t_ns);
   void publish_counters();
   void reset_parsers();
-  bool wait(std::int64_t ns);  // false when stopping
+  bool wait(std::int64_t ns);  // false when stopping; beats meanwhile
+  void beat();                 // heartbeat, freeze injection, pending tunings
 
   ImuReaderSetup setup_;
   FrameRing& ring_;
@@ -80,6 +90,8 @@ class ImuReader {
   AttitudeFilter filter_;
   ImuFrame frame_;
   ImuLinkStatus status_;
+  ThreadHealth health_;
+  TuningRing<ReaderTuning> tunings_;
   // Totals of the parsers before the current connection (they restart on reopen).
   MavlinkCounters mav_base_{};
   NativeCounters nat_base_{};

@@ -5,7 +5,9 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/filter_config.hpp"
 
 namespace ftimu::io {
 
@@ -14,5 +16,22 @@ namespace ftimu::io {
 inline constexpr std::size_t kFrameRingCapacity = 256;
 using FrameRing =
     boost::lockfree::spsc_queue<ImuFrame, boost::lockfree::capacity<kFrameRingCapacity>>;
+
+// Main thread → one RT thread: the live part of a reloaded configuration, by
+// value (plain structs, no heap), tagged with the reload's generation that the
+// thread acknowledges once applied. Reloads wait for that acknowledgement, so a
+// full ring means the thread is not taking them (stalled).
+inline constexpr std::size_t kTuningRingCapacity = 4;
+struct ReaderTuning {
+  FilterConfig filter;
+  std::uint64_t generation = 0;
+};
+struct VoterTuning {
+  FdirConfig fdir;
+  PairingConfig pairing;
+  std::uint64_t generation = 0;
+};
+template <class T>
+using TuningRing = boost::lockfree::spsc_queue<T, boost::lockfree::capacity<kTuningRingCapacity>>;
 
 }  // namespace ftimu::io

@@ -20,7 +20,8 @@ enum class RtLogLevel : std::uint8_t { kDebug, kInfo, kWarn, kError };
 // What happened; rt_log.cpp holds the one text per code.
 enum class RtLogCode : std::uint16_t {
   kThreadStarted,   // a: 1 reader, 2 voter
-  kRealtimeFailed,  // a: errno of pthread_setschedparam
+  kRealtimeFailed,  // imu, a: errno of the scheduling/affinity call, b: 1 reader, 2 voter
+  kTuningApplied,   // imu, a: reload generation (a thread applied reloaded tunings)
   kLinkOpened,      // imu
   kLinkOpenFailed,  // imu, a: errno, b: next retry in ms
   kLinkLost,        // imu, a: errno (0: end of file / hang-up)

@@ -15,6 +15,7 @@
 #include "ftimu/io/imu_reader.hpp"
 #include "ftimu/io/rings.hpp"
 #include "ftimu/io/rt_log.hpp"
+#include "ftimu/io/thread_health.hpp"
 #include "ftimu/io/udp_publisher.hpp"
 
 namespace ftimu::io {
@@ -29,7 +30,7 @@ struct VoterSetup {
   double sample_rate = 200.0;       // Hz
   double link_timeout = 0.1;        // s
   double idle_output_period = 0.1;  // s
-  int realtime_priority = 0;
+  DaemonThreadConfig thread;        // what the system granted of daemon.threads.voter
 };
 
 struct VoterStatus {
@@ -50,10 +51,18 @@ class VoterLoop {
             int wake, int stop);
   void run();  // the thread body
   const VoterStatus& status() const { return status_; }
+  ThreadHealth& health() { return health_; }
+  const ThreadHealth& health() const { return health_; }
+  // The main thread's end of the reload path (fdir thresholds, pairing).
+  TuningRing<VoterTuning>& tunings() { return tunings_; }
+
+  // The longest sleep between heartbeats, whatever the sample rate.
+  static constexpr std::int64_t kMaxSleepNs = 50'000'000;
 
  private:
   void publish(const VotedAttitude* v, std::int64_t now);
   void fill_health(std::int64_t now);
+  void beat();  // heartbeat, freeze injection, pending tunings
 
   VoterSetup setup_;
   std::array<FrameRing*, kMaxImus> rings_{};
@@ -71,6 +80,8 @@ class VoterLoop {
   std::int64_t last_voted_ns_ = 0;
   bool idle_ = false;
   VoterStatus status_;
+  ThreadHealth health_;
+  TuningRing<VoterTuning> tunings_;
 };
 
 }  // namespace ftimu::io

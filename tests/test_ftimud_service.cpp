@@ -1,0 +1,123 @@
+// ftimud as a service: SIGHUP reloads the thresholds in flight (a good file
+// changes them, a bad one keeps the running set), and the systemd
+// notifications (READY=1, RELOADING=1, STATUS=, STOPPING=1) reach
+// $NOTIFY_SOCKET. Observed from outside, as systemd and the controller see it.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+
+#include <chrono>
+#include <thread>
+
+#include "ftimu/client.hpp"
+#include "notify_socket.hpp"
+#include "process.hpp"
+#include "temp_dir.hpp"
+
+using namespace std::chrono_literals;
+
+namespace {
+
+// Gyro thresholds far above any fault: the automaton never alerts.
+const char* kBlindGyro = "fdir:\n  gyro:\n    alert_threshold: 50\n    clear_threshold: 25\n";
+// A 0.5 rad/s gyro bias on IMU 2 at 2.5 s: the defaults isolate it within 0.2 s.
+const char* kFault = "imu=2,sensor=gyro,axis=x,type=bias,t=2.5,value=0.5";
+
+struct Flight {
+  bool isolated_imu2 = false;  // a datagram said IMU 2 is faulty
+  int datagrams = 0;
+  int exit_code = -1;
+  std::string log;
+};
+
+// Runs ftimud --simulate with `initial` as its file for 4.5 s; at 1 s the file
+// is replaced by `reloaded` and SIGHUP sent.
+Flight fly(const std::string& initial, const std::string& reloaded,
+           const ftimu::test::NotifySocket* sd = nullptr) {
+  boost::asio::io_context io;
+  ftimu::client::Subscriber sub(io, {"127.0.0.1", 0, "", "0.0.0.0"});
+  ftimu::test::TempDir dir;
+  const std::string head =
+      "daemon:\n  mode: duplex\n  outputs:\n    - port: " + std::to_string(sub.local_port()) + "\n";
+  const std::string cfg = dir.write("ftimud.yaml", head + initial);
+  std::vector<std::string> env;
+  if (sd != nullptr) env = {"NOTIFY_SOCKET=" + sd->path()};
+  const pid_t pid =
+      ftimu::test::spawn(ftimu::test::tool_path("ftimud"),
+                         {"--config", cfg, "--simulate", "--fault", kFault}, dir.file("out"), env);
+  Flight f;
+  const auto start = std::chrono::steady_clock::now();
+  bool reloaded_yet = false;
+  while (std::chrono::steady_clock::now() - start < 4500ms) {
+    if (!reloaded_yet && std::chrono::steady_clock::now() - start > 1s) {
+      dir.write("ftimud.yaml", head + reloaded);
+      REQUIRE(::kill(pid, SIGHUP) == 0);
+      reloaded_yet = true;
+    }
+    if (auto r = sub.receive(50ms)) {
+      ++f.datagrams;
+      f.isolated_imu2 |= (r->datagram.faulty_mask & 0x2) != 0;
+    }
+  }
+  REQUIRE(::kill(pid, SIGTERM) == 0);
+  f.exit_code = ftimu::test::wait_exit(pid);
+  f.log = ftimu::test::slurp(dir.file("out"));
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("ftimud: SIGHUP with a good file changes the thresholds in flight", "[ftimud]") {
+  // Blind at start; the reload restores the defaults before the fault at 2.5 s.
+  const Flight f = fly(kBlindGyro, "");
+  INFO(f.log);
+  CHECK(f.exit_code == 0);
+  CHECK(f.datagrams > 600);  // 200 Hz, never interrupted by the reload
+  CHECK(f.isolated_imu2);
+  CHECK(f.log.find("reload 1: applied fdir.gyro") != std::string::npos);
+
+  // Control: without the reload the blind thresholds miss the same fault.
+  const Flight blind = fly(kBlindGyro, kBlindGyro);
+  INFO(blind.log);
+  CHECK_FALSE(blind.isolated_imu2);
+  CHECK(blind.log.find("reload 1: no live setting changed") != std::string::npos);
+}
+
+TEST_CASE("ftimud: SIGHUP with a bad file keeps the running thresholds and says why", "[ftimud]") {
+  // The bad file would blind the gyro automaton, but one bad key refuses all of it.
+  const Flight f = fly("", std::string(kBlindGyro) + "    alert_windw: 0.1\n");
+  INFO(f.log);
+  CHECK(f.exit_code == 0);
+  CHECK(f.datagrams > 600);
+  CHECK(f.isolated_imu2);
+  CHECK(f.log.find("reload refused, running configuration kept: ") != std::string::npos);
+  CHECK(f.log.find("ftimud.yaml:9:5: fdir.gyro.alert_windw: unknown key (did you mean "
+                   "'alert_window'?)") != std::string::npos);
+  CHECK(f.log.find("applied") == std::string::npos);
+}
+
+TEST_CASE("ftimud: systemd hears READY=1, STATUS=, RELOADING=1 around a reload and STOPPING=1",
+          "[ftimud]") {
+  ftimu::test::TempDir dir;
+  ftimu::test::NotifySocket sd(dir.file("notify"));
+  const Flight f = fly("", "  sample_rate: 100\n", &sd);
+  INFO(f.log);
+  CHECK(f.exit_code == 0);
+  std::this_thread::sleep_for(50ms);  // the last datagram to the socket
+  std::vector<std::string> order;
+  for (const auto& n : sd.received())
+    if (n.text.rfind("STATUS=", 0) != 0) order.push_back(n.text.substr(0, n.text.find('\n')));
+  const std::vector<std::string> expected = {"READY=1", "RELOADING=1", "READY=1", "STOPPING=1"};
+  CHECK(order == expected);
+  const auto reloading = sd.received();
+  bool monotonic = false, status_normal = false;
+  for (const auto& n : reloading) {
+    monotonic |= n.text.find("RELOADING=1\nMONOTONIC_USEC=") == 0;
+    status_normal |= n.text.find("STATUS=normal; imu 1: ") == 0;
+  }
+  CHECK(monotonic);
+  CHECK(status_normal);
+  // The sample rate cannot change live: the reload says so instead of pretending.
+  CHECK(f.log.find("daemon.sample_rate changed but cannot change while running") !=
+        std::string::npos);
+}
