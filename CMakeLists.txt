@@ -30,6 +30,9 @@ if(FTIMU_SANITIZE_THREAD)
   add_compile_definitions(FTIMU_SANITIZED=1)
 endif()
 
+# Install locations (bin, share/doc/ftimu, /etc when the prefix is /usr): cmake/install.cmake.
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -96,7 +99,11 @@ foreach(dir ${FTIMU_TOOL_DIRS})
     file(GLOB tool_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     add_executable(${tool} ${tool_sources})
     target_link_libraries(${tool} PRIVATE ftimu ftimu_warnings)
-    install(TARGETS ${tool} RUNTIME DESTINATION bin)
+    # The benchmarks stay in the build tree (docs/BENCHMARKS.md runs them there):
+    # they measure this build, not an installed system.
+    if(NOT tool MATCHES "^ftimu-bench-")
+      install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
   endif()
 endforeach()
 
@@ -121,3 +128,6 @@ if(FTIMU_BUILD_TESTS)
     EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
 endif()
+
+# `cmake --install`, the systemd unit, udev rules and the .deb (CPack).
+include(cmake/install.cmake)
