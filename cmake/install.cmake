@@ -46,13 +46,13 @@ set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "ftimu <ftimu@localhost>")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "ftimu <ftimu@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "fault-tolerant IMU attitude daemon for UAVs")
+# The long description; CPack puts the summary above it and indents each line.
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "fault-tolerant IMU attitude daemon for UAVs
- ftimud reads two or three IMU boards over serial/USB, runs one unscented
- Kalman filter per IMU, detects and isolates a faulty IMU and publishes the
- voted attitude over UDP. Installed as a hardened systemd service
- (ftimud.service), with udev rules for the serial adapters. Also ships
- ftimu-sub, ftimu-imu-emu, ftimu-replay, ftimu-sim and ftimu-eval.")
+    "ftimud reads two or three IMU boards over serial/USB, runs one unscented
+Kalman filter per IMU, detects and isolates a faulty IMU and publishes the
+voted attitude over UDP. It is installed as a hardened systemd service
+(ftimud.service), with udev rules for the serial adapters. Also ships
+ftimu-sub, ftimu-imu-emu, ftimu-replay, ftimu-sim and ftimu-eval.")
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # Library dependencies from the binaries (dpkg-shlibdeps, package dpkg-dev).

@@ -62,10 +62,13 @@ daemon:
   reopen_backoff_max: 2.0     # s, [0.001, 600] and >= reopen_backoff_min, default 2: retries
                               # double their wait up to this
   realtime_priority: 0        # SCHED_FIFO priority of the reader and voter threads, [0, 99];
-                              # 0 = normal scheduling (default). Needs CAP_SYS_NICE; on failure
-                              # a warning is logged and the daemon runs on.
+                              # 0 = normal scheduling (default). Needs CAP_SYS_NICE or an
+                              # RLIMIT_RTPRIO >= the priority (ftimud.service: LimitRTPRIO=90,
+                              # so at most 90 there); on failure a warning is logged and the
+                              # daemon runs on.
   lock_memory: false          # bool, default false: mlockall() at start-up so that no page
-                              # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK)
+                              # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK;
+                              # ftimud.service sets LimitMEMLOCK=infinity)
   stats_period: 10.0          # s, [0, 86400], default 10: log the frame/error/datagram counters
                               # this often; 0 = never
   log_level: info             # trace | debug | info | warn | error | off, default info
