@@ -68,9 +68,9 @@ daemon:
   reopen_backoff_max: 2.0     # s, [0.001, 600] and >= reopen_backoff_min, default 2: retries
                               # double their wait up to this
   # Scheduling of the daemon's threads. `priority`: SCHED_FIFO priority, [0, 99],
-  # 0 = normal scheduling (default). Needs RLIMIT_RTPRIO >= priority (the unit's
-  # LimitRTPRIO=) or CAP_SYS_NICE; under RT group scheduling the cgroup also needs
-  # an RT budget (cpu.rt_runtime_us). `cpus`: the CPUs the thread may run on, e.g.
+  # 0 = normal scheduling (default). Needs RLIMIT_RTPRIO >= priority
+  # (ftimud.service sets LimitRTPRIO=90, so at most 90 there) or CAP_SYS_NICE;
+  # under RT group scheduling the cgroup also needs an RT budget (cpu.rt_runtime_us). `cpus`: the CPUs the thread may run on, e.g.
   # [3] (a core kept free with isolcpus=3); [] = any (default). Where the system
   # refuses either, one warning says why and what to change, and the daemon runs on.
   # A sensible flight setting on a 4-core computer: readers 80 on [2, 3], voter 79
@@ -86,7 +86,8 @@ daemon:
       priority: 0
       cpus: []
   lock_memory: false          # bool, default false: mlockall() at start-up so that no page
-                              # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK)
+                              # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK;
+                              # ftimud.service sets LimitMEMLOCK=infinity)
   stats_period: 10.0          # s, [0, 86400], default 10: log the frame/error/datagram counters
                               # this often; 0 = never
   log_level: info             # trace | debug | info | warn | error | off, default info
