@@ -71,3 +71,21 @@ daemon:
   log_level: info             # trace | debug | info | warn | error | off, default info
   simulate_scenario: ""       # path, default "" (the paper profile): simulator scenario YAML
                               # (docs/SIMULATOR.md) that `ftimud --simulate` plays
+
+  # Optional MAVLink view of the voted attitude (docs/PROTOCOL.md, section 4), for
+  # QGroundControl, MAVSDK or mavlink-router, beside the native datagram.
+  mavlink:
+    enabled: false            # bool, default false: send ATTITUDE_QUATERNION and HEARTBEAT
+    address: 127.0.0.1        # IPv4 destination, default 127.0.0.1 (a multicast group works too,
+                              # with TTL 1)
+    port: 14550               # UDP port, 1..65535, default 14550 (where QGroundControl listens);
+                              # must differ from the native outputs' endpoints
+    rate: 50.0                # Hz, (0, 1000], default 50: ATTITUDE_QUATERNION rate, by sample
+                              # time; never more than one per voted sample (so at most
+                              # sample_rate), none while there is no valid output
+    heartbeat_rate: 1.0       # Hz, (0, 10], default 1: HEARTBEAT rate (MAVLink expects 1);
+                              # system_status tells ACTIVE / CRITICAL / EMERGENCY
+    sysid: 1                  # MAVLink system id we send as, 1..255, default 1
+    compid: 1                 # component id, 1..255, default 1 (MAV_COMP_ID_AUTOPILOT1: ground
+                              # stations show attitude only from an autopilot component)
+    version: 2                # MAVLink framing, 1 or 2, default 2 (1: no repr_offset_q field)

@@ -101,6 +101,21 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
     if (e.multicast_ttl < 0 || e.multicast_ttl > 255)
       bad(p + "multicast_ttl", "must be in [0, 255], got " + std::to_string(e.multicast_ttl));
   }
+  const MavlinkOutputConfig& m = c.mavlink;
+  if (!is_ipv4(m.address))
+    bad("mavlink.address", "must be an IPv4 address, got '" + m.address + "'");
+  check.closed("mavlink.port", m.port, 1, 65535, "[1, 65535]");
+  // A receiver of either format would take the other's datagrams for garbage.
+  for (std::size_t i = 0; i < c.outputs.size(); ++i)
+    if (m.enabled && c.outputs[i].port == m.port && c.outputs[i].address == m.address)
+      bad("mavlink.port", std::to_string(m.port) + " is also outputs[" + std::to_string(i) +
+                              "] (the native datagram); MAVLink needs an endpoint of its own");
+  check.left_open("mavlink.rate", m.rate, 0.0, 1000.0, "(0, 1000]");                  // Hz
+  check.left_open("mavlink.heartbeat_rate", m.heartbeat_rate, 0.0, 10.0, "(0, 10]");  // Hz
+  // 0 is the broadcast id in both: not an address a sender may use.
+  check.closed("mavlink.sysid", m.sysid, 1, 255, "[1, 255]");
+  check.closed("mavlink.compid", m.compid, 1, 255, "[1, 255]");
+  if (m.version != 1 && m.version != 2) check.fail("mavlink.version", "must be 1 or 2", m.version);
   return out;
 }
 

@@ -28,6 +28,11 @@ void RangeChecker::closed(const std::string& key, double v, double lo, double hi
   if (!(v >= lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
 }
 
+void RangeChecker::left_open(const std::string& key, double v, double lo, double hi,
+                             const char* range) {
+  if (!(v > lo && v <= hi)) fail(key, std::string("must be in ") + range, v);
+}
+
 void RangeChecker::not_above(const std::string& key, double v, const std::string& other,
                              double bound) {
   if (v > bound)

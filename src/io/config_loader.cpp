@@ -53,6 +53,17 @@ void bind(MapBinder& m, DaemonEndpointConfig& c) {
   m.field("multicast_loopback", c.multicast_loopback);
 }
 
+void bind(MapBinder& m, MavlinkOutputConfig& c) {
+  m.field("enabled", c.enabled);
+  m.field("address", c.address);
+  m.field("port", c.port);
+  m.field("rate", c.rate);
+  m.field("heartbeat_rate", c.heartbeat_rate);
+  m.field("sysid", c.sysid);
+  m.field("compid", c.compid);
+  m.field("version", c.version);
+}
+
 void bind(MapBinder& m, DaemonConfig& c) {
   m.field("mode", c.mode,
           {{"single", DaemonMode::kSingle},
@@ -71,6 +82,7 @@ void bind(MapBinder& m, DaemonConfig& c) {
   m.field("stats_period", c.stats_period);
   m.field("log_level", c.log_level);
   m.field("simulate_scenario", c.simulate_scenario);
+  m.section("mavlink", [&](MapBinder& s) { bind(s, c.mavlink); });
 }
 
 void bind(MapBinder& m, PairingConfig& c) {

@@ -25,6 +25,7 @@ VoterSetup voter_setup(const Config& c) {
   v.link_timeout = c.daemon.link_timeout;
   v.idle_output_period = c.daemon.idle_output_period;
   v.realtime_priority = c.daemon.realtime_priority;
+  v.mavlink = c.daemon.mavlink;
   return v;
 }
 
@@ -62,6 +63,12 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger)
   wake_fd_ = make_eventfd();
   stop_fd_ = make_eventfd();
   publisher_ = std::make_unique<UdpPublisher>(d.outputs);
+  if (d.mavlink.enabled) {
+    DaemonEndpointConfig e;  // multicast options at their defaults
+    e.address = d.mavlink.address;
+    e.port = d.mavlink.port;
+    mavlink_publisher_ = std::make_unique<UdpPublisher>(std::vector<DaemonEndpointConfig>{e});
+  }
   std::vector<FrameRing*> rings;
   std::vector<const ImuLinkStatus*> links;
   for (int i = 0; i < n; ++i) {
@@ -81,7 +88,8 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger)
   }
   voter_ =
       std::make_unique<VoterLoop>(voter_setup(config_), rings, links, *publisher_,
-                                  log_.channel(static_cast<std::size_t>(n)), wake_fd_, stop_fd_);
+                                  log_.channel(static_cast<std::size_t>(n)), wake_fd_, stop_fd_,
+                                  mavlink_publisher_.get());
 }
 
 Daemon::~Daemon() {
@@ -99,6 +107,12 @@ void Daemon::start() {
   threads_.emplace_back([this] { voter_->run(); });
   threads_.emplace_back([this] { housekeeping(); });
   logger_->info("ftimud running: {} IMU(s), {} UDP output(s)", readers_.size(), publisher_->size());
+  if (mavlink_publisher_)
+    logger_->info("mavlink output to {}:{} (sysid {}, compid {}, v{}): attitude {} Hz, heartbeat {} Hz",
+                  config_.daemon.mavlink.address, config_.daemon.mavlink.port,
+                  config_.daemon.mavlink.sysid, config_.daemon.mavlink.compid,
+                  config_.daemon.mavlink.version, config_.daemon.mavlink.rate,
+                  config_.daemon.mavlink.heartbeat_rate);
 }
 
 void Daemon::stop() {
@@ -122,6 +136,10 @@ std::string Daemon::stats_line() const {
                   std::to_string(voter().idle_datagrams.load(r)) + ", udp dropped " +
                   std::to_string(voter().udp_dropped.load(r)) + ", udp errors " +
                   std::to_string(voter().udp_errors.load(r)) + ")";
+  if (mavlink_publisher_)
+    s += "; mavlink frames " + std::to_string(voter().mavlink_frames.load(r)) + " (dropped " +
+         std::to_string(voter().mavlink_dropped.load(r)) + ", errors " +
+         std::to_string(voter().mavlink_errors.load(r)) + ")";
   for (int i = 0; i < imu_count(); ++i) {
     const ImuLinkStatus& l = link(i);
     s += "; imu " + std::to_string(i + 1) + (l.open.load(r) ? " open" : " closed") + ": frames " +

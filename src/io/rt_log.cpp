@@ -71,6 +71,10 @@ std::string format(const RtLogRecord& r) {
       return "udp output " + a + ": send failed (" + err(r.b) + ")";
     case RtLogCode::kIdleOutput:
       return "no voted sample for " + a + " ms: publishing 'no valid output'";
+    case RtLogCode::kMavlinkDropped:
+      return "mavlink output: socket buffer full, " + a + " frames dropped so far";
+    case RtLogCode::kMavlinkError:
+      return "mavlink output: send failed (" + err(r.a) + ")";
   }
   return "unknown event " + std::to_string(static_cast<int>(r.code));
 }

@@ -27,14 +27,16 @@ VoteMode vote_mode(DaemonMode mode) {
 
 VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
                      std::span<const ImuLinkStatus* const> links, UdpPublisher& out,
-                     RtLogChannel& log, int wake, int stop)
+                     RtLogChannel& log, int wake, int stop, UdpPublisher* mavlink_out)
     : setup_(setup),
       out_(out),
       log_(log),
       wake_(wake),
       stop_(stop),
       pairer_(setup.imu_count, setup.pairing),
-      voter_(setup.imu_count, setup.mode, setup.fdir) {
+      voter_(setup.imu_count, setup.mode, setup.fdir),
+      mavlink_out_(mavlink_out),
+      mavlink_(setup.mavlink) {
   for (std::size_t i = 0; i < rings.size() && i < kMaxImus; ++i) rings_[i] = rings[i];
   for (std::size_t i = 0; i < links.size() && i < kMaxImus; ++i) links_[i] = links[i];
   datagram_.imu_count = static_cast<std::uint8_t>(setup.imu_count);
@@ -111,6 +113,26 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
       }
     }
   }
+  if (mavlink_out_ != nullptr) publish_mavlink(now);
+}
+
+void VoterLoop::publish_mavlink(std::int64_t now) {
+  const auto rel = std::memory_order_relaxed;
+  mavlink_.step(datagram_, now, mavlink_frames_);
+  for (std::size_t i = 0; i < mavlink_frames_.count; ++i) {
+    const UdpPublisher::SendResult r = mavlink_out_->send(mavlink_frames_.frame[i].wire());
+    status_.mavlink_frames.fetch_add(static_cast<std::uint64_t>(r.sent), rel);
+    if (r.dropped > 0) {
+      const auto n = status_.mavlink_dropped.fetch_add(1, rel) + 1;
+      if ((n & (n - 1)) == 0)  // 1, 2, 4, ...: a flood does not flood the log
+        log_.post(RtLogCode::kMavlinkDropped, RtLogLevel::kWarn, 0, static_cast<std::int64_t>(n));
+    }
+    if (r.failed > 0) {
+      const auto n = status_.mavlink_errors.fetch_add(1, rel) + 1;
+      if ((n & (n - 1)) == 0)
+        log_.post(RtLogCode::kMavlinkError, RtLogLevel::kWarn, 0, mavlink_out_->stats(0).last_error);
+    }
+  }
 }
 
 void VoterLoop::run() {
@@ -125,6 +147,7 @@ void VoterLoop::run() {
       std::max<std::int64_t>(static_cast<std::int64_t>(5e8 / setup_.sample_rate), 100'000);
   const std::int64_t idle_period = seconds_to_ns(setup_.idle_output_period);
   last_publish_ns_ = last_voted_ns_ = monotonic_ns();
+  mavlink_.set_boot_time(last_publish_ns_);
   AlignedFrames set;
   for (;;) {
     pollfd fds[2] = {{wake_, POLLIN, 0}, {stop_, POLLIN, 0}};

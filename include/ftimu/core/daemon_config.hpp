@@ -38,6 +38,20 @@ struct DaemonEndpointConfig {
   bool multicast_loopback = true;               // deliver multicast to this host too
 };
 
+// Optional MAVLink view of the voted attitude (ATTITUDE_QUATERNION + HEARTBEAT)
+// for QGroundControl, MAVSDK or mavlink-router, beside the native datagram.
+struct MavlinkOutputConfig {
+  bool enabled = false;
+  std::string address = "127.0.0.1";  // IPv4 destination
+  int port = 14550;                    // 1..65535; 14550 is where QGC listens
+  double rate = 50.0;                  // Hz of ATTITUDE_QUATERNION, (0, 1000]; at most
+                                       // one per voted sample
+  double heartbeat_rate = 1.0;         // Hz of HEARTBEAT, (0, 10]
+  int sysid = 1;                       // MAVLink system id we send as, 1..255
+  int compid = 1;                      // component id, 1..255; 1 = MAV_COMP_ID_AUTOPILOT1
+  int version = 2;                     // MAVLink framing, 1 or 2
+};
+
 struct DaemonConfig {
   DaemonMode mode = DaemonMode::kDuplex;
   std::vector<DaemonDeviceConfig> devices;  // one per IMU, in IMU order; count = mode's
@@ -54,6 +68,7 @@ struct DaemonConfig {
   double stats_period = 10.0;       // s: housekeeping logs the counters; 0 = never
   std::string log_level = "info";   // trace, debug, info, warn, error, off
   std::string simulate_scenario;    // --simulate: simulator scenario YAML; empty = paper profile
+  MavlinkOutputConfig mavlink;
 };
 
 std::vector<ConfigIssue> validate(const DaemonConfig& config, const std::string& prefix = "daemon");

@@ -24,6 +24,8 @@ class RangeChecker {
   void non_negative(const std::string& key, double v);
   // lo ≤ v ≤ hi; `range` is how the message writes it, e.g. "[0, 1]".
   void closed(const std::string& key, double v, double lo, double hi, const char* range);
+  // lo < v ≤ hi (a rate that must be positive but has a ceiling).
+  void left_open(const std::string& key, double v, double lo, double hi, const char* range);
   // v ≤ bound, where the bound is another key (hysteresis pairs, min/max pairs).
   void not_above(const std::string& key, double v, const std::string& other, double bound);
 

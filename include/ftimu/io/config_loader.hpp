@@ -31,6 +31,7 @@ void bind(MapBinder& section, MagFdirConfig& config);
 void bind(MapBinder& section, FdirConfig& config);
 void bind(MapBinder& section, DaemonDeviceConfig& config);
 void bind(MapBinder& section, DaemonEndpointConfig& config);
+void bind(MapBinder& section, MavlinkOutputConfig& config);
 void bind(MapBinder& section, DaemonConfig& config);
 void bind(MapBinder& root, Config& config);
 

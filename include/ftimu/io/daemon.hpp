@@ -64,6 +64,7 @@ class Daemon {
   std::vector<std::unique_ptr<FrameRing>> rings_;
   std::vector<std::unique_ptr<ImuReader>> readers_;
   std::unique_ptr<UdpPublisher> publisher_;
+  std::unique_ptr<UdpPublisher> mavlink_publisher_;  // null unless daemon.mavlink.enabled
   std::unique_ptr<VoterLoop> voter_;
   std::vector<std::thread> threads_;
   bool running_ = false;

@@ -33,6 +33,8 @@ enum class RtLogCode : std::uint16_t {
   kUdpDropped,      // a: endpoint index, b: datagrams dropped so far (buffer full)
   kUdpError,        // a: endpoint index, b: errno
   kIdleOutput,      // a: ms since the last voted sample
+  kMavlinkDropped,  // a: MAVLink frames dropped so far (buffer full)
+  kMavlinkError,    // a: errno
 };
 
 struct RtLogRecord {

@@ -2,7 +2,9 @@
 // FaultTolerantVoter on every time-aligned set and publishes one datagram per
 // set to every UDP endpoint. It sleeps in ppoll() on the readers' wake-up
 // eventfd with a timeout of half a sample period, so a set that waits for a
-// silent IMU is still released by the pairer's max_wait, at full rate.
+// silent IMU is still released by the pairer's max_wait, at full rate. With
+// daemon.mavlink enabled, MavlinkOutput picks the MAVLink frames due after each
+// datagram and a second UdpPublisher sends them, one frame per UDP datagram.
 #pragma once
 
 #include <array>
@@ -11,6 +13,7 @@
 #include <span>
 
 #include "ftimu/core/datagram.hpp"
+#include "ftimu/core/mavlink_output.hpp"
 #include "ftimu/core/voter.hpp"
 #include "ftimu/io/imu_reader.hpp"
 #include "ftimu/io/rings.hpp"
@@ -30,6 +33,7 @@ struct VoterSetup {
   double link_timeout = 0.1;        // s
   double idle_output_period = 0.1;  // s
   int realtime_priority = 0;
+  MavlinkOutputConfig mavlink;  // its `enabled` is the daemon's business (the publisher)
 };
 
 struct VoterStatus {
@@ -37,6 +41,9 @@ struct VoterStatus {
   std::atomic<std::uint64_t> idle_datagrams{0};  // "no valid output" for lack of samples
   std::atomic<std::uint64_t> udp_dropped{0};
   std::atomic<std::uint64_t> udp_errors{0};
+  std::atomic<std::uint64_t> mavlink_frames{0};   // MAVLink frames sent
+  std::atomic<std::uint64_t> mavlink_dropped{0};  // socket buffer full
+  std::atomic<std::uint64_t> mavlink_errors{0};   // any other send failure
   std::atomic<std::uint64_t> pair_rejected{0};  // frames the pairer refused (too old, full)
   std::atomic<std::uint8_t> faulty_mask{0};
   std::atomic<std::uint8_t> status{2};  // Datagram::SystemStatus of the last datagram
@@ -47,13 +54,14 @@ class VoterLoop {
  public:
   VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
             std::span<const ImuLinkStatus* const> links, UdpPublisher& out, RtLogChannel& log,
-            int wake, int stop);
+            int wake, int stop, UdpPublisher* mavlink_out = nullptr);
   void run();  // the thread body
   const VoterStatus& status() const { return status_; }
 
  private:
   void publish(const VotedAttitude* v, std::int64_t now);
   void fill_health(std::int64_t now);
+  void publish_mavlink(std::int64_t now);
 
   VoterSetup setup_;
   std::array<FrameRing*, kMaxImus> rings_{};
@@ -67,6 +75,9 @@ class VoterLoop {
   ImuFrame scratch_;
   Datagram datagram_;
   std::array<std::uint8_t, Datagram::kSize> wire_{};
+  UdpPublisher* mavlink_out_;  // null: MAVLink output off
+  MavlinkOutput mavlink_;
+  MavlinkFrames mavlink_frames_;
   std::int64_t last_publish_ns_ = 0;
   std::int64_t last_voted_ns_ = 0;
   bool idle_ = false;
