@@ -120,4 +120,12 @@ if(FTIMU_BUILD_TESTS)
   catch_discover_tests(ftimu_tests TEST_SPEC "[daemon_e2e],[ftimud]" TEST_LIST ftimu_e2e_tests
     EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
+  # The MAVLink output checked by an independent decoder, the npm package
+  # node-mavlink (installed by the script into the build tree on first run). It runs
+  # ftimud in real time, so serially like the end-to-end tests.
+  add_test(NAME "mavlink output decoded by node-mavlink"
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/node_mavlink/run.sh $<TARGET_FILE:ftimud>
+            ${CMAKE_BINARY_DIR}/node_mavlink)
+  set_tests_properties("mavlink output decoded by node-mavlink" PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300 LABELS "e2e;node")
 endif()

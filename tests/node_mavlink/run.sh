@@ -1,0 +1,105 @@
+#!/bin/sh
+# ctest "mavlink output decoded by node-mavlink": ftimud --simulate with
+# daemon.mavlink enabled, its output decoded by the npm package node-mavlink
+# (an independent MAVLink implementation), then checked by check.mjs.
+#   run.sh FTIMUD WORK_DIR
+# npm installs the pinned package into WORK_DIR once (kept, so later runs are
+# offline). Needs node and npm; fails, saying so, without them.
+set -u
+ftimud=$1
+work=$2
+src=$(cd "$(dirname "$0")" && pwd)
+rate=60          # Hz: not a divisor of the 200 Hz samples, so the schedule is tested
+heartbeat_rate=2
+sysid=42
+compid=1
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+command -v node >/dev/null 2>&1 || fail "node is not installed (Debian: apt-get install nodejs npm)"
+command -v npm >/dev/null 2>&1 || fail "npm is not installed (Debian: apt-get install npm)"
+[ -x "$ftimud" ] || fail "no ftimud executable at $ftimud"
+
+mkdir -p "$work" || fail "cannot create $work"
+cp "$src/package.json" "$src/package-lock.json" "$src"/*.mjs "$work/" || fail "cannot copy to $work"
+want=$(node -p "require('$src/package.json').dependencies['node-mavlink']")
+have=$(node -p "try { require('$work/node_modules/node-mavlink/package.json').version } catch { '' }")
+if [ "$have" != "$want" ]; then
+  echo "installing node-mavlink $want into $work"
+  (cd "$work" && npm install --no-audit --no-fund) || fail "npm install failed (no network or registry?)"
+fi
+
+tmp=$(mktemp -d)
+decoder=
+daemon=
+cleanup() {
+  [ -n "$daemon" ] && kill "$daemon" 2>/dev/null
+  [ -n "$decoder" ] && kill "$decoder" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+show() { for f in "$@"; do echo "--- $f" >&2; tail -n 20 "$tmp/$f" >&2; done; }
+
+start_decoder() {  # $1: capture file; sets $decoder, $mav_port, $native_port
+  rm -f "$tmp/ports"
+  node "$work/decode.mjs" --port-file "$tmp/ports" --timeout 30 >"$1" 2>"$1.err" &
+  decoder=$!
+  i=0
+  while [ ! -s "$tmp/ports" ]; do
+    i=$((i + 1))
+    [ $i -gt 100 ] && fail "the decoder did not bind its ports in 10 s: $(cat "$1.err")"
+    sleep 0.1
+  done
+  read -r mav_port native_port <"$tmp/ports"
+}
+stop_decoder() {
+  kill -TERM "$decoder"
+  wait "$decoder" || fail "the decoder failed: $(cat "$1.err")"
+  decoder=
+}
+
+# 1. Negative control: a frame with a flipped byte must make the check fail.
+start_decoder "$tmp/control.jsonl"
+node "$work/inject.mjs" "$mav_port" || fail "inject.mjs failed"
+sleep 0.5
+stop_decoder "$tmp/control.jsonl"
+if node "$work/check.mjs" "$tmp/control.jsonl" --integrity-only >"$tmp/control.out"; then
+  cat "$tmp/control.out" >&2
+  fail "a corrupted frame passed the check: CRC failures would go unnoticed"
+fi
+grep -q "CRC failures" "$tmp/control.out" || { cat "$tmp/control.out" >&2; fail "the corrupted frame was not reported as a CRC failure"; }
+echo "negative control: a corrupted frame is reported ($(grep -c FAIL "$tmp/control.out") failed checks)"
+
+# 2. The daemon on simulated IMUs for about 3 s.
+start_decoder "$tmp/capture.jsonl"
+cat >"$tmp/ftimud.yaml" <<YAML
+daemon:
+  mode: duplex
+  stats_period: 0
+  outputs:
+    - port: $native_port
+  mavlink:
+    enabled: true
+    port: $mav_port
+    rate: $rate
+    heartbeat_rate: $heartbeat_rate
+    sysid: $sysid
+    compid: $compid
+    version: 2
+YAML
+"$ftimud" --config "$tmp/ftimud.yaml" --simulate >"$tmp/ftimud.log" 2>&1 &
+daemon=$!
+sleep 3
+kill -TERM "$daemon"
+wait "$daemon"
+code=$?
+daemon=
+[ $code -eq 0 ] || { show ftimud.log; fail "ftimud exited with $code"; }
+sleep 0.2  # the last datagrams in flight
+stop_decoder "$tmp/capture.jsonl"
+grep -q "mavlink frames" "$tmp/ftimud.log" || { show ftimud.log; fail "ftimud's stats line has no mavlink counters"; }
+grep "ftimud stopped" "$tmp/ftimud.log"
+
+node "$work/check.mjs" "$tmp/capture.jsonl" --rate $rate --heartbeat-rate $heartbeat_rate \
+  --sysid $sysid --compid $compid --version 2 || { show ftimud.log; fail "node-mavlink's view of the output is wrong"; }
+head -n 3 "$tmp/capture.jsonl"
+echo "PASS"
