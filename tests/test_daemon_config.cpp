@@ -54,6 +54,44 @@ TEST_CASE("daemon config: the shipped ftimud.yaml loads and its values are the d
   CHECK(l.stats_period == d.stats_period);
   CHECK(l.log_level == d.log_level);
   CHECK(l.simulate_scenario == d.simulate_scenario);
+  const MavlinkOutputConfig m;
+  CHECK(l.mavlink.enabled == m.enabled);
+  CHECK(l.mavlink.address == m.address);
+  CHECK(l.mavlink.port == m.port);
+  CHECK(l.mavlink.rate == m.rate);
+  CHECK(l.mavlink.heartbeat_rate == m.heartbeat_rate);
+  CHECK(l.mavlink.sysid == m.sysid);
+  CHECK(l.mavlink.compid == m.compid);
+  CHECK(l.mavlink.version == m.version);
+}
+
+TEST_CASE("daemon config: the mavlink section is off by default and its ranges are checked",
+          "[daemon_config]") {
+  const MavlinkOutputConfig m;
+  CHECK_FALSE(m.enabled);
+  CHECK(m.port == 14550);
+  CHECK(m.rate == 50.0);
+  CHECK(m.version == 2);
+  CHECK(error_text("daemon:\n  mavlink:\n    enabled: true\n    rate: 120\n") == "(no error)");
+  CHECK(error_text("daemon:\n  mavlink:\n    rate: 0\n    heartbeat_rate: 20\n") ==
+        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000], got 0\n"
+        "d.yaml:4:21: daemon.mavlink.heartbeat_rate: must be in (0, 10], got 20");
+  CHECK(error_text("daemon:\n  mavlink:\n    rate: 1000.5\n") ==
+        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000], got 1000.5");
+  CHECK(error_text("daemon:\n  mavlink:\n    address: qgc.local\n    port: 70000\n") ==
+        "d.yaml:3:14: daemon.mavlink.address: must be an IPv4 address, got 'qgc.local'\n"
+        "d.yaml:4:11: daemon.mavlink.port: must be in [1, 65535], got 70000");
+  CHECK(error_text("daemon:\n  mavlink:\n    sysid: 0\n    compid: 256\n    version: 3\n") ==
+        "d.yaml:3:12: daemon.mavlink.sysid: must be in [1, 255], got 0\n"
+        "d.yaml:4:13: daemon.mavlink.compid: must be in [1, 255], got 256\n"
+        "d.yaml:5:14: daemon.mavlink.version: must be 1 or 2, got 3");
+  // Sharing the native datagram's endpoint is refused only when MAVLink is on.
+  CHECK(error_text("daemon:\n  mavlink:\n    port: 14660\n") == "(no error)");
+  CHECK(error_text("daemon:\n  mavlink:\n    enabled: true\n    port: 14660\n") ==
+        "d.yaml:4:11: daemon.mavlink.port: 14660 is also outputs[0] (the native datagram); "
+        "MAVLink needs an endpoint of its own");
+  CHECK(error_text("daemon:\n  mavlink:\n    rates: 10\n") ==
+        "d.yaml:3:5: daemon.mavlink.rates: unknown key (did you mean 'rate'?)");
 }
 
 TEST_CASE("daemon config: devices, outputs and ranges are checked", "[daemon_config]") {

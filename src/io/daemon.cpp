@@ -86,10 +86,9 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger)
     rings.push_back(rings_.back().get());
     links.push_back(&readers_.back()->status());
   }
-  voter_ =
-      std::make_unique<VoterLoop>(voter_setup(config_), rings, links, *publisher_,
-                                  log_.channel(static_cast<std::size_t>(n)), wake_fd_, stop_fd_,
-                                  mavlink_publisher_.get());
+  voter_ = std::make_unique<VoterLoop>(voter_setup(config_), rings, links, *publisher_,
+                                       log_.channel(static_cast<std::size_t>(n)), wake_fd_,
+                                       stop_fd_, mavlink_publisher_.get());
 }
 
 Daemon::~Daemon() {
@@ -108,11 +107,11 @@ void Daemon::start() {
   threads_.emplace_back([this] { housekeeping(); });
   logger_->info("ftimud running: {} IMU(s), {} UDP output(s)", readers_.size(), publisher_->size());
   if (mavlink_publisher_)
-    logger_->info("mavlink output to {}:{} (sysid {}, compid {}, v{}): attitude {} Hz, heartbeat {} Hz",
-                  config_.daemon.mavlink.address, config_.daemon.mavlink.port,
-                  config_.daemon.mavlink.sysid, config_.daemon.mavlink.compid,
-                  config_.daemon.mavlink.version, config_.daemon.mavlink.rate,
-                  config_.daemon.mavlink.heartbeat_rate);
+    logger_->info(
+        "mavlink output to {}:{} (sysid {}, compid {}, v{}): attitude {} Hz, heartbeat {} Hz",
+        config_.daemon.mavlink.address, config_.daemon.mavlink.port, config_.daemon.mavlink.sysid,
+        config_.daemon.mavlink.compid, config_.daemon.mavlink.version, config_.daemon.mavlink.rate,
+        config_.daemon.mavlink.heartbeat_rate);
 }
 
 void Daemon::stop() {

@@ -130,7 +130,8 @@ void VoterLoop::publish_mavlink(std::int64_t now) {
     if (r.failed > 0) {
       const auto n = status_.mavlink_errors.fetch_add(1, rel) + 1;
       if ((n & (n - 1)) == 0)
-        log_.post(RtLogCode::kMavlinkError, RtLogLevel::kWarn, 0, mavlink_out_->stats(0).last_error);
+        log_.post(RtLogCode::kMavlinkError, RtLogLevel::kWarn, 0,
+                  mavlink_out_->stats(0).last_error);
     }
   }
 }

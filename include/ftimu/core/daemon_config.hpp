@@ -43,13 +43,13 @@ struct DaemonEndpointConfig {
 struct MavlinkOutputConfig {
   bool enabled = false;
   std::string address = "127.0.0.1";  // IPv4 destination
-  int port = 14550;                    // 1..65535; 14550 is where QGC listens
-  double rate = 50.0;                  // Hz of ATTITUDE_QUATERNION, (0, 1000]; at most
-                                       // one per voted sample
-  double heartbeat_rate = 1.0;         // Hz of HEARTBEAT, (0, 10]
-  int sysid = 1;                       // MAVLink system id we send as, 1..255
-  int compid = 1;                      // component id, 1..255; 1 = MAV_COMP_ID_AUTOPILOT1
-  int version = 2;                     // MAVLink framing, 1 or 2
+  int port = 14550;                   // 1..65535; 14550 is where QGC listens
+  double rate = 50.0;                 // Hz of ATTITUDE_QUATERNION, (0, 1000]; at most
+                                      // one per voted sample
+  double heartbeat_rate = 1.0;        // Hz of HEARTBEAT, (0, 10]
+  int sysid = 1;                      // MAVLink system id we send as, 1..255
+  int compid = 1;                     // component id, 1..255; 1 = MAV_COMP_ID_AUTOPILOT1
+  int version = 2;                    // MAVLink framing, 1 or 2
 };
 
 struct DaemonConfig {

@@ -44,7 +44,7 @@ struct VoterStatus {
   std::atomic<std::uint64_t> mavlink_frames{0};   // MAVLink frames sent
   std::atomic<std::uint64_t> mavlink_dropped{0};  // socket buffer full
   std::atomic<std::uint64_t> mavlink_errors{0};   // any other send failure
-  std::atomic<std::uint64_t> pair_rejected{0};  // frames the pairer refused (too old, full)
+  std::atomic<std::uint64_t> pair_rejected{0};    // frames the pairer refused (too old, full)
   std::atomic<std::uint8_t> faulty_mask{0};
   std::atomic<std::uint8_t> status{2};  // Datagram::SystemStatus of the last datagram
   std::atomic<std::uint8_t> source{0};
