@@ -155,3 +155,12 @@ daemon:
   stats_period: 10.0         # s, [0, 86400]: counters logged this often; 0 = never
   log_level: info            # trace | debug | info | warn | error | off
   simulate_scenario: ""      # --simulate: simulator scenario YAML; "" = the paper profile
+  mavlink:                   # optional MAVLink output of the voted attitude (PROTOCOL.md section 4)
+    enabled: false           # bool: send ATTITUDE_QUATERNION and HEARTBEAT
+    address: 127.0.0.1       # IPv4 destination
+    port: 14550              # 1..65535 (QGroundControl's port); not a native output's endpoint
+    rate: 50.0               # Hz, (0, 1000]: ATTITUDE_QUATERNION, at most one per voted sample
+    heartbeat_rate: 1.0      # Hz, (0, 10]: HEARTBEAT
+    sysid: 1                 # 1..255: MAVLink system id we send as
+    compid: 1                # 1..255: component id (1 = MAV_COMP_ID_AUTOPILOT1)
+    version: 2               # 1 | 2: MAVLink framing

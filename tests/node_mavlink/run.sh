@@ -6,6 +6,10 @@
 # npm installs the pinned package into WORK_DIR once (kept, so later runs are
 # offline). Needs node and npm; fails, saying so, without them.
 set -u
+fail() { echo "FAIL: $*" >&2; exit 1; }
+command -v node >/dev/null 2>&1 || fail "node is not installed (Debian: apt-get install nodejs npm)"
+command -v npm >/dev/null 2>&1 || fail "npm is not installed (Debian: apt-get install npm)"
+[ $# -eq 2 ] || fail "usage: run.sh FTIMUD WORK_DIR"
 ftimud=$1
 work=$2
 src=$(cd "$(dirname "$0")" && pwd)
@@ -14,9 +18,6 @@ heartbeat_rate=2
 sysid=42
 compid=1
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v node >/dev/null 2>&1 || fail "node is not installed (Debian: apt-get install nodejs npm)"
-command -v npm >/dev/null 2>&1 || fail "npm is not installed (Debian: apt-get install npm)"
 [ -x "$ftimud" ] || fail "no ftimud executable at $ftimud"
 
 mkdir -p "$work" || fail "cannot create $work"
