@@ -19,8 +19,9 @@ const expect = (ok, what) => { if (!ok) failures.push(what); };
 function report() {
   const hb = msgs.filter((m) => m.msgid === 0).length;
   const att = msgs.filter((m) => m.msgid === 31).length;
+  const states = msgs.filter((m) => m.msgid === 0).map((m) => m.fields.systemStatus).join(' ');
   console.log(`capture: ${msgs.length} messages (${hb} HEARTBEAT, ${att} ATTITUDE_QUATERNION); ` +
-              `summary ${JSON.stringify(summary)}`);
+              `HEARTBEAT system_status: ${states}; summary ${JSON.stringify(summary)}`);
   for (const f of failures) console.log(`FAIL: ${f}`);
   process.exit(failures.length ? 1 : 0);
 }

@@ -70,9 +70,10 @@ fi
 grep -q "CRC failures" "$tmp/control.out" || { cat "$tmp/control.out" >&2; fail "the corrupted frame was not reported as a CRC failure"; }
 echo "negative control: a corrupted frame is reported ($(grep -c FAIL "$tmp/control.out") failed checks)"
 
-# 2. The daemon on simulated IMUs for about 3 s.
-start_decoder "$tmp/capture.jsonl"
-cat >"$tmp/ftimud.yaml" <<YAML
+# 2. The daemon on simulated IMUs for about 3 s, in each MAVLink version.
+for version in 2 1; do
+  start_decoder "$tmp/capture$version.jsonl"
+  cat >"$tmp/ftimud.yaml" <<YAML
 daemon:
   mode: duplex
   stats_period: 0
@@ -85,22 +86,24 @@ daemon:
     heartbeat_rate: $heartbeat_rate
     sysid: $sysid
     compid: $compid
-    version: 2
+    version: $version
 YAML
-"$ftimud" --config "$tmp/ftimud.yaml" --simulate >"$tmp/ftimud.log" 2>&1 &
-daemon=$!
-sleep 3
-kill -TERM "$daemon"
-wait "$daemon"
-code=$?
-daemon=
-[ $code -eq 0 ] || { show ftimud.log; fail "ftimud exited with $code"; }
-sleep 0.2  # the last datagrams in flight
-stop_decoder "$tmp/capture.jsonl"
-grep -q "mavlink frames" "$tmp/ftimud.log" || { show ftimud.log; fail "ftimud's stats line has no mavlink counters"; }
-grep "ftimud stopped" "$tmp/ftimud.log"
-
-node "$work/check.mjs" "$tmp/capture.jsonl" --rate $rate --heartbeat-rate $heartbeat_rate \
-  --sysid $sysid --compid $compid --version 2 || { show ftimud.log; fail "node-mavlink's view of the output is wrong"; }
-head -n 3 "$tmp/capture.jsonl"
+  "$ftimud" --config "$tmp/ftimud.yaml" --simulate >"$tmp/ftimud.log" 2>&1 &
+  daemon=$!
+  sleep 3
+  kill -TERM "$daemon"
+  wait "$daemon"
+  code=$?
+  daemon=
+  [ $code -eq 0 ] || { show ftimud.log; fail "ftimud (MAVLink $version) exited with $code"; }
+  sleep 0.2  # the last datagrams in flight
+  stop_decoder "$tmp/capture$version.jsonl"
+  grep -q "mavlink frames" "$tmp/ftimud.log" || { show ftimud.log; fail "ftimud's stats line has no mavlink counters"; }
+  grep "ftimud stopped" "$tmp/ftimud.log"
+  echo "MAVLink $version:"
+  node "$work/check.mjs" "$tmp/capture$version.jsonl" --rate $rate --heartbeat-rate $heartbeat_rate \
+    --sysid $sysid --compid $compid --version $version ||
+    { show ftimud.log; fail "node-mavlink's view of the MAVLink $version output is wrong"; }
+  head -n 2 "$tmp/capture$version.jsonl"
+done
 echo "PASS"
