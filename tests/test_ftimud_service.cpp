@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <thread>
@@ -120,4 +121,34 @@ TEST_CASE("ftimud: systemd hears READY=1, STATUS=, RELOADING=1 around a reload a
   // The sample rate cannot change live: the reload says so instead of pretending.
   CHECK(f.log.find("daemon.sample_rate changed but cannot change while running") !=
         std::string::npos);
+}
+
+TEST_CASE("ftimud: under journald every log line starts with its syslog priority", "[ftimud]") {
+  ftimu::test::TempDir dir;
+  const std::string out = dir.write("journal", "");
+  struct stat st {};
+  REQUIRE(::stat(out.c_str(), &st) == 0);
+  // systemd sets JOURNAL_STREAM to the device:inode of the stream it connects.
+  const std::string journal =
+      "JOURNAL_STREAM=" + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  const std::string cfg =
+      dir.write("d.yaml", "daemon:\n  mode: duplex\n  outputs:\n    - port: 9\n");
+  const pid_t pid = ftimu::test::spawn(ftimu::test::tool_path("ftimud"),
+                                       {"--config", cfg, "--simulate"}, out, {journal});
+  std::this_thread::sleep_for(1s);
+  REQUIRE(::kill(pid, SIGTERM) == 0);
+  CHECK(ftimu::test::wait_exit(pid) == 0);
+  const std::string log = ftimu::test::slurp(out);
+  INFO(log);
+  std::size_t lines = 0;
+  for (std::size_t at = 0; at < log.size(); at = log.find('\n', at) + 1) {
+    ++lines;
+    const std::string line = log.substr(at, log.find('\n', at) - at);
+    CHECK(line.size() > 3);
+    CHECK(line[0] == '<');
+    CHECK((line[1] >= '2' && line[1] <= '7'));
+    CHECK(line[2] == '>');
+  }
+  CHECK(lines >= 3);
+  CHECK(log.find("<6>ftimud running: 2 IMU(s)") != std::string::npos);  // no time stamp either
 }
