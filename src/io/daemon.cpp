@@ -1,5 +1,6 @@
 #include "ftimu/io/daemon.hpp"
 
+#include <pthread.h>
 #include <sys/eventfd.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -32,6 +33,10 @@ VoterSetup voter_setup(const Config& c) {
 }
 
 namespace {
+void name_this_thread(const std::string& name) {
+  (void)::pthread_setname_np(::pthread_self(), name.substr(0, 15).c_str());
+}
+
 int make_eventfd() {
   const int fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
@@ -127,9 +132,20 @@ void Daemon::start() {
   std::fill(last_beat_ns_.begin(), last_beat_ns_.end(), now);
   next_watchdog_ns_ = next_status_ns_ = status_time_ns_ = now;
   if (notifier_) notifier_->status("starting: waiting for every IMU to stream");
-  for (auto& r : readers_) threads_.emplace_back([p = r.get()] { p->run(); });
-  threads_.emplace_back([this] { voter_->run(); });
-  threads_.emplace_back([this] { housekeeping(); });
+  // Named (at most 15 characters) for `ps -L`, `top -H`, gdb and perf.
+  for (std::size_t i = 0; i < readers_.size(); ++i)
+    threads_.emplace_back([p = readers_[i].get(), i] {
+      name_this_thread("ftimud-imu" + std::to_string(i + 1));
+      p->run();
+    });
+  threads_.emplace_back([this] {
+    name_this_thread("ftimud-voter");
+    voter_->run();
+  });
+  threads_.emplace_back([this] {
+    name_this_thread("ftimud-house");
+    housekeeping();
+  });
   logger_->info("ftimud running: {} IMU(s), {} UDP output(s)", readers_.size(), publisher_->size());
   if (mavlink_publisher_)
     logger_->info(
