@@ -38,9 +38,7 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
       if (!step.imu[static_cast<std::size_t>(i)]) continue;
       ImuFrame fr;
       fr.imu = static_cast<std::uint8_t>(i);
-      fr.sample = *step.imu[static_cast<std::size_t>(i)];
-      fr.estimate = filters[i]->step(fr.sample);
-      fr.filter_resets = filters[i]->counters().initialisations;
+      step_frame(*filters[i], *step.imu[static_cast<std::size_t>(i)], fr);
       pairer.push(fr);
     }
     AlignedFrames set;

@@ -112,9 +112,7 @@ void ImuReader::on_sample(const ImuSample& in) {
   }
   last_stamp_ns_ = s.t_ns;
   const std::uint32_t resets_before = filter_.counters().initialisations;
-  frame_.sample = s;
-  frame_.estimate = filter_.step(s);
-  frame_.filter_resets = filter_.counters().initialisations;
+  step_frame(filter_, s, frame_);
   if (frame_.filter_resets != resets_before) {
     status_.filter_resets.store(frame_.filter_resets, std::memory_order_relaxed);
     log_.post(RtLogCode::kFilterReset, RtLogLevel::kInfo, frame_.imu, frame_.filter_resets);

@@ -216,9 +216,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       if (!have[k] || head[k].t_ns != t) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(i);
-      f.sample = head[k];
-      f.estimate = filters[k].step(head[k]);
-      f.filter_resets = filters[k].counters().initialisations;
+      step_frame(filters[k], head[k], f);
       pairer.push(f);
       ++summary.rows_in;
       double ts = 0.0;

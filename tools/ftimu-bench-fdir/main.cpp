@@ -241,13 +241,9 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
   for (const ImuSample& s : rec) {
     ImuFrame a, b;
     a.imu = 0;
-    a.sample = s;
-    a.estimate = f1.step(s);
-    a.filter_resets = f1.counters().initialisations;
+    step_frame(f1, s, a);
     b.imu = 1;
-    b.sample = copy.apply(s);
-    b.estimate = f2.step(b.sample);
-    b.filter_resets = f2.counters().initialisations;
+    step_frame(f2, copy.apply(s), b);
     ImuFrame c = a;
     c.estimate = fs.step(s);
     AlignedFrames one;

@@ -36,9 +36,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
       if (!step.imu[static_cast<std::size_t>(i)]) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(i);
-      f.sample = *step.imu[static_cast<std::size_t>(i)];
-      f.estimate = filters[static_cast<std::size_t>(i)].step(f.sample);
-      f.filter_resets = filters[static_cast<std::size_t>(i)].counters().initialisations;
+      step_frame(filters[static_cast<std::size_t>(i)], *step.imu[static_cast<std::size_t>(i)], f);
       pairer.push(f);
     }
     AlignedFrames set;

@@ -22,6 +22,15 @@ struct ImuFrame {
   std::uint32_t filter_resets = 0;  // AttitudeFilterCounters::initialisations
 };
 
+// One sample through its IMU's filter into the frame the pairer takes (`imu`
+// is left as it is): what the daemon's reader thread does per sample, and what
+// the replay and the benchmarks do, so that all of them run the same step.
+inline void step_frame(AttitudeFilter& filter, const ImuSample& sample, ImuFrame& frame) {
+  frame.sample = sample;
+  frame.estimate = filter.step(sample);
+  frame.filter_resets = filter.counters().initialisations;
+}
+
 enum class Sensor : std::uint8_t { kAccel = 0, kGyro = 1, kMag = 2, kLink = 3 };
 inline constexpr int kSensorCount = 4;
 
