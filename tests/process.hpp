@@ -20,10 +20,11 @@ inline std::string tool_path(const std::string& name) {
   return std::string(FTIMU_BINARY_DIR) + "/" + name;
 }
 
-// stdout goes to `out_file`, stderr to `out_file + ".err"`. `env`: "KEY=VALUE"
-// added to (or overriding) this process's environment.
+// stdout goes to `out_file`, stderr to `err_file` (default `out_file + ".err"`).
+// `env`: "KEY=VALUE" added to (or overriding) this process's environment.
 inline pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
-                   const std::string& out_file, const std::vector<std::string>& env = {}) {
+                   const std::string& out_file, const std::vector<std::string>& env = {},
+                   const std::string& err_file = "") {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -41,7 +42,8 @@ inline pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (out_file + ".err").c_str(),
+  posix_spawn_file_actions_addopen(&fa, 2,
+                                   (err_file.empty() ? out_file + ".err" : err_file).c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   const int e = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data());

@@ -41,6 +41,20 @@ TEST_CASE("automaton: exact repeats of an axis mean frozen or zero", "[automaton
     CHECK_FALSE(live.update(Vec3(k, -k, 0.5 * k), k * 5'000'000LL, 0.1));
 }
 
+TEST_CASE("automaton: a repeat across a gap in the samples is not a frozen axis", "[automaton]") {
+  // Found by the daemon's unplug tests: a magnetometer quantised at 0.15 µT read
+  // the same z before and after a 1 s link loss, and was isolated as frozen.
+  detail::StuckDetector s;
+  CHECK_FALSE(s.update(Vec3(25.8, -0.45, 42.45), 1'990'000'000, 0.15));
+  CHECK_FALSE(s.update(Vec3(26.1, 0.75, 42.45), 3'000'000'000, 0.15));
+  CHECK_FALSE(s.update(Vec3(25.35, 0.6, 42.45), 3'010'000'000, 0.15));
+  // A real freeze after the gap is still found, a window after it began.
+  bool stuck = false;
+  for (int k = 2; k <= 20; ++k)
+    stuck = s.update(Vec3(25.0 + k, k, 42.45), 3'000'000'000 + k * 10'000'000LL, 0.15);
+  CHECK(stuck);
+}
+
 TEST_CASE("automaton: no verdict during the start-up learning time", "[automaton]") {
   VoterHarness h(2, VoteMode::kDuplex);
   h.run(1.5, [](VoterHarness& x) { x.frame(0).sample.accel.x() += 3.0; });

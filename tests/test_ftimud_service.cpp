@@ -7,9 +7,12 @@
 #include <signal.h>
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <thread>
 
+#include "daemon_harness.hpp"  // RealtimeScope
 #include "ftimu/client.hpp"
 #include "notify_socket.hpp"
 #include "process.hpp"
@@ -151,4 +154,82 @@ TEST_CASE("ftimud: under journald every log line starts with its syslog priority
   }
   CHECK(lines >= 3);
   CHECK(log.find("<6>ftimud running: 2 IMU(s)") != std::string::npos);  // no time stamp either
+}
+
+namespace {
+
+// ftimud --simulate publishing to `sub` for `seconds`, while `during` runs on
+// this thread; the longest silence between datagrams after the first, in ms.
+struct Watched {
+  int datagrams = 0;
+  double longest_gap_ms = 0.0;
+  int exit_code = -1;
+};
+
+template <class F>
+Watched watch(const std::vector<std::string>& extra_env, const std::string& out,
+              const std::string& err, F&& during) {
+  boost::asio::io_context io;
+  ftimu::client::Subscriber sub(io, {"127.0.0.1", 0, "", "0.0.0.0"});
+  ftimu::test::TempDir dir;
+  const std::string cfg = dir.write("d.yaml", "daemon:\n  mode: duplex\n  outputs:\n    - port: " +
+                                                  std::to_string(sub.local_port()) + "\n");
+  const pid_t pid = ftimu::test::spawn(ftimu::test::tool_path("ftimud"),
+                                       {"--config", cfg, "--simulate"}, out, extra_env, err);
+  Watched w;
+  std::atomic<bool> done{false};
+  std::thread rx([&] {
+    const ftimu::test::RealtimeScope rt(9);  // the controller's receiver, as the daemon's
+    auto last = std::chrono::steady_clock::time_point{};
+    while (!done) {
+      if (auto r = sub.receive(20ms)) {
+        const auto now = std::chrono::steady_clock::now();
+        if (w.datagrams++ > 0)
+          w.longest_gap_ms = std::max(
+              w.longest_gap_ms, std::chrono::duration<double, std::milli>(now - last).count());
+        last = now;
+      }
+    }
+  });
+  std::this_thread::sleep_for(1s);  // running and streaming
+  during(pid);
+  std::this_thread::sleep_for(500ms);
+  done = true;
+  rx.join();
+  REQUIRE(::kill(pid, SIGTERM) == 0);
+  w.exit_code = ftimu::test::wait_exit(pid);
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("ftimud: a storm of 100 SIGHUPs in a second neither stalls the output nor stops it",
+          "[ftimud]") {
+  ftimu::test::TempDir dir;
+  const Watched w = watch({}, dir.file("out"), dir.file("err"), [](pid_t pid) {
+    for (int i = 0; i < 100; ++i) {
+      REQUIRE(::kill(pid, SIGHUP) == 0);
+      std::this_thread::sleep_for(10ms);
+    }
+  });
+  const std::string log = ftimu::test::slurp(dir.file("out"));
+  INFO(log);
+  CHECK(w.exit_code == 0);
+  CHECK(w.datagrams > 400);  // 2.5 s at 200 Hz, less the start
+  CHECK(w.longest_gap_ms < 100.0);  // a stall is far longer; this is scheduling
+  // Signals that arrive during a reload coalesce; every reload that ran succeeded.
+  CHECK(log.find("reload 1: no live setting changed") != std::string::npos);
+  CHECK(log.find("reload refused") == std::string::npos);
+  CHECK(log.find("has not applied it") == std::string::npos);
+}
+
+TEST_CASE("ftimud: a log that cannot be written (disk full) does not stop the output", "[ftimud]") {
+  // /dev/full: every write fails with ENOSPC, as on a full disk.
+  const Watched w = watch({}, "/dev/full", "/dev/full", [](pid_t pid) {
+    REQUIRE(::kill(pid, SIGHUP) == 0);  // more log lines to fail on
+    std::this_thread::sleep_for(1s);
+  });
+  CHECK(w.exit_code == 0);
+  CHECK(w.datagrams > 400);
+  CHECK(w.longest_gap_ms < 100.0);  // a stall is far longer; this is scheduling
 }

@@ -123,7 +123,17 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
         // a probation of continuous samples (a lossy link breaks it at every miss, so
         // the average need not decay first) and once its tilt agrees again.
         const bool ok = present && readmittable(i);
-        if (k.recover.update(ok, t_ns_, L.probation)) {
+        // Alone: no other healthy IMU has a sample in this set (their links are
+        // down or late, or an automaton isolates them). Then a streaming IMU with
+        // an initialised filter is better than no output at all, and is taken at
+        // once (the status stays degraded while the others are out): a probation
+        // is there to prefer proven IMUs, not to leave the controller without
+        // attitude. Found by the unplug tests: IMU 2 unplugged while IMU 1 was
+        // still on probation gave "no valid output" until IMU 1's probation ended.
+        const std::uint8_t others =
+            healthy_mask() & usable_mask() & static_cast<std::uint8_t>(~(1u << i));
+        const bool alone = others == 0 && present && ch_[static_cast<std::size_t>(i)].usable;
+        if (alone || k.recover.update(ok, t_ns_, L.probation)) {
           to = MonitorState::kNormal;
           k.recover.reset();
           k.missed_avg = 0.0;

@@ -25,6 +25,7 @@ struct Persistence {
 struct StuckDetector {
   Vec3 last = Vec3::Zero();
   std::array<std::int64_t, 3> since{-1, -1, -1};
+  std::int64_t last_t_ns = -1;
   bool update(const Vec3& v, std::int64_t t_ns, double window_s);  // true: some axis stuck
   void reset() { since = {-1, -1, -1}; }
 };

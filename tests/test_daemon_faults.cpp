@@ -1,0 +1,147 @@
+// Hardware faults a flight computer sees, through the daemon's real threads:
+// IMUs unplugged and replugged again and again, and both lost at once. The
+// published stream must never stall while an IMU is healthy, every event must
+// be counted and visible in the datagram and the log, and with no IMU left the
+// controller must be told so, not fed stale attitude.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <sstream>
+
+#include "daemon_harness.hpp"
+
+using namespace ftimu;
+using ftimu::test::DaemonHarness;
+using ftimu::test::Received;
+
+namespace {
+
+sim::Scenario flight(double seconds) {
+  sim::Scenario s;
+  s.duration = seconds;
+  s.seed = 5;
+  return s;
+}
+
+// The longest silence between two datagrams received in [from_ns, to_ns], in ms.
+double longest_gap_ms(const std::vector<Received>& rx, std::int64_t from_ns, std::int64_t to_ns) {
+  double worst = 0.0;
+  for (std::size_t i = 1; i < rx.size(); ++i)
+    if (rx[i - 1].recv_ns >= from_ns && rx[i].recv_ns <= to_ns)
+      worst = std::max(worst, static_cast<double>(rx[i].recv_ns - rx[i - 1].recv_ns) * 1e-6);
+  return worst;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: each IMU unplugged and replugged ten times, output never stalls",
+          "[daemon_e2e]") {
+  // Every 2 s from t = 1 s: IMU 1 out for 0.5 s, then IMU 2 out for 0.5 s.
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, flight(23.0));
+  std::int64_t first_unplug_ns = 0;
+  h.run(1.0, [&](io::EmuStep& step) {
+    if (step.k < 200 || step.k >= 200 + 10 * 400) return;
+    const std::int64_t phase = (step.k - 200) % 400;
+    if (phase == 0 && first_unplug_ns == 0) first_unplug_ns = io::monotonic_ns();
+    if (phase == 0) h.link(0).unplug();
+    if (phase == 100) h.link(0).replug();
+    if (phase == 200) h.link(1).unplug();
+    if (phase == 300) h.link(1).replug();
+  });
+  const std::vector<Received> rx = h.received();
+  const std::string log = h.log_text();
+  INFO(h.daemon().stats_line() << "\n" << log);
+  for (int i = 0; i < 2; ++i) {
+    CHECK(h.daemon().link(i).losses.load() == 10);
+    CHECK(h.daemon().link(i).opens.load() == 11);
+    CHECK(count_of(log, "imu " + std::to_string(i + 1) + " link lost") == 10);
+  }
+  // One IMU was always plugged in: full-rate output throughout, never "no valid
+  // output" (until the flight ends: then both go silent).
+  const std::int64_t end_ns = h.write_ns().back();
+  CHECK(longest_gap_ms(rx, first_unplug_ns, end_ns) < 40.0);
+  std::size_t no_output = 0, one_absent = 0;
+  const Received* last = nullptr;
+  for (const Received& r : rx) {
+    if (r.recv_ns < first_unplug_ns || r.recv_ns > end_ns) continue;
+    last = &r;
+    no_output += r.d.status == Datagram::SystemStatus::no_valid_output;
+    one_absent += !r.d.imu[0].present || !r.d.imu[1].present;
+  }
+  CHECK(no_output == 0);
+  if (no_output != 0) {  // the story, for the failure report
+    std::ostringstream story;
+    int prev = -1;
+    for (const Received& r : rx) {
+      const int key = static_cast<int>(r.d.status) * 100 + r.d.faulty_mask * 10 +
+                      static_cast<int>(r.d.link_state);
+      if (key != prev)
+        story << (r.recv_ns - first_unplug_ns) / 1'000'000 << " ms: status " << int(r.d.status)
+              << " faulty " << int(r.d.faulty_mask) << " link " << int(r.d.link_state) << " accel "
+              << int(r.d.accel_state) << " gyro " << int(r.d.gyro_state) << " mag "
+              << int(r.d.mag_state) << " present " << r.d.imu[0].present << r.d.imu[1].present
+              << "\n";
+      prev = key;
+    }
+    UNSCOPED_INFO(story.str());
+  }
+  CHECK(one_absent > 1500);  // 20 × 0.5 s of one IMU away, at 200 Hz, less reopen time
+  CHECK(rx.size() > 4000);
+  // Both back at the end of the flight, output valid. (Whether the last one
+  // replugged is re-admitted yet depends on its restarted filter's tilt
+  // converging within readmit_attitude of the other's, which in flight can take
+  // longer than the 4.5 s left here.)
+  REQUIRE(last != nullptr);
+  CHECK(last->d.imu[0].present);
+  CHECK(last->d.imu[1].present);
+  CHECK(last->d.faulty_mask != 0x3);
+  CHECK(last->d.status != Datagram::SystemStatus::no_valid_output);
+}
+
+TEST_CASE("daemon e2e: both IMUs lost at once, the controller is told and output resumes",
+          "[daemon_e2e]") {
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, flight(6.5));
+  std::int64_t lost_ns = 0, back_ns = 0;
+  h.run(1.0, [&](io::EmuStep& step) {
+    if (step.k == 400) {  // 2 s: both cables out for 1 s
+      lost_ns = io::monotonic_ns();
+      h.link(0).unplug();
+      h.link(1).unplug();
+    }
+    if (step.k == 600) {
+      back_ns = io::monotonic_ns();
+      h.link(0).replug();
+      h.link(1).replug();
+    }
+  });
+  const std::vector<Received> rx = h.received();
+  INFO(h.daemon().stats_line() << "\n" << h.log_text());
+  std::size_t idle = 0, idle_flagged = 0;
+  for (const Received& r : rx) {
+    if (r.recv_ns < lost_ns + 200'000'000 || r.recv_ns > back_ns) continue;
+    ++idle;
+    // What a controller checks: the status, and that no IMU is there.
+    idle_flagged += r.d.status == Datagram::SystemStatus::no_valid_output &&
+                    r.d.source == Datagram::Source::none && !r.d.imu[0].present &&
+                    !r.d.imu[1].present && r.d.imu[0].last_sample_age_ns > 100'000'000;
+  }
+  // daemon.idle_output_period 0.1 s: about 8 in the 0.8 s examined.
+  CHECK(idle >= 6);
+  CHECK(idle <= 10);
+  CHECK(idle_flagged == idle);
+  CHECK(h.daemon().voter().idle_datagrams.load() >= idle);
+  CHECK(longest_gap_ms(rx, 0, h.write_ns().back()) < 150.0);  // the idle datagrams keep coming
+  CHECK(h.log_text().find("no voted sample for") != std::string::npos);
+  // Replugged: the link automaton's probation (1 s), then normal output again:
+  // the last 2 s of the flight.
+  std::size_t ok_at_end = 0;
+  for (const Received& r : rx)
+    ok_at_end += r.recv_ns > back_ns + 1'500'000'000 && r.d.status == Datagram::SystemStatus::ok;
+  CHECK(ok_at_end > 350);
+}
