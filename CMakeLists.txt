@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FTIMU_SANITIZE_ADDRESS "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FTIMU_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(FTIMU_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(FTIMU_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; ASan+UBSan; docs/RELIABILITY.md)" OFF)
 option(FTIMU_EIGEN_SIMD "Let Eigen use explicit SIMD (slower for the filter on x86-64; measure on your target)" OFF)
 
 if(FTIMU_SANITIZE_ADDRESS AND FTIMU_SANITIZE_THREAD)
@@ -27,6 +28,24 @@ endif()
 if(FTIMU_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  add_compile_definitions(FTIMU_SANITIZED=1)
+endif()
+
+if(FTIMU_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FTIMU_FUZZ needs clang's libFuzzer (compiler here: "
+                        "${CMAKE_CXX_COMPILER_ID}); configure with -DCMAKE_CXX_COMPILER=clang++ "
+                        "(Debian: apt install clang libclang-rt-14-dev), or use tools/fuzz")
+  endif()
+  if(FTIMU_SANITIZE_ADDRESS OR FTIMU_SANITIZE_THREAD)
+    message(FATAL_ERROR "FTIMU_FUZZ brings its own ASan+UBSan; leave FTIMU_SANITIZE_* off")
+  endif()
+  # Coverage instrumentation and sanitizers on every translation unit; the fuzzer's
+  # main() only on the harnesses (fuzz/CMakeLists.txt). UBSan findings abort, so
+  # libFuzzer sees them as crashes and keeps the input.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(FTIMU_SANITIZED=1)
 endif()
 
@@ -135,6 +154,10 @@ if(FTIMU_BUILD_TESTS)
             ${CMAKE_BINARY_DIR}/node_mavlink)
   set_tests_properties("mavlink output decoded by node-mavlink" PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 LABELS "e2e;node")
+endif()
+
+if(FTIMU_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # `cmake --install`, the systemd unit, udev rules and the .deb (CPack).

@@ -130,3 +130,20 @@ TEST_CASE("replay accepts nan magnetometer rows and extra columns", "[replay]") 
   while (out.next(row)) ++rows;
   CHECK(rows == 3);
 }
+
+// Regression (fuzz_csv, fuzz/corpus/csv/regression-empty-file-leak): the reader's
+// constructor threw on an empty file without closing it, leaking the descriptor
+// and zlib's buffers on every rejected file.
+TEST_CASE("a CSV file rejected as empty is closed again", "[replay][errors]") {
+  test::TempDir dir;
+  const std::string empty = dir.write("empty.csv", "");
+  auto open_fds = [] {
+    return std::distance(std::filesystem::directory_iterator("/proc/self/fd"),
+                         std::filesystem::directory_iterator{});
+  };
+  const auto before = open_fds();
+  for (int i = 0; i < 3; ++i) {
+    CHECK_THROWS_WITH(io::ImuLogReader(empty), Catch::Contains("empty.csv: empty file"));
+  }
+  CHECK(open_fds() == before);
+}

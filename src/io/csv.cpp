@@ -46,9 +46,17 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
   gz_ = gzopen(path.c_str(), "rb");
   if (gz_ == nullptr)
     throw InputError(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string first;
-  if (!read_line(first)) fail("empty file: no header row");
-  header_ = split(first);
+  // A constructor that throws runs no destructor: close the file here, or every
+  // rejected file leaks its descriptor and zlib's buffers (found by fuzz_csv).
+  try {
+    std::string first;
+    if (!read_line(first)) fail("empty file: no header row");
+    header_ = split(first);
+  } catch (...) {
+    gzclose(static_cast<gzFile>(gz_));
+    gz_ = nullptr;
+    throw;
+  }
 }
 
 CsvReader::~CsvReader() {

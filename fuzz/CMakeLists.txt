@@ -1,0 +1,42 @@
+# libFuzzer harnesses (FTIMU_FUZZ=ON, clang only; docs/RELIABILITY.md). Each harness
+# links only the library sources its parser needs, compiled here with the fuzzer's
+# coverage and ASan+UBSan (the flags are global, see the top-level CMakeLists.txt):
+# building all of ftimu_io (daemon, Asio, spdlog) with clang would take the corpus
+# replay in CI past its time budget for no extra coverage.
+set(src ${CMAKE_SOURCE_DIR}/src)
+
+function(ftimu_fuzz_lib name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen PRIVATE ftimu_warnings)
+  if(NOT FTIMU_EIGEN_SIMD)
+    target_compile_definitions(${name} PUBLIC EIGEN_DONT_VECTORIZE)
+  endif()
+endfunction()
+
+ftimu_fuzz_lib(ftimu_fuzz_frames ${src}/core/mavlink.cpp ${src}/core/native_frame.cpp)
+# The configuration: YAML binding plus every section's validate().
+file(GLOB config_sources ${src}/core/*config.cpp)
+ftimu_fuzz_lib(ftimu_fuzz_config ${src}/io/config_loader.cpp ${src}/io/yaml_config.cpp
+               ${src}/core/range_check.cpp ${config_sources})
+target_link_libraries(ftimu_fuzz_config PUBLIC yaml-cpp)
+ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim_scenario.cpp ${src}/sim/scenario.cpp
+               ${src}/sim/fault.cpp ${src}/sim/profile.cpp)
+target_link_libraries(ftimu_fuzz_scenario PUBLIC yaml-cpp)
+ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/csv.cpp)
+target_link_libraries(ftimu_fuzz_csv PUBLIC ZLIB::ZLIB)
+
+# fuzz_<name>.cpp → executable fuzz_<name>, corpus fuzz/corpus/<name>/.
+foreach(pair mavlink:frames native_frame:frames config:config scenario:scenario csv:csv)
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 lib)
+  add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ftimu_fuzz_${lib} ftimu_warnings)
+  # The fuzzer's main() is linked into the harness only, not into the libraries.
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
+
+# The binary seeds (tools/fuzz seeds): not a fuzzer, an ordinary program.
+add_executable(fuzz_make_seeds ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.cpp)
+target_link_libraries(fuzz_make_seeds PRIVATE ftimu_fuzz_frames ftimu_fuzz_scenario ftimu_warnings)
