@@ -2,6 +2,7 @@
 // independent Python script (struct.pack, its own COBS and CRC routines).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -186,4 +187,18 @@ TEST_CASE("round trip keeps mag_valid false and float32 values", "[native]") {
   REQUIRE(frames.size() == 1);
   CHECK_FALSE(frames[0].sample.mag_valid);
   CHECK(frames[0].sample.accel == f.sample.accel);
+}
+
+// Regression (fuzz_native_frame, fuzz/corpus/native_frame/regression-nan-mag-valid):
+// a CRC-valid frame flagging a NaN magnetometer as valid came out mag_valid, and
+// the voter would have voted on NaN; the MAVLink parser already cleared it.
+TEST_CASE("a flagged but non-finite magnetometer is not valid", "[native]") {
+  NativeImuFrame f = reference_frame();
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    f.sample.mag = Vec3(0.25, bad, 0.5);  // HUGE_VAL: float32 +inf on the wire
+    NativeFrameDecoder d;
+    const auto frames = decode_all(d, encode(f));
+    REQUIRE(frames.size() == 1);  // the accelerometer and gyro still count
+    CHECK_FALSE(frames[0].sample.mag_valid);
+  }
 }

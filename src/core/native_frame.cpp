@@ -119,7 +119,10 @@ std::optional<NativeImuFrame> NativeFrameDecoder::close_packet(std::int64_t t_ns
     f.sample.gyro[i] = le::get_f32(&p[24 + 4 * i]);
     f.sample.mag[i] = le::get_f32(&p[36 + 4 * i]);
   }
-  f.sample.mag_valid = (p[48] & kNativeFlagMagValid) != 0;
+  // A flagged reading that is not finite is no reading: the voter trusts
+  // mag_valid (stuck detection, mag voting), and the MAVLink parser already
+  // clears it for non-finite fields (found by fuzz_native_frame's invariant).
+  f.sample.mag_valid = (p[48] & kNativeFlagMagValid) != 0 && f.sample.mag.allFinite();
 
   if (have_seq_) {
     const auto skipped =
