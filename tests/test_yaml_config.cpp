@@ -265,6 +265,20 @@ TEST_CASE("yaml config: syntax errors carry line and column", "[yaml_config]") {
                     "two.yaml:3:1: expected one YAML document, found 2");
 }
 
+// Regression (fuzz_config, fuzz/corpus/config/regression-yaml-loadall-endless-loop):
+// yaml-cpp 0.7's LoadAll() looped forever, allocating, on a stray ',' after a
+// block mapping (jbeder/yaml-cpp#1040); the whole config loader hung.
+TEST_CASE("yaml config: a stray comma is an error, not an endless loop", "[yaml_config]") {
+  CHECK_THROWS_WITH(YamlDocument::from_string("  a:\n ,\n", "comma.yaml"),
+                    "comma.yaml:2:2: not valid YAML: cannot parse from here");
+  CHECK_THROWS_WITH(YamlDocument::from_string(",", "comma.yaml"),
+                    "comma.yaml:1:1: not valid YAML: cannot parse from here");
+  // Empty documents still count as documents, not as a stuck parser.
+  CHECK_THROWS_WITH(YamlDocument::from_string("---\n---\n", "two.yaml"),
+                    "two.yaml:2:1: expected one YAML document, found 2");
+  CHECK(YamlDocument::from_string("", "empty.yaml").root().IsNull());
+}
+
 TEST_CASE("yaml config: every error is reported, in file order", "[yaml_config]") {
   const std::string text = R"(rate: fast
 inner:

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <yaml-cpp/eventhandler.h>  // not in yaml.h
+
 namespace ftimu::io {
 
 // State shared by every MapBinder of one Binder.
@@ -301,16 +303,75 @@ void guarded(const std::string& file, const std::function<void()>& body) {
 
 // ---- YamlDocument --------------------------------------------------------------------------
 
-YamlDocument YamlDocument::from_string(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> docs;
-  guarded(name, [&] { docs = YAML::LoadAll(text); });
-  if (docs.size() > 1) {
-    // yaml-cpp's Load() would silently drop everything after the first `---`.
-    const YAML::Mark m = docs[1].Mark();
-    throw ConfigError({{name, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, "",
-                        "expected one YAML document, found " + std::to_string(docs.size())}});
+namespace {
+
+// Where each document's root node begins, from the parser's events.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> roots;
+
+  void OnDocumentStart(const YAML::Mark&) override { fresh_ = true; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
   }
-  return YamlDocument(name, docs.empty() ? YAML::Node() : docs.front());
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (fresh_) roots.push_back(m);
+    fresh_ = false;
+  }
+  bool fresh_ = false;
+};
+
+bool same_place(const YAML::Mark& a, const YAML::Mark& b) {
+  return a.pos == b.pos && a.line == b.line && a.column == b.column;
+}
+
+}  // namespace
+
+YamlDocument YamlDocument::from_string(const std::string& text, const std::string& name) {
+  // Not YAML::LoadAll: in yaml-cpp 0.7 (Debian 12) it loops forever, allocating
+  // until the OOM killer comes, on some invalid input such as "  a:\n ,\n" (found by
+  // fuzz_config): the parser then reports an endless run of empty documents that
+  // consume nothing (jbeder/yaml-cpp#1040, fixed upstream by #1319). So the
+  // documents are counted with a parser loop we can stop, and the first is loaded.
+  DocumentMarks marks;
+  YAML::Node root;
+  guarded(name, [&] {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(marks)) {
+      const auto n = marks.roots.size();
+      if (n >= 2 && same_place(marks.roots[n - 1], marks.roots[n - 2])) {
+        const YAML::Mark m = marks.roots[n - 1];
+        throw ConfigError({{name, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, "",
+                            "not valid YAML: cannot parse from here"}});
+      }
+    }
+    if (marks.roots.size() <= 1) root = YAML::Load(text);
+  });
+  if (marks.roots.size() > 1) {
+    // yaml-cpp's Load() would silently drop everything after the first `---`.
+    const YAML::Mark m = marks.roots[1];
+    throw ConfigError({{name, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, "",
+                        "expected one YAML document, found " +
+                            std::to_string(marks.roots.size())}});
+  }
+  return YamlDocument(name, root);
 }
 
 YamlDocument YamlDocument::from_file(const std::string& path) {
