@@ -367,9 +367,9 @@ YamlDocument YamlDocument::from_string(const std::string& text, const std::strin
   if (marks.roots.size() > 1) {
     // yaml-cpp's Load() would silently drop everything after the first `---`.
     const YAML::Mark m = marks.roots[1];
-    throw ConfigError({{name, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, "",
-                        "expected one YAML document, found " +
-                            std::to_string(marks.roots.size())}});
+    throw ConfigError(
+        {{name, std::max(m.line, 0) + 1, std::max(m.column, 0) + 1, "",
+          "expected one YAML document, found " + std::to_string(marks.roots.size())}});
   }
   return YamlDocument(name, root);
 }
