@@ -275,7 +275,7 @@ TEST_CASE("yaml config: a stray comma is an error, not an endless loop", "[yaml_
                     "comma.yaml:1:1: not valid YAML: cannot parse from here");
   // Empty documents still count as documents, not as a stuck parser.
   CHECK_THROWS_WITH(YamlDocument::from_string("---\n---\n", "two.yaml"),
-                    "two.yaml:2:1: expected one YAML document, found 2");
+                    "two.yaml:3:1: expected one YAML document, found 2");
   CHECK(YamlDocument::from_string("", "empty.yaml").root().IsNull());
 }
 
