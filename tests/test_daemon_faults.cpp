@@ -65,7 +65,10 @@ TEST_CASE("daemon e2e: each IMU unplugged and replugged ten times, output never 
   // One IMU was always plugged in: full-rate output throughout, never "no valid
   // output" (until the flight ends: then both go silent).
   const std::int64_t end_ns = h.write_ns().back();
-  CHECK(longest_gap_ms(rx, first_unplug_ns, end_ns) < 40.0);
+  // A stall would last the link timeout or the idle period (100 ms); normal
+  // pauses are the pairer's max_wait (10 ms) plus the emulator's own, which
+  // under the sanitizers on 2 cores reached 41 ms.
+  CHECK(longest_gap_ms(rx, first_unplug_ns, end_ns) < 75.0);
   std::size_t no_output = 0, one_absent = 0;
   const Received* last = nullptr;
   for (const Received& r : rx) {
