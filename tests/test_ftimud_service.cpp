@@ -215,7 +215,7 @@ TEST_CASE("ftimud: a storm of 100 SIGHUPs in a second neither stalls the output 
   const std::string log = ftimu::test::slurp(dir.file("out"));
   INFO(log);
   CHECK(w.exit_code == 0);
-  CHECK(w.datagrams > 400);  // 2.5 s at 200 Hz, less the start
+  CHECK(w.datagrams > 400);         // 2.5 s at 200 Hz, less the start
   CHECK(w.longest_gap_ms < 100.0);  // a stall is far longer; this is scheduling
   // Signals that arrive during a reload coalesce; every reload that ran succeeded.
   CHECK(log.find("reload 1: no live setting changed") != std::string::npos);

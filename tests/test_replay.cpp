@@ -17,9 +17,9 @@ std::string good_log(int rows) {
   char line[256];
   for (int i = 0; i < rows; ++i) {
     const ImuSample s = imu.sample(i);
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", ns_to_seconds(s.t_ns),
-                  s.accel.x(), s.accel.y(), s.accel.z(), s.gyro.x(), s.gyro.y(), s.gyro.z(), s.mag.x(), s.mag.y(),
-                  s.mag.z());
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                  ns_to_seconds(s.t_ns), s.accel.x(), s.accel.y(), s.accel.z(), s.gyro.x(),
+                  s.gyro.y(), s.gyro.z(), s.mag.x(), s.mag.y(), s.mag.z());
     text += line;
   }
   return text;
@@ -48,12 +48,14 @@ std::string replay_error(const test::TempDir& dir, const std::string& imu) {
 
 }  // namespace
 
-TEST_CASE("replay of a good log writes one row per sample with the contract's columns", "[replay]") {
+TEST_CASE("replay of a good log writes one row per sample with the contract's columns",
+          "[replay]") {
   test::TempDir dir;
   const std::string imu = dir.write("imu1.csv", good_log(400));
   io::run_replay(options_for(dir, imu));
   io::CsvReader out(dir.file("out.csv"));
-  out.require_prefix({"t", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r", "faulty"});
+  out.require_prefix(
+      {"t", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r", "faulty"});
   std::vector<double> row;
   int rows = 0;
   while (out.next(row)) ++rows;
@@ -88,7 +90,8 @@ TEST_CASE("replay names the file when it is missing", "[replay][errors]") {
 
 TEST_CASE("replay rejects a bad header naming line 1", "[replay][errors]") {
   test::TempDir dir;
-  const std::string imu = dir.write("imu1.csv", "t,ax,ay,az,gx,gy,gz,mx,my\n0,0,0,-9.8,0,0,0,1,0\n");
+  const std::string imu =
+      dir.write("imu1.csv", "t,ax,ay,az,gx,gy,gz,mx,my\n0,0,0,-9.8,0,0,0,1,0\n");
   CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:1: bad header"));
 }
 
