@@ -194,15 +194,13 @@ std::string Daemon::stats_line() const {
   return s;
 }
 
-const ThreadHealth& Daemon::health(int thread) const {
+ThreadHealth& Daemon::health(int thread) const {
   return thread < imu_count() ? readers_[static_cast<std::size_t>(thread)]->health()
                               : voter_->health();
 }
 
 void Daemon::freeze_thread(int thread, std::int64_t ns) {
-  ThreadHealth& h = thread < imu_count() ? readers_[static_cast<std::size_t>(thread)]->health()
-                                         : voter_->health();
-  h.freeze_request_ns.store(std::max<std::int64_t>(ns, 1));
+  health(thread).freeze_request_ns.store(std::max<std::int64_t>(ns, 1));
 }
 
 ReloadReport Daemon::reload(const Config& next, std::int64_t ack_timeout_ns) {

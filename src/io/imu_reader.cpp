@@ -48,9 +48,7 @@ bool ImuReader::wait(std::int64_t ns) {
 void ImuReader::beat() {
   health_.beat();
   ReaderTuning t;
-  bool got = false;
-  while (tunings_.pop(t)) got = true;  // only the newest matters
-  if (!got) return;
+  if (!take_newest(tunings_, t)) return;
   filter_.set_config(t.filter);  // state kept; new tunings from the next sample
   setup_.filter = t.filter;
   health_.tuning_generation.store(t.generation, std::memory_order_release);
@@ -121,7 +119,7 @@ void ImuReader::on_sample(const ImuSample& in) {
   if (!ring_.push(frame_)) {
     const auto n = status_.ring_full.fetch_add(1, std::memory_order_relaxed) + 1;
     // Power-of-two counts only: a stuck voter must not flood the log ring.
-    if ((n & (n - 1)) == 0)
+    if (log_occurrence(n))
       log_.post(RtLogCode::kFrameRingFull, RtLogLevel::kWarn, frame_.imu,
                 static_cast<std::int64_t>(n));
   }

@@ -98,12 +98,12 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   status_.source.store(static_cast<std::uint8_t>(d.source), rel);
   if (r.dropped > 0) {
     const auto n = status_.udp_dropped.fetch_add(static_cast<std::uint64_t>(r.dropped), rel) + 1;
-    if ((n & (n - 1)) == 0)
+    if (log_occurrence(n))
       log_.post(RtLogCode::kUdpDropped, RtLogLevel::kWarn, 0, 0, static_cast<std::int64_t>(n));
   }
   if (r.failed > 0) {
     const auto n = status_.udp_errors.fetch_add(static_cast<std::uint64_t>(r.failed), rel) + 1;
-    if ((n & (n - 1)) == 0) {
+    if (log_occurrence(n)) {
       for (std::size_t i = 0; i < out_.size(); ++i) {
         const UdpEndpointStats s = out_.stats(i);
         if (s.errors > 0)
@@ -123,12 +123,12 @@ void VoterLoop::publish_mavlink(std::int64_t now) {
     status_.mavlink_frames.fetch_add(static_cast<std::uint64_t>(r.sent), rel);
     if (r.dropped > 0) {
       const auto n = status_.mavlink_dropped.fetch_add(1, rel) + 1;
-      if ((n & (n - 1)) == 0)  // 1, 2, 4, ...: a flood does not flood the log
+      if (log_occurrence(n))
         log_.post(RtLogCode::kMavlinkDropped, RtLogLevel::kWarn, 0, static_cast<std::int64_t>(n));
     }
     if (r.failed > 0) {
       const auto n = status_.mavlink_errors.fetch_add(1, rel) + 1;
-      if ((n & (n - 1)) == 0)
+      if (log_occurrence(n))
         log_.post(RtLogCode::kMavlinkError, RtLogLevel::kWarn, 0,
                   mavlink_out_->stats(0).last_error);
     }
@@ -138,9 +138,7 @@ void VoterLoop::publish_mavlink(std::int64_t now) {
 void VoterLoop::beat() {
   health_.beat();
   VoterTuning t;
-  bool got = false;
-  while (tunings_.pop(t)) got = true;  // only the newest matters
-  if (!got) return;
+  if (!take_newest(tunings_, t)) return;
   // Automaton states, filters' alignment and pending sets are kept: the new
   // thresholds judge the next set.
   voter_.set_config(t.fdir);

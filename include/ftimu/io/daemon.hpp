@@ -84,7 +84,9 @@ class Daemon {
   void drain_log();
   void notify_systemd(std::int64_t now);
   std::string status_text(std::int64_t now);
-  const ThreadHealth& health(int thread) const;
+  // 0..n-1 the readers, n the voter. The health is the threads' shared state
+  // (atomics), not the daemon's: a const daemon still hands it out writable.
+  ThreadHealth& health(int thread) const;
 
   Config config_;
   std::shared_ptr<spdlog::logger> logger_;

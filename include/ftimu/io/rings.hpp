@@ -34,4 +34,12 @@ struct VoterTuning {
 template <class T>
 using TuningRing = boost::lockfree::spsc_queue<T, boost::lockfree::capacity<kTuningRingCapacity>>;
 
+// The consumer's end: everything pending is taken, only the newest matters.
+template <class T>
+bool take_newest(TuningRing<T>& ring, T& out) {
+  bool got = false;
+  while (ring.pop(out)) got = true;
+  return got;
+}
+
 }  // namespace ftimu::io

@@ -47,6 +47,12 @@ struct RtLogRecord {
   std::int64_t b = 0;
 };
 
+// Whether the n-th occurrence (1-based) of a counted event is posted: the 1st,
+// 2nd, 4th, 8th ... so that a flood of drops or errors cannot flood the ring.
+constexpr bool log_occurrence(std::uint64_t n) noexcept {
+  return n != 0 && (n & (n - 1)) == 0;
+}
+
 // "imu 2 link lost: Input/output error" — for the housekeeping thread.
 std::string format(const RtLogRecord& r);
 
