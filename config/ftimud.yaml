@@ -54,9 +54,11 @@ daemon:
       multicast_loopback: true    # bool, default true (multicast only): also deliver to
                                   # subscribers on this host
 
-  sample_rate: 200.0          # Hz, [1, 10000], default 200: nominal IMU rate. The voter wakes
-                              # at least twice per period, so a set waiting for a silent IMU
-                              # is released by pairing.max_wait and output stays at full rate.
+  sample_rate: 200.0          # Hz, [1, 10000], default 200: nominal IMU rate, set it to the
+                              # boards' rate: pairing's tolerance and wait are in its periods.
+                              # The voter wakes at least twice per period, so a set waiting for
+                              # a silent IMU is released by pairing.max_wait_periods and output
+                              # stays at full rate.
   link_timeout: 0.1           # s, [0.001, 10], default 0.1: an IMU with no good frame for this
                               # long is reported not healthy (and logged as silent); the link
                               # automaton (fdir.link) decides the fault itself

@@ -243,8 +243,8 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.fdir.output.alignment_time_constant == d.output.alignment_time_constant);
   CHECK(c.fdir.output.readmit_attitude == d.output.readmit_attitude);
   CHECK(c.fdir.output.max_step == d.output.max_step);
-  CHECK(c.pairing.tolerance == PairingConfig{}.tolerance);
-  CHECK(c.pairing.max_wait == PairingConfig{}.max_wait);
+  CHECK(c.pairing.tolerance_periods == PairingConfig{}.tolerance_periods);
+  CHECK(c.pairing.max_wait_periods == PairingConfig{}.max_wait_periods);
   // Trip-wire: a new field changes the size; bind, document, validate and check it.
   CHECK(sizeof(FdirConfig) == 50 * sizeof(double));
   CHECK(validate(d).empty());

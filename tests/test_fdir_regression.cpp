@@ -29,7 +29,7 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
   const Config config;
   AttitudeFilter f0(config.filter), f1(config.filter);
   AttitudeFilter* filters[2] = {&f0, &f1};
-  FramePairer pairer(2, config.pairing);
+  FramePairer pairer(2, config.pairing, 1.0 / s.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   Outcome o;
   sim::FlightStep step;

@@ -19,7 +19,7 @@ constexpr std::int64_t kMs = 1'000'000;
 }  // namespace
 
 TEST_CASE("pairer: frames within half a period form one set", "[pairer]") {
-  FramePairer p(2, PairingConfig{});
+  FramePairer p(2, PairingConfig{}, 0.005);
   AlignedFrames s;
   REQUIRE(p.push(frame_at(0, 100 * kMs)));
   CHECK_FALSE(p.pop(100 * kMs, s));         // IMU 2 has not reported yet
@@ -34,7 +34,7 @@ TEST_CASE("pairer: frames within half a period form one set", "[pairer]") {
 }
 
 TEST_CASE("pairer: a row one IMU lacks is a missed sample of that IMU", "[pairer]") {
-  FramePairer p(2, PairingConfig{});
+  FramePairer p(2, PairingConfig{}, 0.005);
   AlignedFrames s;
   p.push(frame_at(0, 0));
   p.push(frame_at(0, 5 * kMs));
@@ -50,8 +50,8 @@ TEST_CASE("pairer: a row one IMU lacks is a missed sample of that IMU", "[pairer
 
 TEST_CASE("pairer: a silent IMU delays a set by max_wait at most", "[pairer]") {
   PairingConfig c;
-  c.max_wait = 0.010;
-  FramePairer p(3, c);
+  c.max_wait_periods = 2.0;  // 10 ms at 200 Hz
+  FramePairer p(3, c, 0.005);
   AlignedFrames s;
   p.push(frame_at(0, 50 * kMs));
   p.push(frame_at(2, 50 * kMs));
@@ -71,8 +71,28 @@ TEST_CASE("pairer: a silent IMU delays a set by max_wait at most", "[pairer]") {
   CHECK_FALSE(p.push(frame_at(5, 80 * kMs)));
 }
 
+TEST_CASE("pairer: the tolerance follows the sample period, so 1 kHz frames all pair", "[pairer]") {
+  // The defaults in seconds were half a period at 200 Hz (2.5 ms): at 1 kHz that
+  // refused two frames in three as "too old". In periods they hold at any rate.
+  for (const double rate : {100.0, 200.0, 1000.0, 4000.0}) {
+    const auto period = static_cast<std::int64_t>(1e9 / rate);
+    FramePairer p(2, PairingConfig{}, 1.0 / rate);
+    AlignedFrames s;
+    int complete = 0;
+    for (int k = 0; k < 500; ++k) {
+      const std::int64_t t = 1'000'000'000 + k * period;
+      REQUIRE(p.push(frame_at(0, t)));
+      REQUIRE(p.push(frame_at(1, t + period / 5)));  // a fifth of a period apart
+      while (p.pop(t + period / 5, s)) complete += (s.frame[0] && s.frame[1]) ? 1 : 0;
+    }
+    INFO("rate " << rate);
+    CHECK(complete == 500);
+    CHECK(p.dropped() == 0);
+  }
+}
+
 TEST_CASE("pairer: pointers stay valid until the next pop, buffer is bounded", "[pairer]") {
-  FramePairer p(2, PairingConfig{});
+  FramePairer p(2, PairingConfig{}, 0.005);
   for (int k = 0; k < FramePairer::kCapacity; ++k) REQUIRE(p.push(frame_at(0, k * 5 * kMs)));
   CHECK_FALSE(p.push(frame_at(0, 1000 * kMs)));  // full
   AlignedFrames s;
@@ -83,7 +103,7 @@ TEST_CASE("pairer: pointers stay valid until the next pop, buffer is bounded", "
 }
 
 TEST_CASE("pairer: push and pop allocate nothing", "[pairer][alloc]") {
-  FramePairer p(3, PairingConfig{});
+  FramePairer p(3, PairingConfig{}, 0.005);
   AlignedFrames s;
   const auto before = ftimu::test::allocation_count();
   for (int k = 0; k < 2000; ++k) {

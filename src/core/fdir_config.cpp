@@ -38,11 +38,12 @@ void check_sensor(Checker& c, const std::string& s, const SensorFdirConfig& z) {
 std::vector<ConfigIssue> validate(const PairingConfig& p, const std::string& prefix) {
   std::vector<ConfigIssue> issues;
   Checker c(issues, prefix);
-  // Beyond 1 s no IMU rate makes sense (the paper's IMUs run at 200 Hz).
-  if (!(p.tolerance > 0.0 && p.tolerance <= 1.0))
-    c.fail("tolerance", "must be in (0, 1] s", p.tolerance);
-  if (!(p.max_wait >= 0.0 && p.max_wait <= 1.0))
-    c.fail("max_wait", "must be in [0, 1] s", p.max_wait);
+  // Past half a period, two consecutive frames of one IMU would be one set's.
+  if (!(p.tolerance_periods > 0.0 && p.tolerance_periods <= 0.5))
+    c.fail("tolerance_periods", "must be in (0, 0.5] sample periods", p.tolerance_periods);
+  // The pairer holds 32 frames per IMU: a longer wait would overflow it.
+  if (!(p.max_wait_periods >= 0.0 && p.max_wait_periods <= 16.0))
+    c.fail("max_wait_periods", "must be in [0, 16] sample periods", p.max_wait_periods);
   return issues;
 }
 

@@ -8,15 +8,15 @@
 
 namespace ftimu {
 
-FramePairer::FramePairer(int imu_count, const PairingConfig& config)
-    : imu_count_(std::clamp(imu_count, 1, kMaxImus)) {
+FramePairer::FramePairer(int imu_count, const PairingConfig& config, double sample_period_s)
+    : imu_count_(std::clamp(imu_count, 1, kMaxImus)), period_s_(sample_period_s) {
   set_config(config);
 }
 
 void FramePairer::set_config(const PairingConfig& config) {
   config_ = config;
-  tol_ns_ = seconds_to_ns(config.tolerance);
-  wait_ns_ = seconds_to_ns(config.max_wait);
+  tol_ns_ = seconds_to_ns(config.tolerance_periods * period_s_);
+  wait_ns_ = seconds_to_ns(config.max_wait_periods * period_s_);
 }
 
 std::uint64_t FramePairer::dropped() const {

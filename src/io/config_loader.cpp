@@ -97,8 +97,8 @@ void bind(MapBinder& m, DaemonConfig& c) {
 }
 
 void bind(MapBinder& m, PairingConfig& c) {
-  m.field("tolerance", c.tolerance);
-  m.field("max_wait", c.max_wait);
+  m.field("tolerance_periods", c.tolerance_periods);
+  m.field("max_wait_periods", c.max_wait_periods);
 }
 
 // Every field of FdirConfig, in declaration order, as config/ftimu.yaml lists them.

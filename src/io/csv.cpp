@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -166,6 +167,21 @@ std::vector<ImuSample> read_imu_log(const std::string& path, std::vector<double>
     if (t_seconds) t_seconds->push_back(t);
   }
   return out;
+}
+
+double median_sample_period(const std::string& path, int rows) {
+  ImuLogReader reader(path);
+  std::vector<double> steps;
+  ImuSample s;
+  double t = 0.0, last = 0.0;
+  for (int k = 0; k < rows && reader.next(s, t); ++k) {
+    if (k > 0) steps.push_back(t - last);
+    last = t;
+  }
+  if (steps.empty()) return 0.0;
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
 }
 
 std::vector<AttitudeRow> read_attitude_log(const std::string& path,

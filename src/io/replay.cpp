@@ -157,7 +157,9 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(o.config.filter));
-  FramePairer pairer(n, o.config.pairing);
+  // The pairing tolerance is in sample periods: the logs' own (CONVENTIONS.md).
+  const double period = median_sample_period(o.imu_paths.front());
+  FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
   FaultTolerantVoter voter(n, vote_mode(o.mode), o.config.fdir);
   ReplaySummary summary;
 

@@ -232,9 +232,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
     }
   sim::RecordedUnit copy(sim::ImuParams{}, rate, field > 0.0 ? field : 1.0, 7);
   AttitudeFilter f1(config.filter), f2(config.filter), fs(config.filter);
-  PairingConfig pc = config.pairing;
-  pc.tolerance = 0.5 / rate;  // half this recording's sample period
-  FramePairer pairer(2, pc);
+  FramePairer pairer(2, config.pairing, 1.0 / rate);
   FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
   FaultTolerantVoter single(1, VoteMode::kSingle, config.fdir);
   bool dup_alarm = false, single_alarm = false;

@@ -17,7 +17,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   const int n = flight.imu_count();
   std::array<AttitudeFilter, kMaxImus> filters{
       AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  FramePairer pairer(n, config.pairing);
+  FramePairer pairer(n, config.pairing, 1.0 / spec.scenario.rate);
   FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
   FaultTolerantVoter triplex(3, VoteMode::kTriplex, config.fdir);
   FaultTolerantVoter tukf(3, VoteMode::kTriplexUkf, config.fdir);

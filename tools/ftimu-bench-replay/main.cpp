@@ -56,7 +56,8 @@ double core_pairs_per_second(const std::vector<Pair>& flight, const ftimu::Confi
                              double& sink) {
   using namespace ftimu;
   AttitudeFilter filters[2] = {AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  FramePairer pairer(2, config.pairing);
+  // The flight's own period: the simulator's default rate, as make_flight uses it.
+  FramePairer pairer(2, config.pairing, 1.0 / ftimu::sim::Scenario{}.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   ImuFrame frame[2];
   frame[1].imu = 1;

@@ -50,10 +50,13 @@ filter:
   gravity: 9.80665            # m/s^2, [9.7, 9.9]: local gravity magnitude.
 
 # Time pairing of the IMUs' frames (struct PairingConfig): frames closer than the
-# tolerance form one set; a set waits at most max_wait for a late IMU.
+# tolerance form one set; a set waits at most max_wait for a late IMU. Both in sample
+# periods, so they hold at any IMU rate: the period is daemon.sample_rate in ftimud,
+# and the median time step of the first log in ftimu-replay.
 pairing:
-  tolerance: 0.0025  # s, (0, 1]: half a sample period at 200 Hz.
-  max_wait: 0.010    # s, [0, 1]: then the set goes out without the late IMU (a missed sample).
+  tolerance_periods: 0.5  # sample periods, (0, 0.5]: half a period pairs any phase of two clocks.
+  max_wait_periods: 2.0   # sample periods, [0, 16]: then the set goes out without the late IMU
+                          # (a missed sample of that IMU).
 
 # Fault detection, isolation and voting (struct FdirConfig; paper section IV,
 # eqs. 24-35; docs/FDIR.md). Windows k of the paper are in seconds: "for all h in

@@ -20,11 +20,15 @@
 
 namespace ftimu {
 
-// Frames closer in time than `tolerance` form one set; a set waits at most
-// `max_wait` for a late IMU before it is emitted without it.
+// Frames closer in time than `tolerance_periods` form one set; a set waits at most
+// `max_wait_periods` for a late IMU before it is emitted without it. In sample
+// periods, not seconds, so that the defaults hold at any IMU rate (CONVENTIONS.md:
+// rows pair "within half a sample period"): seconds tuned at 200 Hz dropped two
+// frames in three at 1 kHz (found by the 1 kHz soak, docs/RELIABILITY.md). The
+// period is the daemon's daemon.sample_rate; ftimu-replay measures it in the logs.
 struct PairingConfig {
-  double tolerance = 0.0025;  // s: half a sample period at 200 Hz
-  double max_wait = 0.010;    // s: two sample periods
+  double tolerance_periods = 0.5;  // sample periods, (0, 0.5]: more pairs one IMU's frames
+  double max_wait_periods = 2.0;   // sample periods, [0, 16] (the pairer holds 32 frames)
   bool operator==(const PairingConfig&) const = default;
 };
 

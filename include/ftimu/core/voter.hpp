@@ -53,7 +53,8 @@ struct AlignedFrames {
 // the output. Fixed capacity, no allocation after construction.
 class FramePairer {
  public:
-  FramePairer(int imu_count, const PairingConfig& config);
+  // `sample_period_s`: the IMUs' nominal sample period, the unit of `config`.
+  FramePairer(int imu_count, const PairingConfig& config, double sample_period_s);
   void set_config(const PairingConfig& config);
   // False (and counted) when the frame is too old to pair or the buffer is full.
   bool push(const ImuFrame& frame);
@@ -70,6 +71,7 @@ class FramePairer {
   };
   int imu_count_;
   PairingConfig config_;
+  double period_s_;
   std::int64_t tol_ns_ = 0;
   std::int64_t wait_ns_ = 0;
   std::array<Ring, kMaxImus> rings_{};

@@ -80,6 +80,10 @@ struct AttitudeRow {
 std::vector<AttitudeRow> read_attitude_log(const std::string& path,
                                            std::vector<std::string>* extra_names = nullptr);
 
+// The median time step of an IMU log's first `rows` rows, s (robust to a gap or a
+// jittered row); 0 when the log has fewer than two rows. Reads only those rows.
+double median_sample_period(const std::string& path, int rows = 257);
+
 // Whole IMU log in memory (for replay and evaluation tools, not for the hot path).
 std::vector<ImuSample> read_imu_log(const std::string& path,
                                     std::vector<double>* t_seconds = nullptr);
