@@ -49,6 +49,8 @@ TEST_CASE("daemon e2e: a minute of flight allocates nothing on the real-time thr
   CHECK(h.daemon().link(0).losses.load() == 1);
   CHECK(h.log_text().find("applied reload 1") != std::string::npos);
   CHECK(during == 0);
+  // The IMUs stream at daemon.sample_rate: no rate warning (in the minute's 12 windows).
+  CHECK(h.log_text().find("streams at") == std::string::npos);
 }
 
 TEST_CASE("alloc counter: counts what a thread named as the daemon's RT threads allocates",

@@ -214,10 +214,8 @@ namespace {
 // Garbage between frames and corrupted frames on IMU 1; IMU 2 clean.
 void garbage_run(ImuProtocol protocol) {
   DaemonHarness h(DaemonMode::kDuplex, protocol, scenario(2.0));
-  // Played at 2x: the frames arrive at 400 Hz, so pairing and timing follow.
+  // Played at 2x: the frames arrive at 400 Hz, and pairing and timing follow.
   h.config().daemon.sample_rate = 400.0;
-  h.config().pairing.tolerance = 0.5 / 400.0;
-  h.config().pairing.max_wait = 2.0 / 400.0;
   std::mt19937 rng(42);
   std::uint64_t good = 0, corrupted = 0, garbage_bytes = 0;
   const io::EmulatorStats st = h.run(2.0, [&](io::EmuStep& step) {
@@ -286,4 +284,17 @@ TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on 
                       d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
                       d.source != Datagram::Source::imu3 && !d.imu[2].healthy;
              });
+}
+
+TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate is named",
+          "[daemon_e2e]") {
+  // A 200 Hz flight played at 2x: the boards stream at 400 Hz under the default
+  // daemon.sample_rate (200 Hz), the integrator's mistake that pairs badly.
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(14.0));
+  h.run(2.0);
+  const std::string log = h.log_text();
+  INFO(log);
+  CHECK(log.find("imu 1 streams at 4") != std::string::npos);
+  CHECK(log.find("imu 2 streams at 4") != std::string::npos);
+  CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the IMU's rate") != std::string::npos);
 }

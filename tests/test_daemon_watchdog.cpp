@@ -19,6 +19,12 @@ std::size_t count_in(const std::vector<std::int64_t>& t, std::int64_t from, std:
       std::count_if(t.begin(), t.end(), [&](std::int64_t x) { return x >= from && x < to; }));
 }
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 void frozen_thread_starves_the_watchdog(int thread, const std::string& name) {
   test::TempDir dir;
   test::NotifySocket sd(dir.file("notify"));
@@ -52,6 +58,8 @@ void frozen_thread_starves_the_watchdog(int thread, const std::string& name) {
   const std::string log = h.log_text();
   CHECK(log.find("watchdog not fed: " + name + " (no heartbeat for ") != std::string::npos);
   CHECK(log.find("every thread runs again: watchdog fed") != std::string::npos);
+  // Only the freeze starves it: not the start-up, before the threads first ran.
+  CHECK(occurrences(log, "watchdog not fed") == 1);
   CHECK(sd.times_of("STOPPING=1").size() == 1);
 }
 

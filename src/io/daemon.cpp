@@ -130,7 +130,12 @@ void Daemon::start() {
   running_ = true;
   const std::int64_t now = monotonic_ns();
   std::fill(last_beat_ns_.begin(), last_beat_ns_.end(), now);
-  next_watchdog_ns_ = next_status_ns_ = status_time_ns_ = now;
+  next_status_ns_ = status_time_ns_ = now;
+  // The first heartbeat check comes half a watchdog period after the threads start,
+  // as every later one: checked at once, threads not yet scheduled on a loaded
+  // machine would read as stalled.
+  next_watchdog_ns_ =
+      now + (notifier_ ? std::max<std::int64_t>(notifier_->watchdog_ns(), 0) / 2 : 0);
   if (notifier_) notifier_->status("starting: waiting for every IMU to stream");
   // Named (at most 15 characters) for `ps -L`, `top -H`, gdb and perf.
   for (std::size_t i = 0; i < readers_.size(); ++i)
@@ -176,7 +181,8 @@ std::string Daemon::stats_line() const {
   std::string s = "datagrams " + std::to_string(voter().datagrams.load(r)) + " (idle " +
                   std::to_string(voter().idle_datagrams.load(r)) + ", udp dropped " +
                   std::to_string(voter().udp_dropped.load(r)) + ", udp errors " +
-                  std::to_string(voter().udp_errors.load(r)) + ")";
+                  std::to_string(voter().udp_errors.load(r)) + "), pairer dropped " +
+                  std::to_string(voter().pair_rejected.load(r));
   if (mavlink_publisher_)
     s += "; mavlink frames " + std::to_string(voter().mavlink_frames.load(r)) + " (dropped " +
          std::to_string(voter().mavlink_dropped.load(r)) + ", errors " +
@@ -347,6 +353,46 @@ void Daemon::notify_systemd(std::int64_t now) {
   }
 }
 
+// Pairing tolerance and wait are in periods of daemon.sample_rate, and the voter's
+// wake-ups follow it: an IMU that streams at another rate (a board configured for
+// 1 kHz under the default 200 Hz) pairs badly, so say so, naming both rates. Over
+// 5 s windows in which the link stayed open; once per episode.
+void Daemon::check_stream_rates(std::int64_t now) {
+  constexpr std::int64_t kWindow = 5'000'000'000;
+  const auto n = static_cast<std::size_t>(imu_count());
+  const auto r = std::memory_order_relaxed;
+  if (rate_frames_.size() != n) {
+    rate_frames_.assign(n, 0);
+    rate_losses_.assign(n, 0);
+    rate_off_.assign(n, false);
+    rate_window_ns_ = 0;
+  }
+  if (rate_window_ns_ != 0 && now - rate_window_ns_ < kWindow) return;
+  const double seconds = ns_to_seconds(now - rate_window_ns_);
+  const double nominal = config_.daemon.sample_rate;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ImuLinkStatus& l = link(static_cast<int>(i));
+    const std::uint64_t frames = l.frames.load(r), losses = l.losses.load(r);
+    const bool judged = rate_window_ns_ != 0 && losses == rate_losses_[i] && l.open.load(r) &&
+                        frames > rate_frames_[i];
+    if (judged) {
+      const double hz = static_cast<double>(frames - rate_frames_[i]) / seconds;
+      const bool off = hz < 0.8 * nominal || hz > 1.25 * nominal;
+      if (off && !rate_off_[i])
+        logger_->warn(
+            "imu {} streams at {:.0f} Hz, daemon.sample_rate is {:.0f} Hz: set it to the IMU's "
+            "rate (pairing and the voter's timing are in its periods)",
+            i + 1, hz, nominal);
+      else if (!off && rate_off_[i])
+        logger_->info("imu {} streams at {:.0f} Hz again, as daemon.sample_rate", i + 1, hz);
+      rate_off_[i] = off;
+    }
+    rate_frames_[i] = frames;
+    rate_losses_[i] = losses;
+  }
+  rate_window_ns_ = now;
+}
+
 void Daemon::housekeeping() {
   (void)apply_thread_setup(housekeeping_thread_);  // granted at start-up; best effort
   std::int64_t next_stats = monotonic_ns() + stats_period_ns_.load();
@@ -356,6 +402,7 @@ void Daemon::housekeeping() {
     drain_log();
     const std::int64_t now = monotonic_ns();
     notify_systemd(now);
+    check_stream_rates(now);
     const std::int64_t stats_ns = stats_period_ns_.load();
     if (stats_ns > 0 && now >= next_stats) {
       logger_->info("{}", stats_line());

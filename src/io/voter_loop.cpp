@@ -10,6 +10,12 @@
 
 namespace ftimu::io {
 
+namespace {
+bool is_normal_or_alert(MonitorState s) {
+  return s == MonitorState::kNormal || s == MonitorState::kAlert;
+}
+}  // namespace
+
 VoteMode vote_mode(DaemonMode mode) {
   switch (mode) {
     case DaemonMode::kSingle:
@@ -32,7 +38,7 @@ VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
       log_(log),
       wake_(wake),
       stop_(stop),
-      pairer_(setup.imu_count, setup.pairing),
+      pairer_(setup.imu_count, setup.pairing, 1.0 / setup.sample_rate),
       voter_(setup.imu_count, setup.mode, setup.fdir),
       mavlink_out_(mavlink_out),
       mavlink_(setup.mavlink) {
@@ -180,7 +186,14 @@ void VoterLoop::run() {
     while (pairer_.pop(now, set)) {
       const VotedAttitude& v = voter_.step(set);
       for (const MonitorEvent& e : voter_.events()) {
-        log_.post(RtLogCode::kTransition, RtLogLevel::kWarn, e.imu,
+        // A link's Normal <-> Alert is one set without that IMU's sample (a frame
+        // later than the pairing window): routine on a loaded computer, visible in
+        // the datagram's link state, and at warning level it would flood the log
+        // (a 10-minute TSan run: 1,300 such pairs, not one missed frame). Debug
+        // level for those; every transition into or out of a fault stays a warning.
+        const bool routine =
+            e.sensor == Sensor::kLink && is_normal_or_alert(e.from) && is_normal_or_alert(e.to);
+        log_.post(RtLogCode::kTransition, routine ? RtLogLevel::kDebug : RtLogLevel::kWarn, e.imu,
                   static_cast<std::int64_t>(e.sensor),
                   (static_cast<std::int64_t>(e.from) << 8) | static_cast<std::int64_t>(e.to));
       }

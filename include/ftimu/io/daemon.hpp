@@ -84,6 +84,7 @@ class Daemon {
   void drain_log();
   void notify_systemd(std::int64_t now);
   std::string status_text(std::int64_t now);
+  void check_stream_rates(std::int64_t now);
   // 0..n-1 the readers, n the voter. The health is the threads' shared state
   // (atomics), not the daemon's: a const daemon still hands it out writable.
   ThreadHealth& health(int thread) const;
@@ -105,8 +106,12 @@ class Daemon {
   std::vector<std::uint64_t> status_frames_;
   std::string last_status_;
   bool watchdog_starved_ = false;
-  int wake_fd_ = -1;  // readers → voter
-  int stop_fd_ = -1;  // main → everyone
+  // check_stream_rates(): each IMU's frames and losses at the window's start.
+  std::int64_t rate_window_ns_ = 0;
+  std::vector<std::uint64_t> rate_frames_, rate_losses_;
+  std::vector<bool> rate_off_;  // warned, not yet back in range
+  int wake_fd_ = -1;            // readers → voter
+  int stop_fd_ = -1;            // main → everyone
   RtLog log_;
   std::vector<std::unique_ptr<FrameRing>> rings_;
   std::vector<std::unique_ptr<ImuReader>> readers_;
