@@ -94,8 +94,6 @@ int run(ftimu::cli::Args& args) {
   config.daemon.threads.readers.priority = priority;
   config.daemon.threads.voter.priority = priority;
   config.daemon.stats_period = 0;
-  config.pairing.tolerance = 0.5 / rate;
-  config.pairing.max_wait = 2.0 / rate;
   for (int i = 0; i < imus; ++i) {
     links.push_back(ftimu::io::EmuLink::pty());
     ftimu::DaemonDeviceConfig d;
@@ -162,6 +160,7 @@ int run(ftimu::cli::Args& args) {
   // (the daemon stamps a frame after it was written, and well within a period).
   std::vector<std::int64_t> lat;
   lat.reserve(rx.size());
+  std::vector<bool> answered(steps, false);  // a step without any datagram is missing
   std::size_t unmatched = 0;
   for (const Rx& r : rx) {
     auto it = std::upper_bound(first_write.begin(), first_write.end(), r.sample_ns);
@@ -170,14 +169,17 @@ int run(ftimu::cli::Args& args) {
       continue;
     }
     const std::size_t k = static_cast<std::size_t>(it - first_write.begin()) - 1;
+    answered[k] = true;
     lat.push_back(r.recv_ns - last_written[k]);
   }
+  const auto missing =
+      static_cast<std::size_t>(std::count(answered.begin(), answered.end(), false));
   std::sort(lat.begin(), lat.end());
   std::printf(
       "ftimu-bench-latency: %d IMUs, %s, %.0f Hz, %.0f s: %zu frames sets written, %zu datagrams "
-      "(%zu unmatched), writer worst lateness %.1f us\n",
+      "(%zu unmatched), %zu sets without a datagram, writer worst lateness %.1f us\n",
       imus, protocol == ftimu::ImuProtocol::kMavlink ? "MAVLink HIGHRES_IMU" : "native frames",
-      rate, duration, steps, rx.size(), unmatched, static_cast<double>(late) * 1e-3);
+      rate, duration, steps, rx.size(), unmatched, missing, static_cast<double>(late) * 1e-3);
   std::printf(
       "latency last byte written -> datagram received [us]: p50 %.1f  p99 %.1f  p99.9 %.1f  max "
       "%.1f\n",
