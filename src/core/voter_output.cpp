@@ -66,7 +66,7 @@ void FaultTolerantVoter::learn_alignment() {
       c.align_valid = true;
     } else {
       const double g = c.dt / (config_.output.alignment_time_constant + c.dt);
-      c.align = c.align.slerp(g, target).normalized();
+      c.align = slerp(c.align, target, g).normalized();
     }
   }
 }
@@ -180,8 +180,11 @@ void FaultTolerantVoter::publish() {
         s.offset = offset;
       }
     }
-    const double k = std::exp(-dt / config_.output.blend_time_constant);
-    s.offset = quat_exp(quat_log(s.offset) * k);
+    // Exactly identity (no switch pending, the usual case) stays identity: skip the decay.
+    if (s.offset.coeffs() != Quat::Identity().coeffs()) {
+      const double k = std::exp(-dt / config_.output.blend_time_constant);
+      s.offset = quat_exp(quat_log(s.offset) * k);
+    }
     s.published = (target * s.offset).normalized();
   }
   s.weight = w;

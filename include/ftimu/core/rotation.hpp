@@ -85,6 +85,14 @@ inline double angle_between(const Quat& a, const Quat& b) {
   return quat_log(a.conjugate() * b).norm();
 }
 
+// The rotation the fraction t of the way from a to b (unit quaternions) along the
+// shorter arc: Eigen's slerp, a ⊗ (a⁻¹ ⊗ b)^t, computed with quat_log and quat_exp,
+// whose series cover the small rotations the voter interpolates every step without
+// the acos and three sines of Eigen's version.
+inline Quat slerp(const Quat& a, const Quat& b, double t) {
+  return a * quat_exp(t * quat_log(a.conjugate() * b));
+}
+
 // Euler ZYX: R = Rz(yaw) · Ry(pitch) · Rx(roll). Returned as (roll, pitch, yaw).
 inline Vec3 euler_zyx(const Quat& q) {
   const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
