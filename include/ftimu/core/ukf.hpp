@@ -81,15 +81,18 @@ double cholesky_nis(const MatRC<N, N>& L, const VecM<N>& v) {
   return y.squaredNorm();
 }
 
-// Σ_i w_i e_i e_iᵀ for the columns e_i of E: the lower triangle only, mirrored, so
-// the result is exactly symmetric and costs (R+1)/2R of the full product.
+// Σ_i w_i e_i e_iᵀ over the columns e_i of E with the unscented weights: w0 for the
+// central column, one w for all the others (eq. 11), so w0 e_0 e_0ᵀ + w Σ_{i>0} e_i e_iᵀ
+// (one product per term fewer). The lower triangle only, mirrored, so the result is
+// exactly symmetric and costs (R+1)/2R of the full product.
 template <int R, int C>
-MatRC<R, R> weighted_gram(const MatRC<R, C>& E, const VecM<C>& w) {
+MatRC<R, R> weighted_gram(const MatRC<R, C>& E, double w0, double w) {
   MatRC<R, R> G;
   for (int j = 0; j < R; ++j) {
     for (int i = j; i < R; ++i) {
       double s = 0.0;
-      for (int k = 0; k < C; ++k) s += w(k) * E(i, k) * E(j, k);
+      for (int k = 1; k < C; ++k) s += E(i, k) * E(j, k);
+      s = w0 * E(i, 0) * E(j, 0) + w * s;
       G(i, j) = s;
       G(j, i) = s;
     }
@@ -186,7 +189,8 @@ class UnscentedKalmanFilter {
     const Tangent mean = dev_.lazyProduct(wm_);
     x_ = Manifold::plus(centre, mean);
     dev_.colwise() -= mean;
-    P_ = weighted_gram<N, kSigma>(dev_, wc_) + Q;  // exactly symmetric (Q is a covariance)
+    P_ = weighted_gram<N, kSigma>(dev_, wc_(0), wc_(1)) +
+         Q;  // exactly symmetric (Q is a covariance)
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
@@ -206,10 +210,13 @@ class UnscentedKalmanFilter {
     Innovation<N, M> inn;
     inn.predicted = y0 + mean_dev;
     inn.residual = residual(y, y0) - mean_dev;
-    const MatRC<M, kSigma> weighted = ey * wc_.asDiagonal();
-    inn.spread = weighted_gram<M, kSigma>(ey, wc_);
-    // Sigma point ⊟ x⁻ is exactly ±γ L_i by construction, so P_xy needs no ⊟ here.
-    inn.cross = dev_.lazyProduct(weighted.transpose());
+    inn.spread = weighted_gram<M, kSigma>(ey, wc_(0), wc_(1));
+    // P_xy = Σ W_c (X_i ⊟ x⁻)(y_i − ŷ)ᵀ, where X_i ⊟ x⁻ is exactly ±γ L_i by construction
+    // (no ⊟ needed) and zero for the central point: each ± pair contributes
+    // W γ L_i (y_{+i} − y_{−i})ᵀ, in which the mean ŷ cancels; half the products.
+    MatRC<M, N> apart;
+    for (int i = 0; i < N; ++i) apart.col(i) = ey.col(1 + i) - ey.col(1 + N + i);
+    inn.cross = wc_(1) * dev_.template middleCols<N>(1).lazyProduct(apart.transpose());
     inn.set_noise(R);
     return inn;
   }
