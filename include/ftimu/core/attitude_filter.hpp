@@ -63,12 +63,17 @@ struct AttitudeManifold {
   }
   // Sigma points come in ± pairs: the chart's normalisation is the same for both.
   static void plus_pair(const State& x, const VecM<6>& d, State& plus_d, State& minus_d) {
+    plus_d.b = x.b + d.tail<3>();
+    minus_d.b = x.b - d.tail<3>();
+    // The bias columns of P's lower Cholesky factor have no rotation part: x.q ⊗ 1 is x.q.
+    if (d.head<3>() == Vec3::Zero()) {
+      plus_d.q = minus_d.q = x.q;
+      return;
+    }
     const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.head<3>().squaredNorm());
     const double h = 0.5 * k;
     plus_d.q = x.q * Quat(k, h * d.x(), h * d.y(), h * d.z());
     minus_d.q = x.q * Quat(k, -h * d.x(), -h * d.y(), -h * d.z());
-    plus_d.b = x.b + d.tail<3>();
-    minus_d.b = x.b - d.tail<3>();
   }
   static VecM<6> minus(const State& a, const State& b) {
     VecM<6> d;
