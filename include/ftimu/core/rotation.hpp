@@ -112,6 +112,7 @@ inline Quat quat_from_euler_zyx(double roll, double pitch, double yaw) {
 
 // Wrap an angle to (−π, π].
 inline double wrap_pi(double a) {
+  if (a > -kPi && a <= kPi) return a;  // the usual case, without the libm ceil
   return a - 2.0 * kPi * std::ceil((a - kPi) / (2.0 * kPi));
 }
 
