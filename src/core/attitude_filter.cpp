@@ -294,9 +294,12 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     MatRC<4, 4> R = MatRC<4, 4>::Zero();
     R.diagonal() << accel_var, accel_var, accel_var, mag_var;
     inn4_ = ukf_.innovation<4>(h, y, R, residual);
-    Mat3 Sa;
+    // The accelerometer's own NIS: the Cholesky factor of S's leading 3×3 block is the
+    // leading block of S's factor (the same arithmetic), unless S failed to factorise.
+    Mat3 Sa = inn4_.S_chol.topLeftCorner<3, 3>();
     const Vec3 va = inn4_.residual.head<3>();
-    est_.accel_nis = cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa) ? cholesky_nis<3>(Sa, va) : 0.0;
+    const bool sa_ok = inn4_.valid || cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa);
+    est_.accel_nis = sa_ok ? cholesky_nis<3>(Sa, va) : 0.0;
     est_.heading_residual = inn4_.residual(3);
     est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
