@@ -10,7 +10,9 @@
 using namespace ftimu;
 
 namespace {
-double deg(double d) { return d * kPi / 180.0; }
+double deg(double d) {
+  return d * kPi / 180.0;
+}
 }  // namespace
 
 TEST_CASE("a static IMU converges to its attitude and holds it", "[attitude]") {
@@ -23,7 +25,8 @@ TEST_CASE("a static IMU converges to its attitude and holds it", "[attitude]") {
     REQUIRE(e.initialized);
     // Heading starts from one noisy TRIAD sample and settles with the magnetometer's
     // time constant (~20 s); tilt settles within seconds.
-    if (i > 200 * 60) worst_after_settling = std::max(worst_after_settling, angle_between(e.q, imu.attitude));
+    if (i > 200 * 60)
+      worst_after_settling = std::max(worst_after_settling, angle_between(e.q, imu.attitude));
     if (i == 200 * 5) CHECK(inclination_error(e.q, imu.attitude) < deg(0.2));
   }
   CHECK(worst_after_settling < deg(0.3));
@@ -43,7 +46,8 @@ TEST_CASE("a constant gyro bias is estimated within 0.01 rad/s in 30 s of rest",
   CHECK(filter.estimate().rate.norm() < 0.02);
 }
 
-TEST_CASE("over one hour at 200 Hz the covariance stays symmetric positive definite and q unit", "[attitude][long]") {
+TEST_CASE("over one hour at 200 Hz the covariance stays symmetric positive definite and q unit",
+          "[attitude][long]") {
   test::StaticImu imu;
   imu.attitude = quat_from_euler_zyx(deg(-20), deg(10), deg(10));
   imu.gyro_bias = Vec3(0.004, 0.002, -0.003);
@@ -51,12 +55,14 @@ TEST_CASE("over one hour at 200 Hz the covariance stays symmetric positive defin
   double worst_asymmetry = 0.0, worst_norm_error = 0.0, min_eigen = 1.0;
   for (std::int64_t i = 0; i < 200LL * 3600; ++i) {
     // Rotate slowly about the vertical so that all axes are exercised.
-    if (i % 2000 == 0) imu.attitude = (Quat(Eigen::AngleAxisd(deg(1), Vec3::UnitZ())) * imu.attitude).normalized();
+    if (i % 2000 == 0)
+      imu.attitude = (Quat(Eigen::AngleAxisd(deg(1), Vec3::UnitZ())) * imu.attitude).normalized();
     const AttitudeEstimate& e = filter.step(imu.sample(i));
     if (i % 1000 == 0) {
       const auto& P = filter.ukf().covariance();
       worst_asymmetry = std::max(worst_asymmetry, (P - P.transpose()).cwiseAbs().maxCoeff());
-      min_eigen = std::min(min_eigen, Eigen::SelfAdjointEigenSolver<AttitudeUkf::Cov>(P).eigenvalues().minCoeff());
+      min_eigen = std::min(
+          min_eigen, Eigen::SelfAdjointEigenSolver<AttitudeUkf::Cov>(P).eigenvalues().minCoeff());
       worst_norm_error = std::max(worst_norm_error, std::abs(filter.ukf().state().q.norm() - 1.0));
       REQUIRE(e.q.coeffs().allFinite());
     }
@@ -158,12 +164,13 @@ TEST_CASE("the magnetometer turns heading but does not tilt roll and pitch", "[a
   // The field's vertical part changes (e.g. a nearby magnet), within the rejection limits.
   imu.field_ned = Vec3(0.22, 0.0, 0.42) + Vec3(0.0, 0.0, 0.04);
   for (int i = 2000; i < 8000; ++i) filter.step(imu.sample(i));
-  const Vec3 e = filter.estimate().euler;
+  const Vec3 e = filter.estimate().euler();
   CHECK(std::abs(e.x()) < deg(0.3));
   CHECK(std::abs(e.y()) < deg(0.3));
 }
 
-TEST_CASE("a magnetic disturbance beyond the limits is rejected, then relearned when it stays", "[attitude]") {
+TEST_CASE("a magnetic disturbance beyond the limits is rejected, then relearned when it stays",
+          "[attitude]") {
   test::StaticImu imu;
   FilterConfig config;
   config.mag_relearn_after = 5.0;

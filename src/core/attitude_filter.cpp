@@ -77,7 +77,6 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   last_gyro_.setZero();
   est_.q = x.q;
   est_.bias = bias;
-  est_.euler = euler_zyx(x.q);
 }
 
 void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
@@ -340,7 +339,6 @@ void AttitudeFilter::finish() {
   est_.q = canonical(x.q);
   est_.bias = x.b;
   est_.rate = last_gyro_ - x.b;
-  est_.euler = euler_zyx(x.q);
   est_.attitude_sigma = std::sqrt(ukf_.covariance().topLeftCorner<3, 3>().trace());
 }
 

@@ -50,7 +50,8 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     if (!e.initialized) continue;
     row[0] = t;
     row[1] = e.q.w(), row[2] = e.q.x(), row[3] = e.q.y(), row[4] = e.q.z();
-    row[5] = e.euler.x(), row[6] = e.euler.y(), row[7] = e.euler.z();
+    const Vec3 euler = e.euler();
+    row[5] = euler.x(), row[6] = euler.y(), row[7] = euler.z();
     row[8] = e.rate.x(), row[9] = e.rate.y(), row[10] = e.rate.z();
     row[11] = 0.0;  // one IMU: nothing to declare faulty against
     row[12] = e.bias.x(), row[13] = e.bias.y(), row[14] = e.bias.z();

@@ -97,8 +97,8 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           trace->voted.push_back(v.euler[a]);
           const ImuFrame* ff = set.frame[static_cast<std::size_t>(fi)];
           const ImuFrame* hf = set.frame[static_cast<std::size_t>(1 - fi)];
-          trace->faulty.push_back(ff ? ff->estimate.euler[a] : NAN);
-          trace->healthy.push_back(hf ? hf->estimate.euler[a] : NAN);
+          trace->faulty.push_back(ff ? ff->estimate.euler()[a] : NAN);
+          trace->healthy.push_back(hf ? hf->estimate.euler()[a] : NAN);
         }
       }
       ++k;

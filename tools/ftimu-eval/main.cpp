@@ -61,8 +61,9 @@ int run(ftimu::cli::Args& args) {
           const ftimu::AttitudeEstimate& e = trace[k];
           const ftimu::Vec3 ref = r.truth[k].coeffs().allFinite() ? ftimu::euler_zyx(r.truth[k])
                                                                   : ftimu::Vec3::Constant(NAN);
-          w.row({r.t[k], r.error_all[k] * kDeg, e.euler.x() * kDeg, e.euler.y() * kDeg,
-                 e.euler.z() * kDeg, ref.x() * kDeg, ref.y() * kDeg, ref.z() * kDeg, e.bias.x(),
+          const ftimu::Vec3 euler = e.euler();
+          w.row({r.t[k], r.error_all[k] * kDeg, euler.x() * kDeg, euler.y() * kDeg,
+                 euler.z() * kDeg, ref.x() * kDeg, ref.y() * kDeg, ref.z() * kDeg, e.bias.x(),
                  e.bias.y(), e.bias.z(), double(e.mag_use), e.accel_noise_scale, e.mag_noise_scale,
                  e.accel_nis, e.heading_nis},
                 6);

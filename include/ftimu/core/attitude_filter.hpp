@@ -102,7 +102,6 @@ struct AttitudeEstimate {
   Quat q = Quat::Identity();  // a-posteriori attitude, body to NED
   Vec3 bias = Vec3::Zero();   // a-posteriori gyro bias, rad/s
   Vec3 rate = Vec3::Zero();   // measured gyro − bias, rad/s
-  Vec3 euler = Vec3::Zero();  // roll, pitch, yaw of q, rad
 
   Vec3 accel_predicted = Vec3::Zero();  // C_BE(q⁻)·g, m/s² (specific force, reads −g down)
   Vec3 mag_predicted = Vec3::Zero();    // C_BE(q⁻)·M_E, magnetometer units
@@ -114,6 +113,10 @@ struct AttitudeEstimate {
   double mag_noise_scale = 1.0;
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
+
+  // Roll, pitch, yaw of q, rad: on demand, since the step itself and the voter never
+  // need them (three libm calls a step).
+  Vec3 euler() const { return euler_zyx(q); }
 };
 
 // Counters over the filter's life (cumulative, never reset by re-initialisation).
