@@ -274,13 +274,13 @@ void AttitudeFilter::innovation(const ImuSample& s) {
 
   if (mag_var > 0.0) {
     // Joint accelerometer-direction + heading update from one sigma-point set.
-    const Quat q_prior_conj = q_prior.conjugate();
     const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
-    auto h = [&](const AttitudeState& x) {
+    auto h = [&](const AttitudeState& x, const VecM<6>& d) {
       VecM<4> y;
       y.head<3>() = specific_force_at_rest(x.q, g);
-      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
-      y(3) = up_in_body.dot(AttitudeManifold::chart_log(q_prior_conj * x.q));
+      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart
+      // (d = X_i ⊟ x⁻).
+      y(3) = up_in_body.dot(d.head<3>());
       return y;
     };
     auto residual = [](const VecM<4>& a, const VecM<4>& b) {

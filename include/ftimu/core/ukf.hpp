@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "ftimu/core/filter_config.hpp"
 
@@ -196,15 +197,24 @@ class UnscentedKalmanFilter {
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
   // redrawn from P⁻ (eq. 18). `residual(y, y_i)` is y ⊟ y_i for the measurement
   // space (plain subtraction for vectors, wrapped difference for angles).
+  // h is h(X_i), or h(X_i, δ_i) when it also wants δ_i = X_i ⊟ x⁻, which the sigma
+  // points carry exactly (±γ L_i) and which a measurement of the local rotation would
+  // otherwise recompute with a ⊟ per point.
   template <int M, class Measure, class Residual>
   Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
     draw_sigma_points();
-    const VecM<M> y0 = h(sigma_[0]);
+    auto h_at = [&](int i) -> VecM<M> {
+      if constexpr (std::is_invocable_v<Measure&, const State&, const Tangent&>)
+        return h(sigma_[i], Tangent(dev_.col(i)));
+      else
+        return h(sigma_[i]);
+    };
+    const VecM<M> y0 = h_at(0);
     // Deviations about the central point, so that wrapped measurements average correctly.
     MatRC<M, kSigma> ey;
     ey.col(0).setZero();
-    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(VecM<M>(h(sigma_[i])), y0);
+    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(h_at(i), y0);
     const VecM<M> mean_dev = ey.lazyProduct(wm_);
     ey.colwise() -= mean_dev;
     Innovation<N, M> inn;
