@@ -51,20 +51,24 @@ bool cholesky(const MatRC<N, N>& A, MatRC<N, N>& L) {
   return true;
 }
 
-// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution.
+// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution. One
+// division per row instead of two per element (the gain's 6 columns): at this size
+// the divisions' latency, not the multiply-adds, sets the time.
 template <int N, int C>
 MatRC<N, C> cholesky_solve(const MatRC<N, N>& L, const MatRC<N, C>& b) {
+  VecM<N> inv;
+  for (int i = 0; i < N; ++i) inv(i) = 1.0 / L(i, i);
   MatRC<N, C> x = b;
   for (int c = 0; c < C; ++c) {
     for (int i = 0; i < N; ++i) {
       double s = x(i, c);
       for (int k = 0; k < i; ++k) s -= L(i, k) * x(k, c);
-      x(i, c) = s / L(i, i);
+      x(i, c) = s * inv(i);
     }
     for (int i = N - 1; i >= 0; --i) {
       double s = x(i, c);
       for (int k = i + 1; k < N; ++k) s -= L(k, i) * x(k, c);
-      x(i, c) = s / L(i, i);
+      x(i, c) = s * inv(i);
     }
   }
   return x;
