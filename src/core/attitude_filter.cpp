@@ -77,7 +77,6 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   last_gyro_.setZero();
   est_.q = x.q;
   est_.bias = bias;
-  est_.euler = euler_zyx(x.q);
 }
 
 void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
@@ -275,13 +274,13 @@ void AttitudeFilter::innovation(const ImuSample& s) {
 
   if (mag_var > 0.0) {
     // Joint accelerometer-direction + heading update from one sigma-point set.
-    const Quat q_prior_conj = q_prior.conjugate();
     const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
-    auto h = [&](const AttitudeState& x) {
+    auto h = [&](const AttitudeState& x, const VecM<6>& d) {
       VecM<4> y;
       y.head<3>() = specific_force_at_rest(x.q, g);
-      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
-      y(3) = up_in_body.dot(AttitudeManifold::chart_log(q_prior_conj * x.q));
+      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart
+      // (d = X_i ⊟ x⁻).
+      y(3) = up_in_body.dot(d.head<3>());
       return y;
     };
     auto residual = [](const VecM<4>& a, const VecM<4>& b) {
@@ -294,9 +293,12 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     MatRC<4, 4> R = MatRC<4, 4>::Zero();
     R.diagonal() << accel_var, accel_var, accel_var, mag_var;
     inn4_ = ukf_.innovation<4>(h, y, R, residual);
-    Mat3 Sa;
+    // The accelerometer's own NIS: the Cholesky factor of S's leading 3×3 block is the
+    // leading block of S's factor (the same arithmetic), unless S failed to factorise.
+    Mat3 Sa = inn4_.S_chol.topLeftCorner<3, 3>();
     const Vec3 va = inn4_.residual.head<3>();
-    est_.accel_nis = cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa) ? cholesky_nis<3>(Sa, va) : 0.0;
+    const bool sa_ok = inn4_.valid || cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa);
+    est_.accel_nis = sa_ok ? cholesky_nis<3>(Sa, va) : 0.0;
     est_.heading_residual = inn4_.residual(3);
     est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
@@ -337,7 +339,6 @@ void AttitudeFilter::finish() {
   est_.q = canonical(x.q);
   est_.bias = x.b;
   est_.rate = last_gyro_ - x.b;
-  est_.euler = euler_zyx(x.q);
   est_.attitude_sigma = std::sqrt(ukf_.covariance().topLeftCorner<3, 3>().trace());
 }
 

@@ -63,12 +63,17 @@ struct AttitudeManifold {
   }
   // Sigma points come in ± pairs: the chart's normalisation is the same for both.
   static void plus_pair(const State& x, const VecM<6>& d, State& plus_d, State& minus_d) {
+    plus_d.b = x.b + d.tail<3>();
+    minus_d.b = x.b - d.tail<3>();
+    // The bias columns of P's lower Cholesky factor have no rotation part: x.q ⊗ 1 is x.q.
+    if (d.head<3>() == Vec3::Zero()) {
+      plus_d.q = minus_d.q = x.q;
+      return;
+    }
     const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.head<3>().squaredNorm());
     const double h = 0.5 * k;
     plus_d.q = x.q * Quat(k, h * d.x(), h * d.y(), h * d.z());
     minus_d.q = x.q * Quat(k, -h * d.x(), -h * d.y(), -h * d.z());
-    plus_d.b = x.b + d.tail<3>();
-    minus_d.b = x.b - d.tail<3>();
   }
   static VecM<6> minus(const State& a, const State& b) {
     VecM<6> d;
@@ -97,7 +102,6 @@ struct AttitudeEstimate {
   Quat q = Quat::Identity();  // a-posteriori attitude, body to NED
   Vec3 bias = Vec3::Zero();   // a-posteriori gyro bias, rad/s
   Vec3 rate = Vec3::Zero();   // measured gyro − bias, rad/s
-  Vec3 euler = Vec3::Zero();  // roll, pitch, yaw of q, rad
 
   Vec3 accel_predicted = Vec3::Zero();  // C_BE(q⁻)·g, m/s² (specific force, reads −g down)
   Vec3 mag_predicted = Vec3::Zero();    // C_BE(q⁻)·M_E, magnetometer units
@@ -109,6 +113,10 @@ struct AttitudeEstimate {
   double mag_noise_scale = 1.0;
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
+
+  // Roll, pitch, yaw of q, rad: on demand, since the step itself and the voter never
+  // need them (three libm calls a step).
+  Vec3 euler() const { return euler_zyx(q); }
 };
 
 // Counters over the filter's life (cumulative, never reset by re-initialisation).

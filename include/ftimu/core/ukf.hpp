@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "ftimu/core/filter_config.hpp"
 
@@ -50,20 +51,24 @@ bool cholesky(const MatRC<N, N>& A, MatRC<N, N>& L) {
   return true;
 }
 
-// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution.
+// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution. One
+// division per row instead of two per element (the gain's 6 columns): at this size
+// the divisions' latency, not the multiply-adds, sets the time.
 template <int N, int C>
 MatRC<N, C> cholesky_solve(const MatRC<N, N>& L, const MatRC<N, C>& b) {
+  VecM<N> inv;
+  for (int i = 0; i < N; ++i) inv(i) = 1.0 / L(i, i);
   MatRC<N, C> x = b;
   for (int c = 0; c < C; ++c) {
     for (int i = 0; i < N; ++i) {
       double s = x(i, c);
       for (int k = 0; k < i; ++k) s -= L(i, k) * x(k, c);
-      x(i, c) = s / L(i, i);
+      x(i, c) = s * inv(i);
     }
     for (int i = N - 1; i >= 0; --i) {
       double s = x(i, c);
       for (int k = i + 1; k < N; ++k) s -= L(k, i) * x(k, c);
-      x(i, c) = s / L(i, i);
+      x(i, c) = s * inv(i);
     }
   }
   return x;
@@ -81,15 +86,18 @@ double cholesky_nis(const MatRC<N, N>& L, const VecM<N>& v) {
   return y.squaredNorm();
 }
 
-// Σ_i w_i e_i e_iᵀ for the columns e_i of E: the lower triangle only, mirrored, so
-// the result is exactly symmetric and costs (R+1)/2R of the full product.
+// Σ_i w_i e_i e_iᵀ over the columns e_i of E with the unscented weights: w0 for the
+// central column, one w for all the others (eq. 11), so w0 e_0 e_0ᵀ + w Σ_{i>0} e_i e_iᵀ
+// (one product per term fewer). The lower triangle only, mirrored, so the result is
+// exactly symmetric and costs (R+1)/2R of the full product.
 template <int R, int C>
-MatRC<R, R> weighted_gram(const MatRC<R, C>& E, const VecM<C>& w) {
+MatRC<R, R> weighted_gram(const MatRC<R, C>& E, double w0, double w) {
   MatRC<R, R> G;
   for (int j = 0; j < R; ++j) {
     for (int i = j; i < R; ++i) {
       double s = 0.0;
-      for (int k = 0; k < C; ++k) s += w(k) * E(i, k) * E(j, k);
+      for (int k = 1; k < C; ++k) s += E(i, k) * E(j, k);
+      s = w0 * E(i, 0) * E(j, 0) + w * s;
       G(i, j) = s;
       G(j, i) = s;
     }
@@ -186,30 +194,43 @@ class UnscentedKalmanFilter {
     const Tangent mean = dev_.lazyProduct(wm_);
     x_ = Manifold::plus(centre, mean);
     dev_.colwise() -= mean;
-    P_ = weighted_gram<N, kSigma>(dev_, wc_) + Q;  // exactly symmetric (Q is a covariance)
+    P_ = weighted_gram<N, kSigma>(dev_, wc_(0), wc_(1)) +
+         Q;  // exactly symmetric (Q is a covariance)
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
   // redrawn from P⁻ (eq. 18). `residual(y, y_i)` is y ⊟ y_i for the measurement
   // space (plain subtraction for vectors, wrapped difference for angles).
+  // h is h(X_i), or h(X_i, δ_i) when it also wants δ_i = X_i ⊟ x⁻, which the sigma
+  // points carry exactly (±γ L_i) and which a measurement of the local rotation would
+  // otherwise recompute with a ⊟ per point.
   template <int M, class Measure, class Residual>
   Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
     draw_sigma_points();
-    const VecM<M> y0 = h(sigma_[0]);
+    auto h_at = [&](int i) -> VecM<M> {
+      if constexpr (std::is_invocable_v<Measure&, const State&, const Tangent&>)
+        return h(sigma_[i], Tangent(dev_.col(i)));
+      else
+        return h(sigma_[i]);
+    };
+    const VecM<M> y0 = h_at(0);
     // Deviations about the central point, so that wrapped measurements average correctly.
     MatRC<M, kSigma> ey;
     ey.col(0).setZero();
-    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(VecM<M>(h(sigma_[i])), y0);
+    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(h_at(i), y0);
     const VecM<M> mean_dev = ey.lazyProduct(wm_);
     ey.colwise() -= mean_dev;
     Innovation<N, M> inn;
     inn.predicted = y0 + mean_dev;
     inn.residual = residual(y, y0) - mean_dev;
-    const MatRC<M, kSigma> weighted = ey * wc_.asDiagonal();
-    inn.spread = weighted_gram<M, kSigma>(ey, wc_);
-    // Sigma point ⊟ x⁻ is exactly ±γ L_i by construction, so P_xy needs no ⊟ here.
-    inn.cross = dev_.lazyProduct(weighted.transpose());
+    inn.spread = weighted_gram<M, kSigma>(ey, wc_(0), wc_(1));
+    // P_xy = Σ W_c (X_i ⊟ x⁻)(y_i − ŷ)ᵀ, where X_i ⊟ x⁻ is exactly ±γ L_i by construction
+    // (no ⊟ needed) and zero for the central point: each ± pair contributes
+    // W γ L_i (y_{+i} − y_{−i})ᵀ, in which the mean ŷ cancels; half the products.
+    MatRC<M, N> apart;
+    for (int i = 0; i < N; ++i) apart.col(i) = ey.col(1 + i) - ey.col(1 + N + i);
+    inn.cross = wc_(1) * dev_.template middleCols<N>(1).lazyProduct(apart.transpose());
     inn.set_noise(R);
     return inn;
   }
