@@ -298,3 +298,35 @@ TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate 
   CHECK(log.find("imu 2 streams at 4") != std::string::npos);
   CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the IMU's rate") != std::string::npos);
 }
+
+TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at their own times",
+          "[daemon_e2e]") {
+  // IMU 1's frames reach the daemon in pairs (a USB adapter that batches, a reader
+  // woken late): the board's own time stamps tell the two apart. Before, both took
+  // the read's time, and the pairer refused every second one as too old.
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
+  std::vector<std::uint8_t> held;
+  const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
+    auto& b = step.bytes[0];
+    std::size_t& n = step.len[0];
+    if (step.k % 2 == 0) {  // hold this one back
+      held.assign(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+      n = 0;
+    } else {  // and write it with the next
+      std::memmove(b.data() + held.size(), b.data(), n);
+      std::copy(held.begin(), held.end(), b.begin());
+      n += held.size();
+      held.clear();
+    }
+  });
+  REQUIRE(st.steps == 401);
+  const std::vector<Received> rx = h.received();
+  INFO(h.daemon().stats_line());
+  CHECK(h.daemon().link(0).frames.load() == 400);  // the last one stays held
+  CHECK(h.daemon().voter().pair_rejected.load() == 0);
+  CHECK(h.daemon().link(0).stamps_clamped.load() == 0);
+  // One datagram per set of two: the batched frame paired with IMU 2's of its own
+  // period, not with the next one's (which left both alone: ~600 datagrams).
+  CHECK(rx.size() >= 395);
+  CHECK(rx.size() <= 405);
+}

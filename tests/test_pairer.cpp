@@ -91,6 +91,26 @@ TEST_CASE("pairer: the tolerance follows the sample period, so 1 kHz frames all 
   }
 }
 
+TEST_CASE("pairer: an IMU's next frame that arrives early starts the next set", "[pairer]") {
+  // 400 Hz (1.25 ms tolerance): a late writer brings one set at 98.4 ms and the next
+  // on time at 99.46 ms. Both IMUs were in the first set: their next frames are the
+  // next period's, not late members of the set already gone.
+  FramePairer p(2, PairingConfig{}, 0.0025);
+  AlignedFrames s;
+  constexpr std::int64_t kUs = 1000;
+  REQUIRE(p.push(frame_at(0, 98'399 * kUs)));
+  REQUIRE(p.push(frame_at(1, 98'434 * kUs)));
+  REQUIRE(p.pop(98'500 * kUs, s));
+  REQUIRE(p.push(frame_at(0, 99'460 * kUs)));
+  REQUIRE(p.push(frame_at(1, 99'527 * kUs)));
+  REQUIRE(p.pop(99'600 * kUs, s));
+  CHECK(s.frame[0]->sample.t_ns == 99'460 * kUs);
+  CHECK(s.frame[1]->sample.t_ns == 99'527 * kUs);
+  // A frame not newer than its IMU's newest is refused, popped or not.
+  CHECK_FALSE(p.push(frame_at(0, 99'460 * kUs)));
+  CHECK(p.dropped() == 1);
+}
+
 TEST_CASE("pairer: pointers stay valid until the next pop, buffer is bounded", "[pairer]") {
   FramePairer p(2, PairingConfig{}, 0.005);
   for (int k = 0; k < FramePairer::kCapacity; ++k) REQUIRE(p.push(frame_at(0, k * 5 * kMs)));

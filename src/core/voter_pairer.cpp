@@ -30,16 +30,20 @@ bool FramePairer::push(const ImuFrame& frame) {
   }
   Ring& r = rings_[frame.imu];
   const std::int64_t t = frame.sample.t_ns;
-  // A frame that belongs to a set already emitted cannot join it any more, and one
-  // older than this IMU's newest breaks the per-IMU order the pairing relies on.
-  const bool too_old = last_emitted_ns_ != INT64_MIN && t <= last_emitted_ns_ + tol_ns_;
-  const bool out_of_order =
-      r.size > 0 &&
-      t <= r.buf[static_cast<std::size_t>((r.head + r.size - 1) % kCapacity)].sample.t_ns;
+  std::int64_t& newest = newest_ns_[frame.imu];
+  // A frame that belongs to a set already emitted without it cannot join it any
+  // more. An IMU that was in that set has moved on: its next frame starts the next
+  // set even when it came early (arrival jitter: a writer late by 1.1 ms at 400 Hz
+  // brought two frames 1.06 ms apart, and the second was refused). A frame not
+  // newer than this IMU's newest breaks the per-IMU order the pairing relies on.
+  const bool member = (last_members_ >> frame.imu) & 1u;
+  const bool too_old = !member && last_emitted_ns_ != INT64_MIN && t <= last_emitted_ns_ + tol_ns_;
+  const bool out_of_order = newest != INT64_MIN && t <= newest;
   if (too_old || out_of_order || r.size == kCapacity) {
     ++dropped_;
     return false;
   }
+  newest = t;
   r.buf[static_cast<std::size_t>((r.head + r.size) % kCapacity)] = frame;
   ++r.size;
   return true;
@@ -64,6 +68,7 @@ bool FramePairer::pop(std::int64_t now_ns, AlignedFrames& out) {
   out = AlignedFrames{};
   std::int64_t sum = 0;
   int n = 0;
+  last_members_ = 0;
   for (int i = 0; i < imu_count_; ++i) {
     Ring& r = rings_[static_cast<std::size_t>(i)];
     if (r.size == 0) continue;
@@ -73,6 +78,7 @@ bool FramePairer::pop(std::int64_t now_ns, AlignedFrames& out) {
     out.frame[static_cast<std::size_t>(i)] = &current_[static_cast<std::size_t>(i)];
     r.head = (r.head + 1) % kCapacity;
     --r.size;
+    last_members_ |= 1u << i;
     sum += head.sample.t_ns - t0;
     ++n;
   }

@@ -364,6 +364,7 @@ void Daemon::check_stream_rates(std::int64_t now) {
   if (rate_frames_.size() != n) {
     rate_frames_.assign(n, 0);
     rate_losses_.assign(n, 0);
+    rate_opens_.assign(n, 0);
     rate_off_.assign(n, false);
     rate_window_ns_ = 0;
   }
@@ -372,9 +373,11 @@ void Daemon::check_stream_rates(std::int64_t now) {
   const double nominal = config_.daemon.sample_rate;
   for (std::size_t i = 0; i < n; ++i) {
     const ImuLinkStatus& l = link(static_cast<int>(i));
-    const std::uint64_t frames = l.frames.load(r), losses = l.losses.load(r);
-    const bool judged = rate_window_ns_ != 0 && losses == rate_losses_[i] && l.open.load(r) &&
-                        frames > rate_frames_[i];
+    const std::uint64_t frames = l.frames.load(r), losses = l.losses.load(r),
+                        opens = l.opens.load(r);
+    // Open for the whole window: no loss, no (re)open in it, and frames came.
+    const bool judged = rate_window_ns_ != 0 && losses == rate_losses_[i] &&
+                        opens == rate_opens_[i] && frames > rate_frames_[i];
     if (judged) {
       const double hz = static_cast<double>(frames - rate_frames_[i]) / seconds;
       const bool off = hz < 0.8 * nominal || hz > 1.25 * nominal;
@@ -389,6 +392,7 @@ void Daemon::check_stream_rates(std::int64_t now) {
     }
     rate_frames_[i] = frames;
     rate_losses_[i] = losses;
+    rate_opens_[i] = opens;
   }
   rate_window_ns_ = now;
 }

@@ -159,8 +159,11 @@ EmulatorStats ImuEmulator::run(const std::atomic<bool>& stop, std::int64_t max_s
       step->len[i] = 0;
       step->has_frame[i] = src.imu[i].has_value();
       if (!src.imu[i]) continue;
+      // The board's clock runs at playback speed (the daemon trusts its spacing).
+      const auto device_us =
+          static_cast<std::uint64_t>(static_cast<double>(src.imu[i]->t_ns) / factor_ / 1000.0);
       step->len[i] = encoders_[i].encode(
-          *src.imu[i], static_cast<std::uint64_t>(src.imu[i]->t_ns / 1000),
+          *src.imu[i], device_us,
           std::span<std::uint8_t, kMaxImuWireFrame>(step->bytes[i].data(), kMaxImuWireFrame));
     }
     if (before) before(*step);

@@ -99,23 +99,31 @@ void ImuReader::publish_counters() {
   }
 }
 
-void ImuReader::on_sample(const ImuSample& in) {
-  ImuSample s = in;
-  // Several frames in one read share the read's time stamp; the filter drops a
-  // sample whose time does not advance, so the later ones are spread by 1 µs.
-  // The gyro integral over the chunk is unchanged (the first takes the interval).
-  if (s.t_ns <= last_stamp_ns_) {
-    s.t_ns = last_stamp_ns_ + 1000;
-    status_.stamps_clamped.fetch_add(1, std::memory_order_relaxed);
-  }
-  last_stamp_ns_ = s.t_ns;
+// The samples of one read are collected, stamped together (stamp_read: the read's
+// time for the newest, device-time distances back for the others), then stepped.
+void ImuReader::collect(const ImuSample& sample, std::uint64_t device_time_us,
+                        std::int64_t read_ns) {
+  if (chunk_size_ == chunk_.size()) flush_chunk(read_ns);
+  chunk_[chunk_size_++] = {sample, device_time_us};
+}
+
+void ImuReader::flush_chunk(std::int64_t read_ns) {
+  const std::span<ReadSample> chunk(chunk_.data(), chunk_size_);
+  const ReadStamps st = stamp_read(chunk, read_ns, last_stamp_ns_);
+  last_stamp_ns_ = st.last_ns;
+  if (st.clamped > 0) status_.stamps_clamped.fetch_add(st.clamped, std::memory_order_relaxed);
+  for (const ReadSample& s : chunk) on_sample(s.sample, read_ns);
+  chunk_size_ = 0;
+}
+
+void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
   const std::uint32_t resets_before = filter_.counters().initialisations;
   step_frame(filter_, s, frame_);
   if (frame_.filter_resets != resets_before) {
     status_.filter_resets.store(frame_.filter_resets, std::memory_order_relaxed);
     log_.post(RtLogCode::kFilterReset, RtLogLevel::kInfo, frame_.imu, frame_.filter_resets);
   }
-  status_.last_frame_ns.store(in.t_ns, std::memory_order_relaxed);
+  status_.last_frame_ns.store(read_ns, std::memory_order_relaxed);
   if (!ring_.push(frame_)) {
     const auto n = status_.ring_full.fetch_add(1, std::memory_order_relaxed) + 1;
     // Power-of-two counts only: a stuck voter must not flood the log ring.
@@ -127,10 +135,13 @@ void ImuReader::on_sample(const ImuSample& in) {
 
 void ImuReader::process(std::span<const std::uint8_t> bytes, std::int64_t t_ns) {
   if (setup_.device.protocol == ImuProtocol::kMavlink) {
-    mavlink_.feed(bytes, t_ns, [&](const MavlinkImuReading& r) { on_sample(r.sample); });
+    mavlink_.feed(bytes, t_ns,
+                  [&](const MavlinkImuReading& r) { collect(r.sample, r.device_time_us, t_ns); });
   } else {
-    native_.feed(bytes, t_ns, [&](const NativeImuFrame& f) { on_sample(f.sample); });
+    native_.feed(bytes, t_ns,
+                 [&](const NativeImuFrame& f) { collect(f.sample, f.device_time_us, t_ns); });
   }
+  flush_chunk(t_ns);
 }
 
 void ImuReader::run() {

@@ -77,6 +77,8 @@ class FramePairer {
   std::array<Ring, kMaxImus> rings_{};
   std::array<ImuFrame, kMaxImus> current_{};  // the frames of the last popped set
   std::int64_t last_emitted_ns_ = INT64_MIN;
+  std::uint32_t last_members_ = 0;  // bit i: IMU i had a frame in the last set
+  std::array<std::int64_t, kMaxImus> newest_ns_{INT64_MIN, INT64_MIN, INT64_MIN};
   std::uint64_t dropped_ = 0;
 };
 

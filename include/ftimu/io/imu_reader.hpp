@@ -9,6 +9,7 @@
 // and posted to the RT log ring.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -17,6 +18,7 @@
 #include "ftimu/core/daemon_config.hpp"
 #include "ftimu/core/mavlink.hpp"
 #include "ftimu/core/native_frame.hpp"
+#include "ftimu/core/read_stamps.hpp"
 #include "ftimu/io/rings.hpp"
 #include "ftimu/io/rt_log.hpp"
 #include "ftimu/io/serial_port.hpp"
@@ -72,7 +74,9 @@ class ImuReader {
   static constexpr std::int64_t kMaxSleepNs = 50'000'000;
 
  private:
-  void on_sample(const ImuSample& s);
+  void collect(const ImuSample& sample, std::uint64_t device_time_us, std::int64_t read_ns);
+  void flush_chunk(std::int64_t read_ns);
+  void on_sample(const ImuSample& s, std::int64_t read_ns);
   void process(std::span<const std::uint8_t> bytes, std::int64_t t_ns);
   void publish_counters();
   void reset_parsers();
@@ -97,6 +101,9 @@ class ImuReader {
   NativeCounters nat_base_{};
   std::uint64_t filtered_base_ = 0;
   std::int64_t last_stamp_ns_ = 0;
+  // The samples of the read being processed (a 1 KiB read holds at most ~20 frames).
+  std::array<ReadSample, 64> chunk_{};
+  std::size_t chunk_size_ = 0;
   std::int64_t opened_ns_ = 0;
   bool silent_ = false;
 };
