@@ -8,12 +8,12 @@
 namespace ftimu::test {
 
 struct StaticImu {
-  Quat attitude = Quat::Identity();      // body to NED, fixed
-  Vec3 gyro_bias = Vec3::Zero();         // rad/s
+  Quat attitude = Quat::Identity();        // body to NED, fixed
+  Vec3 gyro_bias = Vec3::Zero();           // rad/s
   Vec3 field_ned = Vec3(0.22, 0.0, 0.42);  // gauss, dip ≈ 62°
-  double accel_sigma = 0.02;             // m/s², white
-  double gyro_sigma = 0.002;             // rad/s, white
-  double mag_sigma = 0.002;              // gauss, white
+  double accel_sigma = 0.02;               // m/s², white
+  double gyro_sigma = 0.002;               // rad/s, white
+  double mag_sigma = 0.002;                // gauss, white
   double rate_hz = 200.0;
   std::mt19937_64 rng{7};
 

@@ -10,7 +10,8 @@
 
 using namespace ftimu;
 
-TEST_CASE("on the BROAD trials the shipped defaults stay within the accuracy target", "[accuracy][data]") {
+TEST_CASE("on the BROAD trials the shipped defaults stay within the accuracy target",
+          "[accuracy][data]") {
   const std::string broad = io::default_data_dir() + "/broad";
   INFO("data folder: " << broad << " (set FTIMU_DATA_DIR to the shared data folder)");
   REQUIRE(std::filesystem::exists(broad));

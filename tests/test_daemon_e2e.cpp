@@ -323,7 +323,9 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   const std::vector<Received> rx = h.received();
   INFO(h.daemon().stats_line());
   CHECK(h.daemon().link(0).frames.load() == 400);  // the last one stays held
-  CHECK(h.daemon().voter().pair_rejected.load() == 0);
+  // Before, every second frame was refused (~200). A reader descheduled for more than
+  // a period on a loaded machine can still make one arrive after its set has closed.
+  CHECK(h.daemon().voter().pair_rejected.load() <= 2);
   CHECK(h.daemon().link(0).stamps_clamped.load() == 0);
   // One datagram per set of two: the batched frame paired with IMU 2's of its own
   // period, not with the next one's (which left both alone: ~600 datagrams).

@@ -5,8 +5,10 @@
 using namespace ftimu;
 
 namespace {
-double deg(double d) { return d * kPi / 180.0; }
+double deg(double d) {
+  return d * kPi / 180.0;
 }
+}  // namespace
 
 TEST_CASE("a 90 degree yaw turns body forward onto earth east", "[rotation]") {
   const Quat q = quat_from_euler_zyx(0, 0, deg(90));
@@ -24,7 +26,8 @@ TEST_CASE("a level body reads minus g on its accelerometer z axis", "[rotation]"
   const Vec3 f = earth_to_body(Quat::Identity()) * Vec3(0, 0, -kStandardGravity);
   CHECK(f.z() == Approx(-9.80665));
   // Nose up 30°: the accelerometer sees gravity partly along +x (forward).
-  const Vec3 f_up = earth_to_body(quat_from_euler_zyx(0, deg(30), 0)) * Vec3(0, 0, -kStandardGravity);
+  const Vec3 f_up =
+      earth_to_body(quat_from_euler_zyx(0, deg(30), 0)) * Vec3(0, 0, -kStandardGravity);
   CHECK(f_up.x() == Approx(9.80665 * 0.5));
   CHECK(f_up.z() == Approx(-9.80665 * std::cos(deg(30))));
 }
@@ -49,7 +52,8 @@ TEST_CASE("hand-worked quaternion for roll 90 degrees", "[rotation]") {
   CHECK(wing.z() == Approx(1));
 }
 
-TEST_CASE("exp and log are inverse and match the closed form on both sides of the series", "[rotation]") {
+TEST_CASE("exp and log are inverse and match the closed form on both sides of the series",
+          "[rotation]") {
   for (double angle : {0.0, 1e-9, 1e-4, 0.01, 0.1, 0.49, 0.5, 0.51, 0.7, 1.0, 2.0, 3.1}) {
     const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
     const Vec3 v = angle * axis;

@@ -42,7 +42,8 @@ TEST_CASE("on a linear model the UKF equals the Kalman filter", "[ukf]") {
     x = F * x;
     P = F * P * F.transpose() + Q;
     const VecM<1> y = VecM<1>::Constant(0.1 * k * k * dt);
-    const auto inn = ukf.innovation<1>([](const Eigen::Vector2d& s) { return VecM<1>(s(0)); }, y, R);
+    const auto inn =
+        ukf.innovation<1>([](const Eigen::Vector2d& s) { return VecM<1>(s(0)); }, y, R);
     const double S = P(0, 0) + R(0, 0);
     CHECK(inn.S(0, 0) == Approx(S).epsilon(1e-9));
     CHECK(inn.nis == Approx((y(0) - x(0)) * (y(0) - x(0)) / S).epsilon(1e-9));

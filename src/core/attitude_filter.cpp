@@ -14,12 +14,6 @@ Vec3 gravity_specific_force(double g) {
   return Vec3(0.0, 0.0, -g);
 }
 
-// C_BE(q)·(0, 0, −g) (eq. 4): −g times the third row of R(q), without forming R.
-Vec3 specific_force_at_rest(const Quat& q, double g) {
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  return -g * Vec3(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z);
-}
-
 double heading_of(const Vec3& v_earth) {
   return std::atan2(v_earth.y(), v_earth.x());
 }
@@ -109,7 +103,8 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   mag_disturbed_s_ = 0.0;
   set_mag_reference(use_mag ? Vec3(R * s.mag) : Vec3::Zero());
   est_.mag_use = use_mag ? MagUse::kLearned : MagUse::kAbsent;
-  est_.accel_predicted = R.transpose() * gravity_specific_force(g);
+  prior_to_body_ = R.transpose();
+  est_.accel_predicted = prior_to_body_ * gravity_specific_force(g);
   strapdown_ = x.q;
   accel_lp1_ = accel_lp2_ = R * s.accel;
   est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
@@ -163,23 +158,14 @@ bool AttitudeFilter::predict(const ImuSample& s) {
     return false;
   }
   dt_ = dt;
-  // A sampled gyro reports the rate averaged over the interval that ends at its
-  // timestamp (its internal low-pass and decimation), so this sample's rate is held
-  // over (t_prev, t]; eq. 3 is integrated exactly for that rate by the exponential map.
   const Vec3 omega = s.gyro;
-  const double decay = exp_neg(dt / config_.gyro_bias_time_constant);
-  auto process = [&](const AttitudeState& x) {
-    AttitudeState out;
-    out.q = x.q * quat_exp((omega - x.b) * dt);  // unit × unit; normalised in ⊞ and at the end
-    out.b = x.b * decay;
-    return out;
-  };
+  const GyroProcess process(ukf_.state(), omega, dt, exp_neg(dt / config_.gyro_bias_time_constant));
   AttitudeUkf::Cov Q = AttitudeUkf::Cov::Zero();
   Q.topLeftCorner<3, 3>().diagonal().setConstant(config_.gyro_noise_density *
                                                  config_.gyro_noise_density * dt);
   Q.bottomRightCorner<3, 3>().diagonal().setConstant(config_.gyro_bias_random_walk *
                                                      config_.gyro_bias_random_walk * dt);
-  ukf_.predict(process, Q);
+  ukf_.predict_local(process.centre(), process, Q);
   {
     AttitudeState x = ukf_.state();  // keep |q| = 1 against rounding drift over hours
     x.q = unit(x.q);
@@ -188,9 +174,9 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   strapdown_ = unit(strapdown_ * quat_exp((omega - ukf_.state().b) * dt));
   last_t_ns_ = s.t_ns;
   last_gyro_ = s.gyro;
-  const Mat3 Rt = earth_to_body(ukf_.state().q);
-  est_.accel_predicted = Rt * gravity_specific_force(config_.gravity);
-  est_.mag_predicted = Rt * est_.mag_reference;
+  prior_to_body_ = earth_to_body(ukf_.state().q);
+  est_.accel_predicted = prior_to_body_ * gravity_specific_force(config_.gravity);
+  est_.mag_predicted = prior_to_body_ * est_.mag_reference;
   return true;
 }
 
@@ -203,8 +189,8 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   const double accel_norm = s.accel.norm();
   if (!s.accel.allFinite() || accel_norm < kMinAccelFraction * g) return;  // gyro-only step
 
-  const Quat q_prior = ukf_.state().q;
-  const Mat3 R_prior = body_to_earth(q_prior);
+  const Mat3 R_prior = prior_to_body_.transpose();  // R(x⁻), from predict()
+  const Vec3& accel_prior = est_.accel_predicted;   // C_BE(x⁻)·g
   const double rate = 1.0 / dt_;
 
   // Accelerometer: direction of the specific force (see header), trust falling with
@@ -212,9 +198,10 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   Vec3 accel_used = s.accel;
   if (config_.accel_filter_time_constant > 0.0) {
     const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
-    accel_lp1_ += k * (body_to_earth(strapdown_) * s.accel - accel_lp1_);
+    const Mat3 to_strapdown = body_to_earth(strapdown_);
+    accel_lp1_ += k * (to_strapdown * s.accel - accel_lp1_);
     accel_lp2_ += k * (accel_lp1_ - accel_lp2_);
-    accel_used = earth_to_body(strapdown_) * accel_lp2_;
+    accel_used = to_strapdown.transpose() * accel_lp2_;
   }
   const double accel_dev = std::abs(accel_norm - g) / g;
   const double accel_scale =
@@ -275,11 +262,10 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   if (mag_var > 0.0) {
     // Joint accelerometer-direction + heading update from one sigma-point set.
     const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
-    auto h = [&](const AttitudeState& x, const VecM<6>& d) {
+    auto h = [&](const VecM<6>& d) {
       VecM<4> y;
-      y.head<3>() = specific_force_at_rest(x.q, g);
-      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart
-      // (d = X_i ⊟ x⁻).
+      y.head<3>() = seen_from_offset(accel_prior, d.head<3>());
+      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
       y(3) = up_in_body.dot(d.head<3>());
       return y;
     };
@@ -292,13 +278,17 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     y << accel_dir, heading_error;
     MatRC<4, 4> R = MatRC<4, 4>::Zero();
     R.diagonal() << accel_var, accel_var, accel_var, mag_var;
-    inn4_ = ukf_.innovation<4>(h, y, R, residual);
-    // The accelerometer's own NIS: the Cholesky factor of S's leading 3×3 block is the
-    // leading block of S's factor (the same arithmetic), unless S failed to factorise.
-    Mat3 Sa = inn4_.S_chol.topLeftCorner<3, 3>();
-    const Vec3 va = inn4_.residual.head<3>();
-    const bool sa_ok = inn4_.valid || cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa);
-    est_.accel_nis = sa_ok ? cholesky_nis<3>(Sa, va) : 0.0;
+    inn4_ = ukf_.innovation_local<4>(h, y, R, residual);
+    // The accelerometer's own NIS: S's leading 3×3 block has the leading block of S's
+    // factor as its factor, so the first three components of L⁻¹ν are that block's
+    // whitened residual; only when S failed to factorise is the block factorised alone.
+    Mat3 Sa;
+    if (inn4_.valid)
+      est_.accel_nis = inn4_.whitened.head<3>().squaredNorm();
+    else if (cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa))
+      est_.accel_nis = forward_substitute<3, 1>(Sa, inn4_.residual.head<3>()).squaredNorm();
+    else
+      est_.accel_nis = 0.0;
     est_.heading_residual = inn4_.residual(3);
     est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
@@ -312,9 +302,9 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     est_.mag_noise_scale *= fm;
     pending_ = 4;
   } else {
-    auto h = [&](const AttitudeState& x) { return VecM<3>(specific_force_at_rest(x.q, g)); };
+    auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, d.head<3>()); };
     const Mat3 R = Mat3::Identity() * accel_var;
-    inn3_ = ukf_.innovation<3>(h, accel_dir, R);
+    inn3_ = ukf_.innovation_local<3>(h, accel_dir, R);
     est_.accel_nis = inn3_.nis;
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
     if (fa > 1.0) {

@@ -6,7 +6,9 @@
 namespace ftimu {
 namespace {
 
-bool usable(const Quat& a, const Quat& b) { return a.coeffs().allFinite() && b.coeffs().allFinite(); }
+bool usable(const Quat& a, const Quat& b) {
+  return a.coeffs().allFinite() && b.coeffs().allFinite();
+}
 
 // Mean squared total error angle with the estimate turned by `offset` about earth z.
 double mean_square(const std::vector<Quat>& d, double offset) {
@@ -27,7 +29,8 @@ double inclination_error(const Quat& estimate, const Quat& reference) {
   return std::atan2(up_est.cross(up_ref).norm(), up_est.dot(up_ref));
 }
 
-HeadingFreeError heading_free_error(const std::vector<Quat>& estimate, const std::vector<Quat>& reference,
+HeadingFreeError heading_free_error(const std::vector<Quat>& estimate,
+                                    const std::vector<Quat>& reference,
                                     const std::vector<bool>& use) {
   HeadingFreeError out;
   const std::size_t n = std::min({estimate.size(), reference.size(), use.size()});
@@ -36,7 +39,8 @@ HeadingFreeError heading_free_error(const std::vector<Quat>& estimate, const std
   std::vector<Quat> d;
   d.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
-    if (use[i] && usable(estimate[i], reference[i])) d.push_back((estimate[i] * reference[i].conjugate()).normalized());
+    if (use[i] && usable(estimate[i], reference[i]))
+      d.push_back((estimate[i] * reference[i].conjugate()).normalized());
   out.rows = d.size();
   out.error_rad.assign(n, std::numeric_limits<double>::quiet_NaN());
   if (d.empty()) return out;

@@ -99,8 +99,8 @@ void ImuReader::publish_counters() {
   }
 }
 
-// The samples of one read are collected, stamped together (stamp_read: the read's
-// time for the newest, device-time distances back for the others), then stepped.
+// The samples of one read are collected, stamped together (stamp_read: device time
+// plus the board-to-host offset of the least-delayed reads), then stepped.
 void ImuReader::collect(const ImuSample& sample, std::uint64_t device_time_us,
                         std::int64_t read_ns) {
   if (chunk_size_ == chunk_.size()) flush_chunk(read_ns);
@@ -109,8 +109,7 @@ void ImuReader::collect(const ImuSample& sample, std::uint64_t device_time_us,
 
 void ImuReader::flush_chunk(std::int64_t read_ns) {
   const std::span<ReadSample> chunk(chunk_.data(), chunk_size_);
-  const ReadStamps st = stamp_read(chunk, read_ns, last_stamp_ns_);
-  last_stamp_ns_ = st.last_ns;
+  const ReadStamps st = stamp_read(chunk, read_ns, clock_);
   if (st.clamped > 0) status_.stamps_clamped.fetch_add(st.clamped, std::memory_order_relaxed);
   for (const ReadSample& s : chunk) on_sample(s.sample, read_ns);
   chunk_size_ = 0;
@@ -172,6 +171,7 @@ void ImuReader::run() {
       failed_before = false;
       backoff = backoff_min;
       reset_parsers();
+      clock_.locked = false;  // a replugged board may have restarted its clock
       opened_ns_ = monotonic_ns();
       silent_ = false;
       status_.open.store(true, std::memory_order_relaxed);

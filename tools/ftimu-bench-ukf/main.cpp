@@ -34,7 +34,8 @@ double median_ns_per_step(int batches, std::size_t steps, F&& run_batch) {
     const auto t0 = std::chrono::steady_clock::now();
     run_batch();
     const auto t1 = std::chrono::steady_clock::now();
-    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(steps));
+    per_step.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() /
+                       static_cast<double>(steps));
   }
   std::sort(per_step.begin(), per_step.end());
   return per_step[per_step.size() / 2];
@@ -47,8 +48,10 @@ int main(int argc, char** argv) {
   std::size_t steps = 2000;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--batches") batches = std::atoi(argv[i + 1]);
-    else if (a == "--steps") steps = static_cast<std::size_t>(std::atol(argv[i + 1]));
+    if (a == "--batches")
+      batches = std::atoi(argv[i + 1]);
+    else if (a == "--steps")
+      steps = static_cast<std::size_t>(std::atol(argv[i + 1]));
   }
   const std::vector<ftimu::ImuSample> stream = make_stream(steps + 1);
   if (stream.size() < steps + 1) {
@@ -79,22 +82,17 @@ int main(int argc, char** argv) {
     }
     offset += span;
   });
-  // Plain predict (gyro propagation of the sigma points).
-  ftimu::AttitudeUkf ukf;
-  ukf.reset(ftimu::AttitudeState{}, ftimu::AttitudeUkf::Cov::Identity() * 1e-4);
-  ftimu::AttitudeUkf::Cov Q = ftimu::AttitudeUkf::Cov::Identity() * 1e-9;
+  // Plain predict (the filter's gyro propagation of the sigma points, eqs. 14-17),
+  // each batch from the state the full steps left, so the covariance stays realistic.
+  const ftimu::AttitudeFilter settled = filter;
+  ftimu::AttitudeFilter predicting = settled;
   const double predict = median_ns_per_step(batches, steps, [&] {
+    predicting = settled;
     for (std::size_t i = 1; i <= steps; ++i) {
-      const ftimu::Vec3 w = stream[i].gyro;
-      ukf.predict(
-          [&](const ftimu::AttitudeState& x) {
-            ftimu::AttitudeState o;
-            o.q = (x.q * ftimu::quat_exp((w - x.b) * 0.005)).normalized();
-            o.b = x.b;
-            return o;
-          },
-          Q);
-      sink += ukf.state().q.w();
+      ftimu::ImuSample s = stream[i];
+      s.t_ns += offset;
+      predicting.predict(s);
+      sink += predicting.ukf().state().q.w();
     }
   });
   std::printf("attitude UKF, median of %d batches of %zu steps:\n", batches, steps);
@@ -102,7 +100,8 @@ int main(int argc, char** argv) {
   std::printf("  full step, accel only:                                 %8.1f ns\n", accel_only);
   std::printf("  predict only:                                          %8.1f ns\n", predict);
   const ftimu::AttitudeFilterCounters& c = filter.counters();
-  std::printf("(checksum %.3f; over the run: %u Cholesky repairs, %u covariance resets, %u accel gated)\n", sink,
-              c.ukf.cholesky_repairs, c.ukf.covariance_resets, c.accel_gated);
+  std::printf(
+      "(checksum %.3f; over the run: %u Cholesky repairs, %u covariance resets, %u accel gated)\n",
+      sink, c.ukf.cholesky_repairs, c.ukf.covariance_resets, c.accel_gated);
   return 0;
 }

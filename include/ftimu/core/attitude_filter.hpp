@@ -31,57 +31,12 @@
 
 #include <cstdint>
 
+#include "ftimu/core/attitude_model.hpp"
 #include "ftimu/core/filter_config.hpp"
 #include "ftimu/core/imu_sample.hpp"
 #include "ftimu/core/ukf.hpp"
 
 namespace ftimu {
-
-struct AttitudeState {
-  Quat q = Quat::Identity();  // body to NED
-  Vec3 b = Vec3::Zero();      // gyro bias, rad/s (measured = true + b)
-};
-
-// ⊞ and ⊟ use the Gibbs (Rodrigues-parameter) chart δθ = 2·vec(r)/w(r): an exact
-// inverse pair, equal to the rotation vector to first order (2·tan(θ/2) = θ +
-// θ³/12), and free of transcendental functions — the UKF evaluates them 50 times
-// a step. The chart covers every rotation but π, far beyond any sigma spread.
-// Physics (the gyro integration) keeps the exact exponential map.
-struct AttitudeManifold {
-  using State = AttitudeState;
-  static constexpr int kDim = 6;
-  static Quat chart_exp(const Vec3& d) {
-    const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.squaredNorm());
-    return Quat(k, 0.5 * k * d.x(), 0.5 * k * d.y(), 0.5 * k * d.z());
-  }
-  static Vec3 chart_log(const Quat& r) { return (2.0 / r.w()) * r.vec(); }  // sign-free: v/w
-  static State plus(const State& x, const VecM<6>& d) {
-    State out;
-    out.q = x.q * chart_exp(d.head<3>());
-    out.b = x.b + d.tail<3>();
-    return out;
-  }
-  // Sigma points come in ± pairs: the chart's normalisation is the same for both.
-  static void plus_pair(const State& x, const VecM<6>& d, State& plus_d, State& minus_d) {
-    plus_d.b = x.b + d.tail<3>();
-    minus_d.b = x.b - d.tail<3>();
-    // The bias columns of P's lower Cholesky factor have no rotation part: x.q ⊗ 1 is x.q.
-    if (d.head<3>() == Vec3::Zero()) {
-      plus_d.q = minus_d.q = x.q;
-      return;
-    }
-    const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.head<3>().squaredNorm());
-    const double h = 0.5 * k;
-    plus_d.q = x.q * Quat(k, h * d.x(), h * d.y(), h * d.z());
-    minus_d.q = x.q * Quat(k, -h * d.x(), -h * d.y(), -h * d.z());
-  }
-  static VecM<6> minus(const State& a, const State& b) {
-    VecM<6> d;
-    d.head<3>() = chart_log(b.q.conjugate() * a.q);
-    d.tail<3>() = a.b - b.b;
-    return d;
-  }
-};
 
 using AttitudeUkf = UnscentedKalmanFilter<AttitudeManifold>;
 
@@ -173,9 +128,10 @@ class AttitudeFilter {
   Vec3 last_gyro_ = Vec3::Zero();
   double dt_ = 0.0;
   double mag_disturbed_s_ = 0.0;
-  Quat strapdown_ = Quat::Identity();  // q_g: gyro-only attitude, frame of the accel prefilter
-  Vec3 accel_lp1_ = Vec3::Zero();      // prefilter stages, in q_g's frame, m/s²
-  Vec3 accel_lp2_ = Vec3::Zero();      // how long the field has been rejected without a break
+  Mat3 prior_to_body_ = Mat3::Identity();  // C_BE(x⁻) of the last predict(), for innovation()
+  Quat strapdown_ = Quat::Identity();      // q_g: gyro-only attitude, frame of the accel prefilter
+  Vec3 accel_lp1_ = Vec3::Zero();          // prefilter stages, in q_g's frame, m/s²
+  Vec3 accel_lp2_ = Vec3::Zero();          // how long the field has been rejected without a break
   bool mag_learned_ = false;
   double mag_ref_norm_ = 1.0;  // |M_E|
   double mag_ref_dip_ = 0.0;   // dip of M_E, rad

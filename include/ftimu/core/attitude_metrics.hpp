@@ -12,7 +12,7 @@ namespace ftimu {
 // about the earth's vertical), as in the BROAD benchmark: the offset is the one
 // that minimises the RMS of the total error angle over the rows used.
 struct HeadingFreeError {
-  double rmse_rad = 0.0;            // RMS of the total error angle over the rows used
+  double rmse_rad = 0.0;              // RMS of the total error angle over the rows used
   double inclination_rmse_rad = 0.0;  // RMS of its roll/pitch part (heading-free by nature)
   double max_rad = 0.0;
   double heading_offset_rad = 0.0;  // the removed offset, earth z
@@ -21,7 +21,8 @@ struct HeadingFreeError {
 };
 
 // `use[i]` selects the rows that count; rows with non-finite quaternions are skipped.
-HeadingFreeError heading_free_error(const std::vector<Quat>& estimate, const std::vector<Quat>& reference,
+HeadingFreeError heading_free_error(const std::vector<Quat>& estimate,
+                                    const std::vector<Quat>& reference,
                                     const std::vector<bool>& use);
 
 // Inclination error angle: the angle between the estimated and reference earth

@@ -51,39 +51,21 @@ bool cholesky(const MatRC<N, N>& A, MatRC<N, N>& L) {
   return true;
 }
 
-// x = (L Lᵀ)⁻¹ b for each column of b, by forward and back substitution. One
-// division per row instead of two per element (the gain's 6 columns): at this size
-// the divisions' latency, not the multiply-adds, sets the time.
+// y = L⁻¹ b for each column of b (forward substitution, L lower): one division per
+// row, since at this size the divisions' latency, not the multiply-adds, sets the time.
 template <int N, int C>
-MatRC<N, C> cholesky_solve(const MatRC<N, N>& L, const MatRC<N, C>& b) {
+MatRC<N, C> forward_substitute(const MatRC<N, N>& L, const MatRC<N, C>& b) {
   VecM<N> inv;
   for (int i = 0; i < N; ++i) inv(i) = 1.0 / L(i, i);
-  MatRC<N, C> x = b;
+  MatRC<N, C> y = b;
   for (int c = 0; c < C; ++c) {
     for (int i = 0; i < N; ++i) {
-      double s = x(i, c);
-      for (int k = 0; k < i; ++k) s -= L(i, k) * x(k, c);
-      x(i, c) = s * inv(i);
-    }
-    for (int i = N - 1; i >= 0; --i) {
-      double s = x(i, c);
-      for (int k = i + 1; k < N; ++k) s -= L(k, i) * x(k, c);
-      x(i, c) = s * inv(i);
+      double s = y(i, c);
+      for (int k = 0; k < i; ++k) s -= L(i, k) * y(k, c);
+      y(i, c) = s * inv(i);
     }
   }
-  return x;
-}
-
-// νᵀ (L Lᵀ)⁻¹ ν = ‖L⁻¹ν‖² (one forward substitution).
-template <int N>
-double cholesky_nis(const MatRC<N, N>& L, const VecM<N>& v) {
-  VecM<N> y;
-  for (int i = 0; i < N; ++i) {
-    double s = v(i);
-    for (int k = 0; k < i; ++k) s -= L(i, k) * y(k);
-    y(i) = s / L(i, i);
-  }
-  return y.squaredNorm();
+  return y;
 }
 
 // Σ_i w_i e_i e_iᵀ over the columns e_i of E with the unscented weights: w0 for the
@@ -114,16 +96,18 @@ struct Innovation {
   MatRC<M, M> noise = MatRC<M, M>::Zero();   // R
   MatRC<M, M> S = MatRC<M, M>::Zero();       // spread + R, eq. 20
   MatRC<N, M> cross = MatRC<N, M>::Zero();   // P_xy, eq. 21
-  double nis = 0.0;                          // νᵀ S⁻¹ ν (normalised innovation squared)
-  bool valid = false;                        // S positive definite and ν finite
-  MatRC<M, M> S_chol = MatRC<M, M>::Zero();  // lower Cholesky factor of S
+  double nis = 0.0;    // νᵀ S⁻¹ ν = ‖L⁻¹ν‖² (normalised innovation squared)
+  bool valid = false;  // S positive definite and ν finite
+  MatRC<M, M> S_chol = MatRC<M, M>::Zero();  // L, the lower Cholesky factor of S
+  VecM<M> whitened = VecM<M>::Zero();        // L⁻¹ν
 
   // Replace R (adaptive trust), keeping the sigma-point statistics.
   void set_noise(const MatRC<M, M>& R) {
     noise = R;
     S = spread + R;
     valid = cholesky<M>(S, S_chol) && residual.allFinite();
-    nis = valid ? cholesky_nis<M>(S_chol, residual) : 0.0;
+    whitened = valid ? forward_substitute<M, 1>(S_chol, residual) : VecM<M>::Zero();
+    nis = whitened.squaredNorm();
   }
 };
 
@@ -138,8 +122,6 @@ struct UkfHealth {
 //   using State = ...;  static constexpr int kDim = N;
 //   static State plus(const State&, const VecM<N>&);          // x ⊞ δ
 //   static VecM<N> minus(const State& a, const State& b);     // a ⊟ b, so b ⊞ (a ⊟ b) = a
-// optionally, when x ⊞ δ and x ⊞ −δ share work (a norm, a square root):
-//   static void plus_pair(const State& x, const VecM<N>& d, State& plus_d, State& minus_d);
 template <class Manifold>
 class UnscentedKalmanFilter {
  public:
@@ -184,36 +166,129 @@ class UnscentedKalmanFilter {
   // f: State(const State&), the process model for this step.
   template <class Process>
   void predict(Process&& f, const Cov& Q) {
-    draw_sigma_points();
-    for (int i = 0; i < kSigma; ++i) sigma_[i] = f(sigma_[i]);
-    // Mean on the manifold: average the tangent vectors about the propagated
-    // central point; one step is exact to second order for the small spreads here.
-    const State& centre = sigma_[0];
-    dev_.col(0).setZero();
-    for (int i = 1; i < kSigma; ++i) dev_.col(i) = Manifold::minus(sigma_[i], centre);
-    const Tangent mean = dev_.lazyProduct(wm_);
-    x_ = Manifold::plus(centre, mean);
-    dev_.colwise() -= mean;
-    P_ = weighted_gram<N, kSigma>(dev_, wc_(0), wc_(1)) +
-         Q;  // exactly symmetric (Q is a covariance)
+    const State centre = f(x_);
+    predict_local(
+        centre, [&](const Tangent& d) { return Manifold::minus(f(Manifold::plus(x_, d)), centre); },
+        Q);
+  }
+
+  // The same prediction in the tangent space, the error-state form of USQUE (Crassidis &
+  // Markley 2003): centre = f(x), and deviation(δ) = f(x ⊞ δ) ⊟ f(x) for each sigma
+  // offset δ = ±γ L_i. For a process that is a group product, like the attitude's
+  // q ⊗ exp(ω dt), x cancels from that difference in closed form, so the sigma points
+  // need never be formed on the manifold (two quaternion products a point fewer).
+  //
+  // A process whose last T components evolve on their own and linearly, δ_t ← a·δ_t
+  // (a gyro bias as a first-order Markov process), may say so with
+  //   static constexpr int kLinearTail = T;  double tail_gain() const;  // a
+  // and deviation(δ) then returns only the first N − T components. That block's
+  // unscented sums are known in closed form, since the ± offsets cancel in the mean and
+  // 2·W·γ² = 1 (eq. 11): P⁻_tt = a² P_tt and P⁻_ht = a·W·γ Σ_i (d_{+i} − d_{−i}) L_t,iᵀ,
+  // so only the head block is summed over the points (half the products of P⁻).
+  template <class Deviation>
+  void predict_local(const State& centre, Deviation&& deviation, const Cov& Q) {
+    draw_sigma_points<false>();
+    using Process = std::remove_cvref_t<Deviation>;
+    if constexpr (requires { Process::kLinearTail; }) {
+      constexpr int T = Process::kLinearTail;
+      constexpr int H = N - T;
+      static_assert(T > 0 && T < N, "a linear tail is a proper part of the state");
+      MatRC<H, kSigma> head;
+      head.col(0).setZero();
+      for (int i = 1; i < kSigma; ++i) head.col(i) = deviation(Tangent(dev_.col(i)));
+      const VecM<H> mean = head.lazyProduct(wm_);
+      Tangent step = Tangent::Zero();
+      step.template head<H>() = mean;
+      x_ = Manifold::plus(centre, step);
+      head.colwise() -= mean;
+      const double a = deviation.tail_gain();
+      MatRC<H, T> cross = MatRC<H, T>::Zero();
+      for (int i = 0; i < N; ++i)  // dev_'s tail rows still hold the offsets γ L_t,i
+        cross += (head.col(1 + i) - head.col(1 + N + i)) *
+                 dev_.col(1 + i).template tail<T>().transpose();
+      cross *= a * wc_(1);
+      Cov P;
+      P.template topLeftCorner<H, H>() = weighted_gram<H, kSigma>(head, wc_(0), wc_(1));
+      P.template topRightCorner<H, T>() = cross;
+      P.template bottomLeftCorner<T, H>() = cross.transpose();
+      P.template bottomRightCorner<T, T>() = (a * a) * P_.template bottomRightCorner<T, T>();
+      P_ = P + Q;  // exactly symmetric: P_ and Q are
+    } else {
+      for (int i = 1; i < kSigma; ++i) dev_.col(i) = deviation(Tangent(dev_.col(i)));
+      // Mean on the manifold: average the tangent vectors about the propagated
+      // central point (its own deviation is zero); one step is exact to second order
+      // for the small spreads here.
+      const Tangent mean = dev_.lazyProduct(wm_);
+      x_ = Manifold::plus(centre, mean);
+      dev_.colwise() -= mean;
+      P_ = weighted_gram<N, kSigma>(dev_, wc_(0), wc_(1)) +
+           Q;  // exactly symmetric (Q is a covariance)
+    }
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
   // redrawn from P⁻ (eq. 18). `residual(y, y_i)` is y ⊟ y_i for the measurement
   // space (plain subtraction for vectors, wrapped difference for angles).
-  // h is h(X_i), or h(X_i, δ_i) when it also wants δ_i = X_i ⊟ x⁻, which the sigma
-  // points carry exactly (±γ L_i) and which a measurement of the local rotation would
-  // otherwise recompute with a ⊟ per point.
   template <int M, class Measure, class Residual>
   Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
-    draw_sigma_points();
-    auto h_at = [&](int i) -> VecM<M> {
-      if constexpr (std::is_invocable_v<Measure&, const State&, const Tangent&>)
-        return h(sigma_[i], Tangent(dev_.col(i)));
-      else
-        return h(sigma_[i]);
-    };
+    draw_sigma_points<true>();
+    return innovation_at<M>([&](int i) -> VecM<M> { return h(sigma_[i]); }, y, R, residual);
+  }
+
+  template <int M, class Measure>
+  Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R) {
+    return innovation<M>(h, y, R, minus_vector<M>);
+  }
+
+  // The same with the measurement written as a function of the sigma offset,
+  // h_local(δ) = h(x⁻ ⊞ δ): a caller that has h(x⁻)'s parts at hand (a rotation of a
+  // predicted vector, the yaw of δ itself) then never forms the points on the manifold.
+  template <int M, class Measure, class Residual>
+  Innovation<N, M> innovation_local(Measure&& h_local, const VecM<M>& y, const MatRC<M, M>& R,
+                                    Residual&& residual) {
+    draw_sigma_points<false>();
+    return innovation_at<M>([&](int i) -> VecM<M> { return h_local(Tangent(dev_.col(i))); }, y, R,
+                            residual);
+  }
+
+  template <int M, class Measure>
+  Innovation<N, M> innovation_local(Measure&& h_local, const VecM<M>& y, const MatRC<M, M>& R) {
+    return innovation_local<M>(h_local, y, R, minus_vector<M>);
+  }
+
+  // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ. With S = L Lᵀ and
+  // Y = L⁻¹ P_xyᵀ, K = Yᵀ L⁻¹, so Kν = Yᵀ (L⁻¹ν) and K S Kᵀ = Yᵀ Y: one forward
+  // substitution, no gain matrix, and P⁺ symmetric by construction (its lower
+  // triangle, mirrored). Returns false (and changes nothing) for an invalid innovation.
+  template <int M>
+  bool update(const Innovation<N, M>& inn) {
+    if (!inn.valid) {
+      ++health_.rejected_updates;
+      return false;
+    }
+    const MatRC<M, N> Y = forward_substitute<M, N>(inn.S_chol, inn.cross.transpose());
+    x_ = Manifold::plus(x_, Y.transpose() * inn.whitened);
+    for (int j = 0; j < N; ++j) {
+      for (int i = j; i < N; ++i) {
+        const double p = P_(i, j) - Y.col(i).dot(Y.col(j));
+        P_(i, j) = p;
+        P_(j, i) = p;
+      }
+    }
+    return true;
+  }
+
+ private:
+  template <int M>
+  static VecM<M> minus_vector(const VecM<M>& a, const VecM<M>& b) {
+    return a - b;
+  }
+
+  // Eqs. 19-21 from the measurements y_i = h_at(i) of the sigma points just drawn.
+  template <int M, class AtPoint, class Residual>
+  Innovation<N, M> innovation_at(AtPoint&& h_at, const VecM<M>& y, const MatRC<M, M>& R,
+                                 Residual&& residual) {
     const VecM<M> y0 = h_at(0);
     // Deviations about the central point, so that wrapped measurements average correctly.
     MatRC<M, kSigma> ey;
@@ -235,33 +310,11 @@ class UnscentedKalmanFilter {
     return inn;
   }
 
-  template <int M, class Measure>
-  Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R) {
-    return innovation<M>(h, y, R,
-                         [](const VecM<M>& a, const VecM<M>& b) { return VecM<M>(a - b); });
-  }
-
-  // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ = P⁻ − K P_xyᵀ (K S = P_xy,
-  // and the second form costs a third less). Returns false (and
-  // changes nothing) for an invalid innovation.
-  template <int M>
-  bool update(const Innovation<N, M>& inn) {
-    if (!inn.valid) {
-      ++health_.rejected_updates;
-      return false;
-    }
-    // K = P_xy S⁻¹, computed as (S⁻¹ P_xyᵀ)ᵀ with the Cholesky factor (S symmetric).
-    const MatRC<N, M> K = cholesky_solve<M, N>(inn.S_chol, inn.cross.transpose()).transpose();
-    x_ = Manifold::plus(x_, K * inn.residual);
-    const Cov P = P_ - K.lazyProduct(inn.cross.transpose());
-    P_ = 0.5 * (P + P.transpose());
-    return true;
-  }
-
- private:
-  // Eqs. 8-9 (and 14, 18): X_0 = x, X_i = x ⊞ ±γ L_i, L the lower Cholesky factor of P.
+  // Eqs. 8-9 (and 14, 18): the offsets δ_0 = 0, δ_i = ±γ L_i into dev_ (L the lower
+  // Cholesky factor of P) and, with kStates, the points X_i = x ⊞ δ_i themselves.
   // A factorisation failure never produces NaN: symmetrise and add jitter, and as a
   // last resort fall back to the reset covariance; each rescue is counted.
+  template <bool kStates>
   void draw_sigma_points() {
     Cov L;
     if (!cholesky<N>(P_, L)) {
@@ -276,18 +329,15 @@ class UnscentedKalmanFilter {
       }
       P_ = repaired;
     }
-    sigma_[0] = x_;
     dev_.col(0).setZero();
     for (int i = 0; i < N; ++i) {
       const Tangent d = gamma_ * L.col(i);
-      if constexpr (requires(State & out) { Manifold::plus_pair(x_, d, out, out); }) {
-        Manifold::plus_pair(x_, d, sigma_[1 + i], sigma_[1 + N + i]);
-      } else {
-        sigma_[1 + i] = Manifold::plus(x_, d);
-        sigma_[1 + N + i] = Manifold::plus(x_, -d);
-      }
       dev_.col(1 + i) = d;
       dev_.col(1 + N + i) = -d;
+    }
+    if constexpr (kStates) {
+      sigma_[0] = x_;
+      for (int i = 1; i < kSigma; ++i) sigma_[i] = Manifold::plus(x_, Tangent(dev_.col(i)));
     }
   }
 
@@ -297,8 +347,8 @@ class UnscentedKalmanFilter {
   double gamma_ = 1.0;
   VecM<kSigma> wm_ = VecM<kSigma>::Zero();  // mean weights W_m
   VecM<kSigma> wc_ = VecM<kSigma>::Zero();  // covariance weights W_c
-  State sigma_[kSigma]{};
-  MatRC<N, kSigma> dev_ = MatRC<N, kSigma>::Zero();  // X_i ⊟ x (after predict: centred on x⁻)
+  State sigma_[kSigma]{};                   // X_i, drawn only for a measurement of the state itself
+  MatRC<N, kSigma> dev_ = MatRC<N, kSigma>::Zero();  // δ_i = X_i ⊟ x (after predict: centred on x⁻)
   UkfHealth health_;
 };
 

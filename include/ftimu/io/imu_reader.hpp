@@ -100,7 +100,7 @@ class ImuReader {
   MavlinkCounters mav_base_{};
   NativeCounters nat_base_{};
   std::uint64_t filtered_base_ = 0;
-  std::int64_t last_stamp_ns_ = 0;
+  ReadClock clock_;  // this link's board clock against the host's
   // The samples of the read being processed (a 1 KiB read holds at most ~20 frames).
   std::array<ReadSample, 64> chunk_{};
   std::size_t chunk_size_ = 0;
