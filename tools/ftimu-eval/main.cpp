@@ -1,6 +1,7 @@
 // ftimu-eval: accuracy of the single-IMU attitude filter on the recorded data
-// (BROAD trials and the PX4 flight), as a markdown table.
-//   ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]
+// (BROAD trials and the PX4 flight), as a markdown table; with --sim N also on N
+// simulated flights of each profile, as shipped and started from the true gyro bias.
+//   ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME] [--sim N]
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,17 +14,42 @@
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/evaluation.hpp"
+#include "sim_flights.hpp"
 
 namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 constexpr const char* kUsage =
-    "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME]\n";
+    "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME] [--sim N]\n";
+
+// Simulated flights: seeds 9001.., kept apart from the FDIR benchmark's (1000..).
+constexpr int kSimSeed0 = 9000;
+constexpr double kSettleS = 20.0;
+
+void print_sim_flights(int seeds, const ftimu::FilterConfig& config) {
+  std::printf(
+      "\n| simulated flights, IMU 1 | flights | RMS [°] | RMS after %.0f s [°] | max [°] | "
+      "RMS, true bias at start [°] | max, true bias at start [°] |\n",
+      kSettleS);
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const ftimu::sim::ProfileKind kind :
+       {ftimu::sim::ProfileKind::paper, ftimu::sim::ProfileKind::aggressive,
+        ftimu::sim::ProfileKind::hover}) {
+    const auto shipped =
+        ftimu::eval::evaluate_sim_flights(kind, seeds, kSimSeed0, config, false, kSettleS);
+    const auto known =
+        ftimu::eval::evaluate_sim_flights(kind, seeds, kSimSeed0, config, true, kSettleS);
+    std::printf("| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f |\n", ftimu::sim::to_string(kind),
+                shipped.flights, shipped.rms_rad * kDeg, shipped.rms_after_rad * kDeg,
+                shipped.max_rad * kDeg, known.rms_rad * kDeg, known.max_rad * kDeg);
+  }
+}
 
 int run(ftimu::cli::Args& args) {
   std::string data = ftimu::io::default_data_dir();
   std::string error_csv, error_trial;
   std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
+  int sim_flights = 0;
   while (args.next()) {
     if (args.is("--data"))
       data = args.value();
@@ -33,6 +59,8 @@ int run(ftimu::cli::Args& args) {
       error_trial = args.value();
     else if (args.is("--config"))
       config_path = args.value();
+    else if (args.is("--sim"))
+      sim_flights = static_cast<int>(args.integer(1, 1000));
     else
       args.unknown();
   }
@@ -80,6 +108,7 @@ int run(ftimu::cli::Args& args) {
     std::printf("|---|---:|---:|---:|---:|\n");
     std::printf("| px4-auav-x21 (%.0f s) | %zu | %.2f | %.2f | %.2f |\n", px4.duration_s, px4.rows,
                 px4.rms.roll * kDeg, px4.rms.pitch * kDeg, px4.rms.heading * kDeg);
+    if (sim_flights > 0) print_sim_flights(sim_flights, config);
   }
   return 0;
 }
