@@ -189,41 +189,33 @@ class UnscentedKalmanFilter {
   void predict_local(const State& centre, Deviation&& deviation, const Cov& Q) {
     draw_sigma_points<false>();
     using Process = std::remove_cvref_t<Deviation>;
-    if constexpr (requires { Process::kLinearTail; }) {
-      constexpr int T = Process::kLinearTail;
-      constexpr int H = N - T;
-      static_assert(T > 0 && T < N, "a linear tail is a proper part of the state");
-      MatRC<H, kSigma> head;
-      head.col(0).setZero();
-      for (int i = 1; i < kSigma; ++i) head.col(i) = deviation(Tangent(dev_.col(i)));
-      const VecM<H> mean = head.lazyProduct(wm_);
-      Tangent step = Tangent::Zero();
-      step.template head<H>() = mean;
-      x_ = Manifold::plus(centre, step);
-      head.colwise() -= mean;
+    constexpr int T = linear_tail<Process>();
+    constexpr int H = N - T;
+    static_assert(T >= 0 && T < N, "a linear tail is a proper part of the state");
+    MatRC<H, kSigma> head;  // deviations of the non-linear part; the centre's is zero
+    head.col(0).setZero();
+    for (int i = 1; i < kSigma; ++i) head.col(i) = deviation(Tangent(dev_.col(i)));
+    // Mean on the manifold: average the tangent vectors about the propagated
+    // central point; one step is exact to second order for the small spreads here.
+    const VecM<H> mean = head.lazyProduct(wm_);
+    Tangent step = Tangent::Zero();
+    step.template head<H>() = mean;
+    x_ = Manifold::plus(centre, step);
+    head.colwise() -= mean;
+    Cov P;
+    P.template topLeftCorner<H, H>() = weighted_gram<H, kSigma>(head, wc_(0), wc_(1));
+    if constexpr (T > 0) {
       const double a = deviation.tail_gain();
       MatRC<H, T> cross = MatRC<H, T>::Zero();
       for (int i = 0; i < N; ++i)  // dev_'s tail rows still hold the offsets γ L_t,i
         cross += (head.col(1 + i) - head.col(1 + N + i)) *
                  dev_.col(1 + i).template tail<T>().transpose();
       cross *= a * wc_(1);
-      Cov P;
-      P.template topLeftCorner<H, H>() = weighted_gram<H, kSigma>(head, wc_(0), wc_(1));
       P.template topRightCorner<H, T>() = cross;
       P.template bottomLeftCorner<T, H>() = cross.transpose();
       P.template bottomRightCorner<T, T>() = (a * a) * P_.template bottomRightCorner<T, T>();
-      P_ = P + Q;  // exactly symmetric: P_ and Q are
-    } else {
-      for (int i = 1; i < kSigma; ++i) dev_.col(i) = deviation(Tangent(dev_.col(i)));
-      // Mean on the manifold: average the tangent vectors about the propagated
-      // central point (its own deviation is zero); one step is exact to second order
-      // for the small spreads here.
-      const Tangent mean = dev_.lazyProduct(wm_);
-      x_ = Manifold::plus(centre, mean);
-      dev_.colwise() -= mean;
-      P_ = weighted_gram<N, kSigma>(dev_, wc_(0), wc_(1)) +
-           Q;  // exactly symmetric (Q is a covariance)
     }
+    P_ = P + Q;  // exactly symmetric: the blocks mirror each other, P_ and Q are symmetric
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
@@ -280,6 +272,15 @@ class UnscentedKalmanFilter {
   }
 
  private:
+  // T of a process that declares a linear tail (see predict_local), else 0.
+  template <class Process>
+  static constexpr int linear_tail() {
+    if constexpr (requires { Process::kLinearTail; })
+      return Process::kLinearTail;
+    else
+      return 0;
+  }
+
   template <int M>
   static VecM<M> minus_vector(const VecM<M>& a, const VecM<M>& b) {
     return a - b;
