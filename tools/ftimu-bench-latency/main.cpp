@@ -132,7 +132,7 @@ int run(ftimu::cli::Args& args) {
   auto source = ftimu::io::make_flight_source(scenario, true);
   realtime(priority > 0 ? priority + 1 : 0);
   const auto steps = static_cast<std::size_t>(rate * duration);
-  std::vector<std::int64_t> first_write(steps), last_written(steps);
+  std::vector<std::int64_t> last_written(steps);
   std::array<std::uint8_t, ftimu::io::kMaxImuWireFrame> buf{};
   ftimu::io::SourceStep step;
   const std::int64_t period = static_cast<std::int64_t>(1e9 / rate);
@@ -146,7 +146,6 @@ int run(ftimu::cli::Args& args) {
       const auto u = static_cast<std::size_t>(i);
       const std::size_t n =
           encoders[u].encode(*step.imu[u], static_cast<std::uint64_t>(step.t_ns / 1000), buf);
-      if (i == 0) first_write[k] = ftimu::io::monotonic_ns();
       links[u]->write({buf.data(), n});
     }
     last_written[k] = ftimu::io::monotonic_ns();
@@ -156,19 +155,23 @@ int run(ftimu::cli::Args& args) {
   receiver.join();
   daemon.stop();
 
-  // A datagram belongs to the step whose first write precedes its sample time
-  // (the daemon stamps a frame after it was written, and well within a period).
+  // A datagram belongs to the step whose due time precedes its sample time: the
+  // daemon stamps a frame by the board's clock (here: the schedule) plus the least
+  // delay of its reads, so within a period after the due time even when the write
+  // itself came late.
+  std::vector<std::int64_t> due_at(steps);
+  for (std::size_t k = 0; k < steps; ++k) due_at[k] = start + static_cast<std::int64_t>(k) * period;
   std::vector<std::int64_t> lat;
   lat.reserve(rx.size());
   std::vector<bool> answered(steps, false);  // a step without any datagram is missing
   std::size_t unmatched = 0;
   for (const Rx& r : rx) {
-    auto it = std::upper_bound(first_write.begin(), first_write.end(), r.sample_ns);
-    if (it == first_write.begin()) {
+    auto it = std::upper_bound(due_at.begin(), due_at.end(), r.sample_ns);
+    if (it == due_at.begin()) {
       ++unmatched;
       continue;
     }
-    const std::size_t k = static_cast<std::size_t>(it - first_write.begin()) - 1;
+    const std::size_t k = static_cast<std::size_t>(it - due_at.begin()) - 1;
     answered[k] = true;
     lat.push_back(r.recv_ns - last_written[k]);
   }
