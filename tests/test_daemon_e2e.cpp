@@ -323,9 +323,12 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   const std::vector<Received> rx = h.received();
   INFO(h.daemon().stats_line());
   CHECK(h.daemon().link(0).frames.load() == 400);  // the last one stays held
-  // Before, every second frame was refused (~200). A reader descheduled for more than
-  // a period on a loaded machine can still make one arrive after its set has closed.
-  CHECK(h.daemon().voter().pair_rejected.load() <= 2);
+  // Before, every second frame was refused (~200). The held frame reaches the daemon a
+  // period after it was sampled, by construction, and its stamp is its sampling time,
+  // so half of the pairer's wait (2 periods) is left for scheduling: a reader
+  // descheduled longer on a loaded machine (CI ran 5 such in one run) still makes a few
+  // arrive after their set has closed.
+  CHECK(h.daemon().voter().pair_rejected.load() <= 10);
   CHECK(h.daemon().link(0).stamps_clamped.load() == 0);
   // One datagram per set of two: the batched frame paired with IMU 2's of its own
   // period, not with the next one's (which left both alone: ~600 datagrams).
