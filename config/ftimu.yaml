@@ -47,6 +47,16 @@ filter:
   initial_heading_sigma: 0.2  # rad, (0, pi]: heading sigma after magnetometer alignment.
   initial_bias_sigma: 0.05    # rad/s, > 0: gyro bias sigma at start (uncalibrated MEMS: up to 0.09).
   max_sample_gap: 0.25        # s, > 0: a longer gap between samples re-initialises the filter.
+
+  # Zero-rate update: while the vehicle stands still (motors off) the mean gyro reading
+  # is the gyro bias, fused as a measurement of it, as a flight stack calibrates its gyro
+  # before arming. Running rotors shake the board far beyond these thresholds.
+  rest_window: 0.5      # s, [0, 60]: length of one stillness test; 0 = no zero-rate update.
+  rest_gyro_std: 0.01   # rad/s, > 0: largest per-axis gyro sigma within a still window.
+  rest_accel_std: 0.2   # m/s^2, > 0: largest per-axis accelerometer sigma within a still window.
+  rest_max_rate: 0.005  # rad/s, > 0: the slowest rotation the test need not see: sigma of
+                        # "true rate = 0", and (times rest_window) the turn of gravity or
+                        # field allowed between two still windows.
   gravity: 9.80665            # m/s^2, [9.7, 9.9]: local gravity magnitude.
 
 # Time pairing of the IMUs' frames (struct PairingConfig): frames closer than the

@@ -186,3 +186,57 @@ TEST_CASE("a magnetic disturbance beyond the limits is rejected, then relearned 
   CHECK(filter.step(imu.sample(3000)).mag_use == MagUse::kFused);
   CHECK(filter.counters().mag_relearned == 1);
 }
+
+TEST_CASE("at rest the zero-rate update learns a 5 °/s gyro bias within seconds",
+          "[attitude][rest]") {
+  struct Out {
+    double bias_error, attitude_error;
+    std::uint32_t updates;
+    bool at_rest;
+  };
+  auto run = [](const FilterConfig& config, double seconds) {
+    test::StaticImu imu;
+    imu.attitude = quat_from_euler_zyx(deg(3), deg(-4), deg(40));
+    imu.gyro_bias = Vec3(0.087, -0.05, 0.03);  // the MPU-9250's ±5 °/s zero-rate tolerance
+    AttitudeFilter filter(config);
+    for (int i = 0; i <= static_cast<int>(200 * seconds); ++i) filter.step(imu.sample(i));
+    return Out{(filter.estimate().bias - imu.gyro_bias).cwiseAbs().maxCoeff(),
+               angle_between(filter.estimate().q, imu.attitude), filter.counters().rest_updates,
+               filter.estimate().at_rest};
+  };
+  FilterConfig off;
+  off.rest_window = 0.0;
+  SECTION("after 3 s") {
+    const Out with = run(FilterConfig{}, 3.0), without = run(off, 3.0);
+    INFO("bias error " << with.bias_error << " vs " << without.bias_error << ", attitude error "
+                       << with.attitude_error << " vs " << without.attitude_error);
+    // Windows of 0.5 s; the first has no predecessor, so four updates by 3 s.
+    CHECK(with.updates == 4);
+    CHECK(with.at_rest);
+    CHECK(with.bias_error < 0.01);  // σ of the update: rest_max_rate / √4
+    CHECK(without.updates == 0);
+    CHECK(without.bias_error > 0.05);
+    // Learning the bias from accelerometer and magnetometer alone is slow and, through
+    // the prefilter's lag, consistently wrong: tens of degrees at rest.
+    CHECK(with.attitude_error < deg(5.0));
+    CHECK(without.attitude_error > deg(20.0));
+  }
+  SECTION("after 20 s") {
+    const Out with = run(FilterConfig{}, 20.0);
+    CHECK(with.bias_error < 1e-3);
+    CHECK(with.attitude_error < deg(0.3));
+  }
+}
+
+TEST_CASE("a vibrating board gets no zero-rate update", "[attitude][rest]") {
+  test::StaticImu imu;
+  imu.gyro_bias = Vec3(0.05, 0.0, 0.0);
+  AttitudeFilter filter;
+  for (int i = 0; i <= 200 * 5; ++i) {
+    ImuSample s = imu.sample(i);
+    s.accel.z() += 0.5 * std::sin(2.0 * kPi * 90.0 * ns_to_seconds(s.t_ns));  // rotors running
+    filter.step(s);
+  }
+  CHECK(filter.counters().rest_updates == 0);
+  CHECK_FALSE(filter.estimate().at_rest);
+}

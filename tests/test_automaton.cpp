@@ -108,12 +108,12 @@ TEST_CASE("automaton A: Alert -> Normal when the disagreement clears (hysteresis
 }
 
 TEST_CASE("automaton A: Alert -> Undecidable when isolation cannot decide", "[automaton]") {
-  SECTION("both residuals move") {
+  SECTION("both readings move, and neither filter nor rigid body explains either") {
     VoterHarness h(2, VoteMode::kDuplex);
     h.run(kWarm);
     const VotedAttitude& v = h.run(0.3, [](VoterHarness& x) {
       x.frame(0).sample.accel.x() += 1.0;
-      x.frame(1).estimate.accel_predicted.x() += 1.0;
+      x.frame(1).sample.accel.x() -= 1.0;
     });
     REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
     CHECK(v.status == OutputStatus::kDegraded);
@@ -132,6 +132,64 @@ TEST_CASE("automaton A: Alert -> Undecidable when isolation cannot decide", "[au
     REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
     CHECK(v.status == OutputStatus::kDegraded);
   }
+}
+
+TEST_CASE("automaton A: in a banked manoeuvre the healthy IMU still vouches (rigid-body model)",
+          "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  // A roll at 1.2 rad/s: both filters' predicted gravity turns in body y by g·φ̇ ≈ 12 m/s²
+  // per s, while a multirotor's accelerometers keep reading along the thrust axis; IMU 2's
+  // accelerometer takes a 2 m/s² bias as the roll starts. Against gravity alone the
+  // healthy IMU's residual leaves δ_A4 within 0.02 s and both exceed δ_A3 by 0.04 s.
+  int k = 0;
+  h.run(0.3, [&](VoterHarness& x) {
+    const double turned = 12.0 * ++k / 200.0;
+    x.frame(0).estimate.accel_predicted.y() += turned;
+    x.frame(1).estimate.accel_predicted.y() += turned;
+    x.frame(1).sample.accel.y() += 2.0;
+  });
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
+}
+
+TEST_CASE("automaton M: a step of the static difference below δ_M1 is learned, not frozen",
+          "[automaton]") {
+  // The motor currents add each unit's own field when the motors start: a difference of
+  // 0.07 |M_E|, between δ_M2 and δ_M1, that the offsets must follow even though it is
+  // above the clear threshold, or any further 0.03 would raise an alert.
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  const Vec3 motor = Vec3(0.0, 0.07, 0.0) * VoterHarness::field().norm();
+  auto step = [&](VoterHarness& x) { x.frame(1).sample.mag += motor; };
+  h.run(60.0, step);
+  CHECK(h.find(Sensor::kMag, MonitorState::kAlert) == nullptr);
+  CHECK(h.voter().disagreement(Sensor::kMag) < 0.02);
+}
+
+TEST_CASE("automaton: a still vehicle that starts moving learns its static differences afresh",
+          "[automaton]") {
+  // At rest (motors off), then moving with a new static difference of 0.09 |M_E| on the
+  // magnetometer (the motor field): relearnt as a running mean it is gone within a second,
+  // where the 20 s low-pass alone would leave most of it for tens of seconds.
+  auto after = [](bool was_at_rest) {
+    VoterHarness h(2, VoteMode::kDuplex);
+    // Offsets settled into their low-pass (25 s), standing still or not.
+    h.run(kWarm + 25.0, [&](VoterHarness& x) {
+      x.frame(0).estimate.at_rest = x.frame(1).estimate.at_rest = was_at_rest;
+    });
+    const Vec3 motor = Vec3(0.0, 0.09, 0.0) * VoterHarness::field().norm();
+    h.run(1.0, [&](VoterHarness& x) {
+      x.frame(0).estimate.at_rest = x.frame(1).estimate.at_rest = false;
+      x.frame(1).sample.mag += motor;
+    });
+    return h.voter().disagreement(Sensor::kMag);
+  };
+  const double relearnt = after(true), low_passed = after(false);
+  INFO("disagreement " << relearnt << " after a start from rest, " << low_passed << " without");
+  CHECK(relearnt < 0.03);
+  CHECK(low_passed > 0.06);
 }
 
 TEST_CASE("automaton A: Fault -> Normal after the probation once the fault clears", "[automaton]") {

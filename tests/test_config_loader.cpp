@@ -52,6 +52,10 @@ TEST_CASE("config loader: the shipped file holds exactly the struct defaults", "
   CHECK(f.initial_heading_sigma == d.initial_heading_sigma);
   CHECK(f.initial_bias_sigma == d.initial_bias_sigma);
   CHECK(f.max_sample_gap == d.max_sample_gap);
+  CHECK(f.rest_window == d.rest_window);
+  CHECK(f.rest_gyro_std == d.rest_gyro_std);
+  CHECK(f.rest_accel_std == d.rest_accel_std);
+  CHECK(f.rest_max_rate == d.rest_max_rate);
   CHECK(f.gravity == d.gravity);
 }
 
@@ -66,10 +70,10 @@ TEST_CASE("config loader: the shipped file lists every key the loader binds", "[
 }
 
 TEST_CASE("config loader: FilterConfig has the fields the loader binds", "[config_loader]") {
-  // Trip-wire: 23 doubles are bound (and checked above). A new field changes the size;
+  // Trip-wire: 27 doubles are bound (and checked above). A new field changes the size;
   // then bind it in config_loader.cpp, document it in config/ftimu.yaml, validate it,
   // add it to the defaults test above, and update this count.
-  CHECK(sizeof(FilterConfig) == 23 * sizeof(double));
+  CHECK(sizeof(FilterConfig) == 27 * sizeof(double));
 }
 
 TEST_CASE("config loader: an empty file is all defaults", "[config_loader]") {

@@ -72,6 +72,12 @@ TEST_CASE("filter config: each bad value is reported under its own key", "[filte
       {"filter.initial_heading_sigma", [](FilterConfig& c) { c.initial_heading_sigma = -0.2; }},
       {"filter.initial_bias_sigma", [](FilterConfig& c) { c.initial_bias_sigma = 0.0; }},
       {"filter.max_sample_gap", [](FilterConfig& c) { c.max_sample_gap = 0.0; }},
+      {"filter.rest_window", [](FilterConfig& c) { c.rest_window = -0.1; }},
+      {"filter.rest_window", [](FilterConfig& c) { c.rest_window = 61.0; }},
+      {"filter.rest_window", [](FilterConfig& c) { c.rest_window = kNaN; }},
+      {"filter.rest_gyro_std", [](FilterConfig& c) { c.rest_gyro_std = 0.0; }},
+      {"filter.rest_accel_std", [](FilterConfig& c) { c.rest_accel_std = kInf; }},
+      {"filter.rest_max_rate", [](FilterConfig& c) { c.rest_max_rate = -1.0; }},
       {"filter.gravity", [](FilterConfig& c) { c.gravity = 9.69; }},
       {"filter.gravity", [](FilterConfig& c) { c.gravity = 9.91; }},
       {"filter.gravity", [](FilterConfig& c) { c.gravity = 1.0; }},  // g instead of m/s²
@@ -93,6 +99,7 @@ TEST_CASE("filter config: edges of the ranges are accepted", "[filter_config]") 
   c.unscented.kappa = 0.0;
   c.mag_relearn_after = 0.0;           // "never"
   c.accel_filter_time_constant = 0.0;  // raw samples
+  c.rest_window = 0.0;                 // no zero-rate update
   c.declination = -3.14159;
   c.gravity = 9.7;
   CHECK(ftimu::validate(c).empty());

@@ -96,6 +96,57 @@ TEST_CASE("sim flight: at rest and level the specific force is (0, 0, -g)", "[si
   }
 }
 
+TEST_CASE("sim flight: built-in flights stand still on the ground, spool up, then take off",
+          "[sim][flight]") {
+  Scenario s;
+  s.imus = 1;
+  s.seed = 3;
+  s.profile.kind = ProfileKind::paper;
+  const Scenario r = resolve(s);
+  REQUIRE(r.profile.ground_time == 5.0);
+  CHECK(r.duration == 45.0);  // the profile's 40 s in the air after it
+  Flight flight(s);
+  FlightStep step;
+  double first_airborne_jitter = -1.0;
+  while (flight.next(step)) {
+    const double t = ns_to_seconds(step.truth.t_ns);
+    if (t < 4.0) {
+      // Motors off: no motion, no rotor, gravity's reaction only.
+      REQUIRE(step.truth.rates.norm() == 0.0);
+      REQUIRE(step.truth.rotor_hz == 0.0);
+      REQUIRE((step.truth.specific_force - Vec3(0, 0, -kStandardGravity)).norm() < 1e-12);
+      REQUIRE(step.truth.velocity.norm() == 0.0);
+    } else if (t < 5.0) {
+      // Spool-up on the ground: the rotors turn, the vehicle does not move yet.
+      REQUIRE(step.truth.rates.norm() == 0.0);
+      REQUIRE(step.truth.velocity.norm() == 0.0);
+    } else if (first_airborne_jitter < 0.0) {
+      first_airborne_jitter = step.truth.rates.norm();
+    }
+    if (step.truth.t_ns == 4'500'000'000)
+      CHECK(step.truth.rotor_hz == Approx(0.5 * s.vibration.rotor_hz));
+    if (step.truth.t_ns == 5'000'000'000)
+      CHECK(step.truth.rotor_hz == Approx(s.vibration.rotor_hz).epsilon(0.01));
+    if (step.truth.t_ns == 5'500'000'000)
+      CHECK(step.truth.rates.norm() > 0.0);  // the jitter grows in
+  }
+  // The jitter's weight starts at zero with zero slope: no step in the rates.
+  CHECK(first_airborne_jitter < 1e-6);
+}
+
+TEST_CASE("sim flight: ground_time 0 starts in the air as before", "[sim][flight]") {
+  Scenario s;
+  s.imus = 1;
+  s.seed = 3;
+  s.profile.ground_time = 0.0;
+  Flight flight(s);
+  FlightStep step;
+  REQUIRE(flight.next(step));
+  CHECK(step.truth.rotor_hz == Approx(s.vibration.rotor_hz).epsilon(0.05));
+  CHECK(step.truth.rates.norm() > 0.0);  // jitter from the first sample
+  CHECK(resolve(s).duration == 40.0);
+}
+
 TEST_CASE(
     "sim flight: a tilted vehicle accelerates horizontally and the accelerometer sees thrust, not "
     "-g",

@@ -17,6 +17,7 @@ Scenario ideal() {
   s.imus = 1;
   s.profile.kind = ProfileKind::hover;
   s.profile.jitter_deg = 0.0;
+  s.profile.ground_time = 0.0;  // in the air from the first sample: rotors at hover
   s.wind.gust = 0.0;
   s.duration = 20.0;
   ImuParams& p = s.imu;

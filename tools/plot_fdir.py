@@ -19,12 +19,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 TITLES = {
-    "fig2_bias_ax_theta": ("Fig. 2: bias on a_x (0.2 g), fault at t = 10 s", "θ"),
-    "fig3_drift_p_phi": ("Fig. 3: drift on Ω_p (0.2 rad/s²), fault at t = 15 s", "φ"),
-    "fig4_drift_r_psi": ("Fig. 4: drift on Ω_r (0.2 rad/s²), fault at t = 21 s", "ψ"),
-    "fig5_zero_mx_psi": ("Fig. 5: M_x set to zero, fault at t = 10 s", "ψ"),
-    "fig6_drift_my_psi": ("Fig. 6: drift on M_y (0.2 |M_E|/s), fault at t = 12 s", "ψ"),
-    "fig7_zero_mz_psi": ("Fig. 7: M_z set to zero, fault at t = 26 s", "ψ"),
+    "fig2_bias_ax_theta": ("Fig. 2: bias on a_x (0.2 g), fault 10 s after take-off (t = 10 + 5 s)", "θ"),
+    "fig3_drift_p_phi": ("Fig. 3: drift on Ω_p (0.2 rad/s²), fault 15 s after take-off (t = 15 + 5 s)", "φ"),
+    "fig4_drift_r_psi": ("Fig. 4: drift on Ω_r (0.2 rad/s²), fault 21 s after take-off (t = 21 + 5 s)", "ψ"),
+    "fig5_zero_mx_psi": ("Fig. 5: M_x set to zero, fault 10 s after take-off (t = 10 + 5 s)", "ψ"),
+    "fig6_drift_my_psi": ("Fig. 6: drift on M_y (0.2 |M_E|/s), fault 12 s after take-off (t = 12 + 5 s)", "ψ"),
+    "fig7_zero_mz_psi": ("Fig. 7: M_z set to zero, fault 26 s after take-off (t = 26 + 5 s)", "ψ"),
 }
 
 

@@ -62,6 +62,8 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   P.bottomRightCorner<3, 3>().diagonal().setConstant(config_.initial_bias_sigma *
                                                      config_.initial_bias_sigma);
   ukf_.reset(x, P);
+  rest_.reset();
+  rest_pending_ = false;
   est_ = AttitudeEstimate{};
   est_.initialized = true;
   est_.t_ns = t_ns;
@@ -111,6 +113,9 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
   last_t_ns_ = s.t_ns;
   last_gyro_ = s.gyro;
+  rest_.reset();
+  rest_pending_ = false;
+  est_.at_rest = false;
   finish();
 }
 
@@ -177,6 +182,9 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   prior_to_body_ = earth_to_body(ukf_.state().q);
   est_.accel_predicted = prior_to_body_ * gravity_specific_force(config_.gravity);
   est_.mag_predicted = prior_to_body_ * est_.mag_reference;
+  const RestVerdict rest = rest_.add(s, config_, rest_window_);
+  if (rest != RestVerdict::kOpen) est_.at_rest = rest == RestVerdict::kStill;
+  rest_pending_ = rest == RestVerdict::kStill;
   return true;
 }
 
@@ -320,7 +328,36 @@ void AttitudeFilter::update() {
   if (pending_ == 4) ukf_.update(inn4_);
   if (pending_ == 3) ukf_.update(inn3_);
   pending_ = 0;
+  if (rest_pending_) zero_rate_update();
   finish();
+}
+
+// y = b + v: the bias is the state's linear tail, so this is the exact Kalman update,
+// and its cross-covariance also corrects the attitude the wrong bias has turned. v is
+// the sampling noise of the window's mean plus a rotation slower than rest_max_rate that
+// the test cannot see. Windows are taken as independent, so the bias σ at rest falls as
+// rest_max_rate/√n: a slow turn that lasted over many windows would be learned as bias,
+// at most rest_max_rate of it, and the magnetometer's heading then pulls it out again.
+void AttitudeFilter::zero_rate_update() {
+  rest_pending_ = false;
+  const Vec3 b = ukf_.state().b;
+  auto h = [&](const VecM<6>& d) { return Vec3(b + d.tail<3>()); };
+  Mat3 R = Mat3::Zero();
+  R.diagonal() = rest_window_.gyro_mean_var.array() + config_.rest_max_rate * config_.rest_max_rate;
+  inn3_ = ukf_.innovation_local<3>(h, rest_window_.gyro_mean, R);
+  if (!ukf_.update(inn3_)) return;
+  ++counters_.rest_updates;
+  // At rest the specific force is gravity: a prefilter left behind by more than a still
+  // window allows (the lag 2τ·δb of a wrong bias, at start-up) restarts from the window's
+  // mean; one that agrees keeps its state, which a slow start of motion late in the window
+  // would otherwise corrupt.
+  if (config_.accel_filter_time_constant > 0.0) {
+    const Mat3 to_strapdown = body_to_earth(strapdown_);
+    const Vec3 filtered = to_strapdown.transpose() * accel_lp2_;
+    const Vec3& mean = rest_window_.accel_mean;
+    if (std::atan2(filtered.cross(mean).norm(), filtered.dot(mean)) > rest_window_.accel_turn)
+      accel_lp1_ = accel_lp2_ = to_strapdown * mean;
+  }
 }
 
 void AttitudeFilter::finish() {

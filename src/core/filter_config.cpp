@@ -69,6 +69,12 @@ std::vector<ConfigIssue> validate(const FilterConfig& c, const std::string& pref
     check.fail("initial_heading_sigma", "must be in (0, pi]", c.initial_heading_sigma);
   check.positive("initial_bias_sigma", c.initial_bias_sigma);
   check.positive("max_sample_gap", c.max_sample_gap);
+  // A window needs two samples at any rate the daemon takes; beyond a minute the update
+  // would come too late to matter and a slow drift of the board would blur its mean.
+  check.closed("rest_window", c.rest_window, 0.0, 60.0, "[0, 60] s");
+  check.positive("rest_gyro_std", c.rest_gyro_std);
+  check.positive("rest_accel_std", c.rest_accel_std);
+  check.positive("rest_max_rate", c.rest_max_rate);
   // Surface gravity spans 9.78 (equator) to 9.83 (poles); outside [9.7, 9.9] the value
   // is a unit mistake (g instead of m/s²) or a typo, not a location.
   check.closed("gravity", c.gravity, 9.7, 9.9, "[9.7, 9.9] m/s^2");

@@ -168,6 +168,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
       else
         step_duplex_like(s);
     }
+    restart_offsets_on_motion();
     update_offsets();
     update_biases();
     learn_alignment();

@@ -57,7 +57,8 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   // the filter's prefiltered, de-weighted input (eq. 34).
   const Vec3 ra = s.accel - e.accel_predicted;
   c.accel_res = c.res_valid ? Vec3(c.accel_res + a_res * (ra - c.accel_res)) : ra;
-  if (!c.res_valid) c.accel_base = c.accel_res;
+  c.accel_raw = c.res_valid ? Vec3(c.accel_raw + a_res * (s.accel - c.accel_raw)) : s.accel;
+  if (!c.res_valid) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
   c.res_valid = true;
 
   // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
@@ -114,7 +115,7 @@ void FaultTolerantVoter::update_offsets() {
   for (int z = 0; z < 3; ++z) {
     const Sensor s = static_cast<Sensor>(z);
     const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
-    if (a.state != MonitorState::kNormal || !a.agreeing) continue;
+    if (a.state != MonitorState::kNormal) continue;
     const std::uint8_t m = base & static_cast<std::uint8_t>(~a.faulty);
     int n = 0;
     Vec3 mean = Vec3::Zero();
@@ -157,6 +158,22 @@ void FaultTolerantVoter::update_offsets() {
   for (int i = 0; i < imu_count_; ++i)
     if (base >> i & 1)
       ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
+}
+
+// When a vehicle that stood still starts to move, its motors have started: their
+// currents add each unit's own field (a few µT at hover, ∝ thrust^1.5) and the rotors'
+// vibration, so the static differences learned at rest no longer hold. They are learned
+// afresh (a running mean again) rather than waited out with offset_time_constant, in
+// which the step would cross the magnetometer's alert threshold or leave the offsets
+// frozen just above its clear threshold.
+void FaultTolerantVoter::restart_offsets_on_motion() {
+  const std::uint8_t usable = usable_mask();
+  bool still = usable != 0;
+  for (int i = 0; i < imu_count_; ++i)
+    if (usable >> i & 1) still = still && ch_[static_cast<std::size_t>(i)].frame.estimate.at_rest;
+  if (at_rest_ && !still)
+    for (int i = 0; i < imu_count_; ++i) ch_[static_cast<std::size_t>(i)].offset_age = 0.0;
+  at_rest_ = still;
 }
 
 double FaultTolerantVoter::departure(Sensor s, int i) const {

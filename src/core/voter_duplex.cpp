@@ -22,6 +22,28 @@ int lowest_bit(std::uint8_t m) {
 
 }  // namespace
 
+// With two candidates, each one's change along the direction in which the two part;
+// with more, each one's own change (eqs. 32-35).
+std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
+    const std::array<Vec3, kMaxImus>& delta, std::uint8_t active) const {
+  std::array<double, kMaxImus> st{};
+  if (std::popcount(active) == 2) {
+    const int i0 = lowest_bit(active),
+              i1 = lowest_bit(static_cast<std::uint8_t>(active & (active - 1)));
+    const Vec3 apart = delta[static_cast<std::size_t>(i0)] - delta[static_cast<std::size_t>(i1)];
+    const double n = apart.norm();
+    for (int i : {i0, i1})
+      st[static_cast<std::size_t>(i)] =
+          n > 1e-12 ? std::abs(delta[static_cast<std::size_t>(i)].dot(apart) / n)
+                    : delta[static_cast<std::size_t>(i)].norm();
+  } else {
+    for (int i = 0; i < imu_count_; ++i)
+      if (active >> i & 1)
+        st[static_cast<std::size_t>(i)] = delta[static_cast<std::size_t>(i)].norm();
+  }
+  return st;
+}
+
 void FaultTolerantVoter::step_duplex_like(Sensor s) {
   const int z = static_cast<int>(s);
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
@@ -68,27 +90,32 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   // IMUs last agreed; with two candidates, its component along the direction in
   // which their residuals part, so a change common to both (linear acceleration,
   // a common magnetic disturbance) counts against neither.
-  std::array<Vec3, kMaxImus> delta{};
+  std::array<Vec3, kMaxImus> delta;
+  delta.fill(Vec3::Zero());
   for (int i = 0; i < imu_count_; ++i) {
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     delta[static_cast<std::size_t>(i)] = s == Sensor::kAccel ? Vec3(c.accel_res - c.accel_base)
                                          : s == Sensor::kMag ? Vec3(c.mag_res - c.mag_base)
                                                              : c.gyro_res;
   }
-  a.statistic = {};
-  if (n_active == 2) {
-    const int i0 = lowest_bit(active),
-              i1 = lowest_bit(static_cast<std::uint8_t>(active & (active - 1)));
-    const Vec3 apart = delta[static_cast<std::size_t>(i0)] - delta[static_cast<std::size_t>(i1)];
-    const double n = apart.norm();
-    for (int i : {i0, i1})
-      a.statistic[static_cast<std::size_t>(i)] =
-          n > 1e-12 ? std::abs(delta[static_cast<std::size_t>(i)].dot(apart) / n)
-                    : delta[static_cast<std::size_t>(i)].norm();
-  } else {
+  a.statistic = isolation_statistics(delta, active);
+  if (s == Sensor::kAccel) {
+    // Eq. 4's model, gravity alone, fails in a multirotor's manoeuvre: banked, its
+    // accelerometer still reads along the thrust axis, so a healthy IMU's residual
+    // changes by g·Δφ (≈ 6 m/s² per s in the paper's roll doublet) and no IMU vouches.
+    // The rigid body's own model, a specific force that keeps its body direction, fails
+    // the other way (a vehicle turned by hand). An IMU counts against itself only as far
+    // as neither model explains its reading, and one that either explains vouches.
+    std::array<Vec3, kMaxImus> raw;
+    raw.fill(Vec3::Zero());
+    for (int i = 0; i < imu_count_; ++i) {
+      const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      raw[static_cast<std::size_t>(i)] = c.accel_raw - c.accel_raw_base;
+    }
+    const std::array<double, kMaxImus> rigid = isolation_statistics(raw, active);
     for (int i = 0; i < imu_count_; ++i)
-      if (active >> i & 1)
-        a.statistic[static_cast<std::size_t>(i)] = delta[static_cast<std::size_t>(i)].norm();
+      a.statistic[static_cast<std::size_t>(i)] =
+          std::min(a.statistic[static_cast<std::size_t>(i)], rigid[static_cast<std::size_t>(i)]);
   }
 
   // Baselines follow while the IMUs agree; they freeze the moment they part.
@@ -98,7 +125,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     for (int i = 0; i < imu_count_; ++i) {
       detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       if (!(active >> i & 1)) continue;
-      if (s == Sensor::kAccel) c.accel_base = c.accel_res;
+      if (s == Sensor::kAccel) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
       if (s == Sensor::kMag) c.mag_base = c.mag_res;
     }
   }

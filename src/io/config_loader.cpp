@@ -31,6 +31,10 @@ void bind(MapBinder& m, FilterConfig& c) {
   m.field("initial_heading_sigma", c.initial_heading_sigma);
   m.field("initial_bias_sigma", c.initial_bias_sigma);
   m.field("max_sample_gap", c.max_sample_gap);
+  m.field("rest_window", c.rest_window);
+  m.field("rest_gyro_std", c.rest_gyro_std);
+  m.field("rest_accel_std", c.rest_accel_std);
+  m.field("rest_max_rate", c.rest_max_rate);
   m.field("gravity", c.gravity);
 }
 

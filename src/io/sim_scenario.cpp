@@ -212,10 +212,15 @@ class Reader {
             s_.profile.jitter_deg < 0.0) {
           error(kv.second.Mark(), "profile.jitter", "must be >= 0 deg rms");
         }
+      } else if (key == "ground_time") {
+        if (read_double(kv.second, "profile.ground_time", s_.profile.ground_time) &&
+            s_.profile.ground_time < 0.0) {
+          error(kv.second.Mark(), "profile.ground_time", "must be >= 0 s");
+        }
       } else if (key == "setpoints") {
         read_setpoints(kv.second);
       } else {
-        unknown(kv.first, "profile", "type, jitter, setpoints");
+        unknown(kv.first, "profile", "type, jitter, ground_time, setpoints");
       }
     }
   }
@@ -442,6 +447,7 @@ std::string sim_scenario_to_yaml(const sim::Scenario& in) {
   o << "duration: " << num(s.duration) << "  # s\n";
   o << "profile:\n  type: " << sim::to_string(s.profile.kind) << "\n";
   o << "  jitter: " << num(s.profile.jitter_deg) << "  # deg rms\n";
+  o << "  ground_time: " << num(s.profile.ground_time) << "  # s standing before take-off\n";
   if (!s.profile.setpoints.empty()) {
     o << "  setpoints:  # deg, deg/s\n";
     for (const auto& p : s.profile.setpoints) {

@@ -1,6 +1,7 @@
 // Built-in profiles and the quintic Hermite curves they are made of.
 #include "ftimu/sim/profile.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -104,6 +105,13 @@ double profile_default_duration(const ProfileSpec& p) {
   return 40.0;
 }
 
+// Built-in flights start as real ones do, standing still with motors off: an autopilot
+// calibrates its gyros then and arms only at rest (ArduPilot at boot, PX4 when disarmed).
+// A user's setpoint profile starts in the air unless asked, as it always did.
+double profile_default_ground_time(ProfileKind k) {
+  return k == ProfileKind::setpoints ? 0.0 : 5.0;
+}
+
 // Jitter and gusts: the paper's flights were flown by a pilot outdoors, so even
 // "hover" is never perfectly still; a user's setpoint profile gets none unless asked.
 double profile_default_jitter(ProfileKind k) {
@@ -179,7 +187,9 @@ std::array<std::vector<Knot>, 3> setpoint_knots(const std::vector<Setpoint>& sp)
   return axes;
 }
 
-AttitudeProfile::AttitudeProfile(const ProfileSpec& spec, std::uint64_t seed) {
+AttitudeProfile::AttitudeProfile(const ProfileSpec& spec, std::uint64_t seed)
+    : ground_time_(std::max(0.0, spec.ground_time < 0.0 ? profile_default_ground_time(spec.kind)
+                                                        : spec.ground_time)) {
   auto knots = spec.kind == ProfileKind::setpoints ? setpoint_knots(spec.setpoints)
                                                    : builtin_knots(spec.kind);
   for (std::size_t i = 0; i < 3; ++i) axes_[i] = AxisCurve(std::move(knots[i]));
@@ -198,17 +208,44 @@ AttitudeProfile::AttitudeProfile(const ProfileSpec& spec, std::uint64_t seed) {
   }
 }
 
+namespace {
+// 0 → 1 over [0, 1] with zero slope at both ends (C¹), and its derivative.
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+double smoothstep_rate(double x) {
+  return x <= 0.0 || x >= 1.0 ? 0.0 : 6.0 * x * (1.0 - x);
+}
+}  // namespace
+
 AttitudeState AttitudeProfile::evaluate(double t) const {
+  AttitudeState a;
+  const bool on_ground = t < ground_time_;
+  // Time since take-off; on the ground the attitude is the curves' at take-off, still.
+  const double tau = on_ground ? 0.0 : t - ground_time_;
+  // The jitter (pilot and controller corrections) grows in after a take-off from the
+  // ground, its weight w(τ) and ẇ entering the rates, so attitude and rates stay smooth.
+  double w = 1.0, w_rate = 0.0;
+  if (ground_time_ > 0.0) {
+    w = on_ground ? 0.0 : smoothstep(tau / kJitterRampTime);
+    w_rate = on_ground ? 0.0 : smoothstep_rate(tau / kJitterRampTime) / kJitterRampTime;
+  }
   double e[3], ed[3];
   for (std::size_t i = 0; i < 3; ++i) {
-    axes_[i].evaluate(t, e[i], ed[i]);
+    axes_[i].evaluate(tau, e[i], ed[i]);
+    if (on_ground) ed[i] = 0.0;
     for (const Sine& s : jitter_[i]) {
-      const double arg = s.omega * t + s.phase;
-      e[i] += s.amplitude * std::sin(arg);
-      ed[i] += s.amplitude * s.omega * std::cos(arg);
+      const double arg = s.omega * tau + s.phase;
+      e[i] += w * s.amplitude * std::sin(arg);
+      ed[i] += w * s.amplitude * s.omega * std::cos(arg) + w_rate * s.amplitude * std::sin(arg);
     }
   }
-  AttitudeState a;
+  if (on_ground) {
+    a.on_ground = true;
+    const double spool = std::min(kSpoolUpTime, ground_time_);
+    a.rotor = smoothstep((t - (ground_time_ - spool)) / spool);
+  }
   a.euler = Vec3(e[0], e[1], e[2]);
   a.q = quat_from_euler_zyx(e[0], e[1], e[2]);
   // ZYX Euler kinematics: ω_B = [φ̇ − ψ̇ sθ; θ̇ cφ + ψ̇ sφ cθ; −θ̇ sφ + ψ̇ cφ cθ].

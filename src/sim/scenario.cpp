@@ -8,7 +8,9 @@
 namespace ftimu::sim {
 
 Scenario resolve(Scenario s) {
-  if (s.duration < 0.0) s.duration = profile_default_duration(s.profile);
+  if (s.profile.ground_time < 0.0)
+    s.profile.ground_time = profile_default_ground_time(s.profile.kind);
+  if (s.duration < 0.0) s.duration = s.profile.ground_time + profile_default_duration(s.profile);
   if (s.profile.jitter_deg < 0.0) s.profile.jitter_deg = profile_default_jitter(s.profile.kind);
   if (s.wind.gust < 0.0) s.wind.gust = profile_default_gust(s.profile.kind);
   return s;
@@ -87,6 +89,9 @@ std::vector<ScenarioIssue> validate(const Scenario& in) {
   if (!(s.rate >= 1.0 && s.rate <= 10000.0)) out.push_back({"rate", "must be in [1, 10000] Hz"});
   if (!(s.duration <= 86400.0) || (s.duration >= 0.0 && s.duration * s.rate < 1.0)) {
     out.push_back({"duration", "must be at least one sample period and at most 86400 s"});
+  }
+  if (!std::isfinite(s.profile.ground_time) || s.profile.ground_time > 3600.0) {
+    out.push_back({"profile.ground_time", "must be at most 3600 s"});
   }
   if (!std::isfinite(s.profile.jitter_deg) || s.profile.jitter_deg > 10.0) {
     out.push_back({"profile.jitter", "must be at most 10 deg rms"});

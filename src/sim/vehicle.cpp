@@ -31,6 +31,13 @@ Vec3 Vehicle::wind(double t) const {
 Forces Vehicle::forces(double t, const VehicleState& s, const AttitudeState& a) const {
   Forces f;
   f.wind = wind(t);
+  if (a.on_ground) {
+    // Standing: the ground carries what the rotors do not, so the vehicle does not move
+    // (v̇ = 0 in step()), and the specific force is gravity's reaction.
+    f.thrust = g_ * a.rotor * a.rotor;  // thrust ∝ ω²
+    f.specific_force = earth_to_body(a.q) * Vec3(0.0, 0.0, -g_);
+    return f;
+  }
   const Mat3 r = body_to_earth(a.q);
   const Vec3 v_air_b = r.transpose() * (s.velocity - f.wind);
   const Vec3 drag_b(-p_.drag * v_air_b.x(), -p_.drag * v_air_b.y(), 0.0);

@@ -140,9 +140,11 @@ sim::Scenario scenario(sim::ProfileKind kind, std::uint64_t seed) {
   return sim::resolve(s);
 }
 
-// Fault times spread over the paper profile's 40 s, manoeuvres (5-11, 15-21, 25-33 s) included.
+// Fault times spread over the paper profile's 40 s in the air, manoeuvres (5-11, 15-21,
+// 25-33 s after take-off) included; the flight stands on the ground before (ground_time).
+const double kTakeOff = scenario(sim::ProfileKind::paper, 1).profile.ground_time;
 double fault_time(int k, int n) {
-  return n <= 1 ? 10.0 : 6.0 + 28.0 * k / (n - 1);
+  return kTakeOff + (n <= 1 ? 10.0 : 6.0 + 28.0 * k / (n - 1));
 }
 
 // Runs `jobs` on `threads` threads, with a progress bar on stderr.
@@ -395,7 +397,7 @@ int main(int argc, char** argv) {
       jobs.push_back([&, f] {
         bench::RunSpec spec;
         spec.scenario = scenario(sim::ProfileKind::paper, seed0 + 500);
-        spec.t_fault = figs[f].t;
+        spec.t_fault = kTakeOff + figs[f].t;
         spec.faulty_mask = 0x2;
         spec.trace_angle = figs[f].angle;
         spec.scenario.faults.push_back(

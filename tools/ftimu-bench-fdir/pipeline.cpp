@@ -31,6 +31,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   if (record)
     for (auto& v : *record) v.reserve(static_cast<std::size_t>(flight.sample_count()) + 1);
   const std::uint8_t duplex_faulty = spec.faulty_mask & 0x3;
+  const double warmup = spec.scenario.profile.ground_time + spec.warmup;
   while (flight.next(step)) {
     for (int i = 0; i < n; ++i) {
       if (!step.imu[static_cast<std::size_t>(i)]) continue;
@@ -53,15 +54,20 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++mr.alerts;
           if (trace_mode == m) {
             const FaultTolerantVoter& vv = *voters[static_cast<std::size_t>(m)];
+            const sim::FaultSpec* fault =
+                spec.scenario.faults.empty() ? nullptr : &spec.scenario.faults.front();
             const Sensor es = e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor;
             std::fprintf(
                 stderr,
-                "TRACE seed %llu prof %d tf %.2f mask %d | t %.3f s%d %d->%d imu %d d=%.4f "
-                "st=[%.4f %.4f %.4f]\n",
+                "TRACE seed %llu prof %d tf %.2f mask %d %s.%s.%s | t %.3f s%d %d->%d imu %d "
+                "d=%.4f st=[%.4f %.4f %.4f]\n",
                 static_cast<unsigned long long>(spec.scenario.seed),
-                static_cast<int>(spec.scenario.profile.kind), spec.t_fault, spec.faulty_mask, t,
-                static_cast<int>(e.sensor), static_cast<int>(e.from), static_cast<int>(e.to), e.imu,
-                vv.disagreement(es), vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),
+                static_cast<int>(spec.scenario.profile.kind), spec.t_fault, spec.faulty_mask,
+                fault ? sim::to_string(fault->sensor) : "-",
+                fault ? sim::to_string(fault->axis) : "-",
+                fault ? sim::to_string(fault->type) : "-", t, static_cast<int>(e.sensor),
+                static_cast<int>(e.from), static_cast<int>(e.to), e.imu, vv.disagreement(es),
+                vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),
                 vv.isolation_statistic(es, 2));
           }
         }
@@ -72,7 +78,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
         if (!after && (v.faulty_mask || v.status != OutputStatus::kOk)) mr.early = true;
         for (MonitorState st : v.states)
           mr.undecidable = mr.undecidable || st == MonitorState::kUndecidable;
-        if (t > spec.warmup && v.status == OutputStatus::kNoValidOutput) mr.no_output = true;
+        if (t > warmup && v.status == OutputStatus::kNoValidOutput) mr.no_output = true;
         if (after && faulty && mr.t_isolated < 0.0 && (v.faulty_mask & faulty) == faulty)
           mr.t_isolated = t - spec.t_fault;
         mr.final_source = static_cast<int>(v.source);
@@ -84,7 +90,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
             if (e > mr.e_max) mr.e_max = e, mr.e_axis = a;
           }
         }
-        if (t > spec.warmup && (after || spec.t_fault > 1e8)) {
+        if (t > warmup && (after || spec.t_fault > 1e8)) {
           const double e = angle_between(v.q, step.truth.q);
           mr.err_max = std::max(mr.err_max, e);
           mr.err_sq += e * e;

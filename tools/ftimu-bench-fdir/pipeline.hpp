@@ -49,7 +49,7 @@ struct RunSpec {
   double t_fault = 1e9;          // s; 1e9: fault-free
   std::uint8_t faulty_mask = 0;  // IMUs (bit 0 = IMU 1) the faults act on
   int trace_angle = -1;          // ≥ 0: record a Trace of this angle (duplex)
-  double warmup = 2.0;           // s excluded from the error against truth
+  double warmup = 2.0;           // s after take-off excluded from the error against truth
 };
 
 RunResult run_flight(const RunSpec& spec, const ftimu::Config& config, const Reference* ref,

@@ -27,6 +27,10 @@
 //   same as two sequential updates for a linear-Gaussian model at half the cost.
 // - Outlier-robust: when an innovation's NIS exceeds its χ² gate the noise is
 //   inflated until it sits on the gate, so a shock bends the estimate, not breaks it.
+// - Zero-rate update: in every still window (rest_detector.hpp) the mean gyro reading is
+//   fused as a measurement of the bias, σ² = its sampling variance + rest_max_rate², and
+//   the accelerometer prefilter restarts from the window's mean (at rest the specific
+//   force is gravity, so the lag a wrong bias put into it is dropped, not waited out).
 #pragma once
 
 #include <cstdint>
@@ -34,6 +38,7 @@
 #include "ftimu/core/attitude_model.hpp"
 #include "ftimu/core/filter_config.hpp"
 #include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/rest_detector.hpp"
 #include "ftimu/core/ukf.hpp"
 
 namespace ftimu {
@@ -68,6 +73,7 @@ struct AttitudeEstimate {
   double mag_noise_scale = 1.0;
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
+  bool at_rest = false;         // the last stillness window was still (rest_detector.hpp)
 
   // Roll, pitch, yaw of q, rad: on demand, since the step itself and the voter never
   // need them (three libm calls a step).
@@ -82,7 +88,8 @@ struct AttitudeFilterCounters {
   std::uint32_t bad_samples = 0;      // non-finite gyro (dropped)
   std::uint32_t mag_rejected = 0;
   std::uint32_t mag_relearned = 0;
-  std::uint32_t accel_gated = 0;  // accelerometer innovations beyond the gate
+  std::uint32_t accel_gated = 0;   // accelerometer innovations beyond the gate
+  std::uint32_t rest_updates = 0;  // zero-rate updates of the gyro bias (still windows)
   UkfHealth ukf;
 };
 
@@ -119,6 +126,7 @@ class AttitudeFilter {
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
   void finish();                                // fills the a-posteriori fields of est_
+  void zero_rate_update();                      // fuses rest_window_: true rate = 0
 
   FilterConfig config_;
   AttitudeUkf ukf_;
@@ -141,6 +149,10 @@ class AttitudeFilter {
   Innovation<6, 4> inn4_;
   Innovation<6, 3> inn3_;
   int pending_ = 0;  // 0 none, 3 accelerometer only, 4 accelerometer + heading
+
+  RestDetector rest_;
+  RestWindow rest_window_;  // the still window closed by the last predict()
+  bool rest_pending_ = false;
 };
 
 }  // namespace ftimu

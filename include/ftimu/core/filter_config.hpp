@@ -57,7 +57,19 @@ struct FilterConfig {
   double initial_bias_sigma = 0.05;    // rad/s: gyro bias σ at start (uncalibrated MEMS:
                                        // zero-rate tolerance up to ±5 °/s = 0.09 rad/s).
   double max_sample_gap = 0.25;        // s: a longer gap re-initialises the filter.
-  double gravity = 9.80665;            // m/s²: local gravity magnitude.
+
+  // Zero-rate update (rest_detector.hpp): while the vehicle stands still the mean gyro
+  // reading is the bias, fused as a measurement of it (a flight stack's gyro calibration
+  // before arming, done continuously). Thresholds sit several times above a still
+  // board's noise (MPU-9250: 0.02 m/s², 0.0012 rad/s; the BROAD recordings' IMU 0.07 m/s²,
+  // 0.0018 rad/s) and below what running rotors shake into it (a few tenths of m/s²).
+  double rest_window = 0.5;      // s: length of one stillness test; 0: no zero-rate update.
+  double rest_gyro_std = 0.01;   // rad/s: largest per-axis gyro σ within a still window.
+  double rest_accel_std = 0.2;   // m/s²: largest per-axis accelerometer σ within a still window.
+  double rest_max_rate = 0.005;  // rad/s: the slowest rotation the test need not see; the σ
+                                 // of "true rate = 0" and, times rest_window, the turn of
+                                 // gravity or field allowed between two windows.
+  double gravity = 9.80665;      // m/s²: local gravity magnitude.
   bool operator==(const FilterConfig&) const = default;
 };
 

@@ -107,9 +107,12 @@ class FaultTolerantVoter {
   void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
   void update_links(const AlignedFrames& frames);
   void update_offsets();
+  void restart_offsets_on_motion();
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
-  void step_triplex(Sensor s);      // hardware voting
+  std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
+                                                    std::uint8_t active) const;
+  void step_triplex(Sensor s);  // hardware voting
   void update_biases();
   void learn_alignment();
   void publish();
@@ -131,6 +134,7 @@ class FaultTolerantVoter {
   FdirConfig config_;
   std::int64_t t_ns_ = 0;
   std::int64_t started_ns_ = -1;  // first set with every IMU's filter initialised
+  bool at_rest_ = false;          // every usable IMU's filter says still (motors off)
   bool in_startup() const;
   std::array<detail::ImuChannel, kMaxImus> ch_{};
   std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag

@@ -61,6 +61,10 @@ struct ImuChannel {
   // last moment the IMUs agreed.
   Vec3 accel_res = Vec3::Zero();
   Vec3 accel_base = Vec3::Zero();
+  // The raw specific force, same low-pass and baseline: the rigid-body model of a
+  // multirotor, whose specific force stays along its thrust axis whatever its tilt.
+  Vec3 accel_raw = Vec3::Zero();
+  Vec3 accel_raw_base = Vec3::Zero();
   Vec3 mag_res = Vec3::Zero();  // fraction of |M_E|
   Vec3 mag_base = Vec3::Zero();
   bool res_valid = false;

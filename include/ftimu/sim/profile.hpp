@@ -56,11 +56,20 @@ std::optional<ProfileKind> profile_kind_from_string(const std::string& s);
 struct ProfileSpec {
   ProfileKind kind = ProfileKind::paper;
   double jitter_deg = -1.0;  // rms of the attitude jitter per axis, deg; < 0: the profile's default
+  // s standing still on the ground before take-off, motors off but for the last
+  // kSpoolUpTime; the profile's curves start at take-off. < 0: the profile's default.
+  double ground_time = -1.0;
   std::vector<Setpoint> setpoints;  // kind == setpoints only
 };
 
+// Rotor spool-up on the ground before take-off, s (or the whole ground time if shorter).
+inline constexpr double kSpoolUpTime = 1.0;
+// After a take-off from the ground the jitter grows in smoothly over this time, s.
+inline constexpr double kJitterRampTime = 2.0;
+
 // Nominal duration and defaults of a profile (resolved into the scenario).
-double profile_default_duration(const ProfileSpec& p);  // s
+double profile_default_duration(const ProfileSpec& p);  // s, airborne part (after ground_time)
+double profile_default_ground_time(ProfileKind k);      // s
 double profile_default_jitter(ProfileKind k);           // deg rms
 double profile_default_gust(ProfileKind k);             // m/s rms
 
@@ -69,13 +78,16 @@ struct AttitudeState {
   Quat q = Quat::Identity();  // body to NED
   Vec3 rates = Vec3::Zero();  // body rates p, q, r, rad/s
   Vec3 euler = Vec3::Zero();  // roll, pitch, yaw (yaw not wrapped), rad
+  bool on_ground = false;     // standing before take-off: the ground carries the weight
+  double rotor = 1.0;         // rotor speed relative to hover while on the ground (0: off)
 };
 
 class AttitudeProfile {
  public:
   // `seed` draws the jitter's frequencies and phases (its own stream).
   AttitudeProfile(const ProfileSpec& spec, std::uint64_t seed);
-  AttitudeState evaluate(double t) const;
+  AttitudeState evaluate(double t) const;  // t from the start, ground time included
+  double ground_time() const { return ground_time_; }
   // The knots of roll, pitch, yaw (for tests and plots).
   const AxisCurve& axis(int i) const { return axes_[static_cast<std::size_t>(i)]; }
 
@@ -86,6 +98,7 @@ class AttitudeProfile {
     double phase = 0.0;      // rad
   };
   static constexpr int kSines = 3;
+  double ground_time_ = 0.0;
   std::array<AxisCurve, 3> axes_;
   std::array<std::array<Sine, kSines>, 3> jitter_{};
 };

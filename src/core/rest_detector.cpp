@@ -1,0 +1,94 @@
+#include "ftimu/core/rest_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftimu {
+namespace {
+
+double angle_between_vectors(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+}  // namespace
+
+void RestDetector::Moments::add(const Vec3& v) {
+  if (n == 0) shift = v;
+  const Vec3 d = v - shift;
+  sum += d;
+  sum_sq += d.cwiseProduct(d);
+  ++n;
+}
+
+Vec3 RestDetector::Moments::variance() const {
+  const Vec3 m = sum / n;
+  return (sum_sq / n - m.cwiseProduct(m)).cwiseMax(0.0);
+}
+
+void RestDetector::reset() {
+  started_ = false;
+  gyro_ = accel_ = mag_ = Moments{};
+  previous_ = Summary{};
+}
+
+RestVerdict RestDetector::add(const ImuSample& s, const FilterConfig& config, RestWindow& out) {
+  if (config.rest_window <= 0.0) return RestVerdict::kMoving;
+  if (!s.gyro.allFinite() || !s.accel.allFinite()) {
+    reset();  // a broken sample says nothing about stillness: start over
+    return RestVerdict::kMoving;
+  }
+  if (!started_) {
+    started_ = true;
+    start_ns_ = s.t_ns;
+  }
+  gyro_.add(s.gyro);
+  accel_.add(s.accel);
+  if (s.mag_valid && s.mag.allFinite()) mag_.add(s.mag);
+  if (s.t_ns - start_ns_ < seconds_to_ns(config.rest_window)) return RestVerdict::kOpen;
+  const bool still = close(config, out);
+  started_ = false;
+  gyro_ = accel_ = mag_ = Moments{};
+  return still ? RestVerdict::kStill : RestVerdict::kMoving;
+}
+
+bool RestDetector::close(const FilterConfig& config, RestWindow& out) {
+  Summary now;
+  const Vec3 gyro_var = gyro_.variance(), accel_var = accel_.variance();
+  const double gyro_limit = config.rest_gyro_std * config.rest_gyro_std;
+  const double accel_limit = config.rest_accel_std * config.rest_accel_std;
+  const Vec3 accel_mean = accel_.mean();
+  now.quiet = gyro_.n >= 2 && gyro_var.maxCoeff() < gyro_limit &&
+              accel_var.maxCoeff() < accel_limit && accel_mean.norm() > 0.0;
+  if (now.quiet) {
+    now.accel_dir = accel_mean.normalized();
+    now.accel_noise = std::sqrt(accel_var.sum() / accel_.n) / accel_mean.norm();
+    const Vec3 mag_mean = mag_.n >= 2 ? mag_.mean() : Vec3::Zero();
+    now.has_mag = mag_mean.norm() > 0.0;
+    if (now.has_mag) {
+      now.mag_dir = mag_mean.normalized();
+      now.mag_noise = std::sqrt(mag_.variance().sum() / mag_.n) / mag_mean.norm();
+    }
+  }
+  // Still: this window and the one before are quiet, and neither gravity nor the field
+  // turned between them by more than the rotation allowed plus three σ of the two means.
+  bool still = now.quiet && previous_.quiet;
+  if (still) {
+    const double turn = config.rest_max_rate * config.rest_window;
+    auto within = [&](const Vec3& a, const Vec3& b, double noise_a, double noise_b) {
+      return angle_between_vectors(a, b) <= turn + 3.0 * std::hypot(noise_a, noise_b);
+    };
+    still = within(now.accel_dir, previous_.accel_dir, now.accel_noise, previous_.accel_noise);
+    if (still && now.has_mag && previous_.has_mag)
+      still = within(now.mag_dir, previous_.mag_dir, now.mag_noise, previous_.mag_noise);
+  }
+  if (still) {
+    out.gyro_mean = gyro_.mean();
+    out.gyro_mean_var = gyro_var / gyro_.n;
+    out.accel_mean = accel_mean;
+    out.accel_turn = config.rest_max_rate * config.rest_window + 3.0 * now.accel_noise;
+  }
+  previous_ = now;
+  return still;
+}
+
+}  // namespace ftimu
