@@ -355,7 +355,7 @@ void AttitudeFilter::zero_rate_update() {
     const Mat3 to_strapdown = body_to_earth(strapdown_);
     const Vec3 filtered = to_strapdown.transpose() * accel_lp2_;
     const Vec3& mean = rest_window_.accel_mean;
-    if (std::atan2(filtered.cross(mean).norm(), filtered.dot(mean)) > rest_window_.accel_turn)
+    if (angle_between(filtered, mean) > rest_window_.accel_turn)
       accel_lp1_ = accel_lp2_ = to_strapdown * mean;
   }
 }

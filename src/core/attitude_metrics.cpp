@@ -26,7 +26,7 @@ double mean_square(const std::vector<Quat>& d, double offset) {
 double inclination_error(const Quat& estimate, const Quat& reference) {
   const Vec3 up_est = earth_to_body(estimate) * Vec3::UnitZ();
   const Vec3 up_ref = earth_to_body(reference) * Vec3::UnitZ();
-  return std::atan2(up_est.cross(up_ref).norm(), up_est.dot(up_ref));
+  return angle_between(up_est, up_ref);
 }
 
 HeadingFreeError heading_free_error(const std::vector<Quat>& estimate,

@@ -4,14 +4,6 @@
 #include <cmath>
 
 namespace ftimu {
-namespace {
-
-double angle_between_vectors(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-}  // namespace
-
 void RestDetector::Moments::add(const Vec3& v) {
   if (n == 0) shift = v;
   const Vec3 d = v - shift;
@@ -75,7 +67,7 @@ bool RestDetector::close(const FilterConfig& config, RestWindow& out) {
   if (still) {
     const double turn = config.rest_max_rate * config.rest_window;
     auto within = [&](const Vec3& a, const Vec3& b, double noise_a, double noise_b) {
-      return angle_between_vectors(a, b) <= turn + 3.0 * std::hypot(noise_a, noise_b);
+      return angle_between(a, b) <= turn + 3.0 * std::hypot(noise_a, noise_b);
     };
     still = within(now.accel_dir, previous_.accel_dir, now.accel_noise, previous_.accel_noise);
     if (still && now.has_mag && previous_.has_mag)

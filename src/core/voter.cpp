@@ -87,7 +87,7 @@ bool FaultTolerantVoter::readmittable(int i) const {
     if (j == i || !(h >> j & 1)) continue;
     const Vec3 down_j =
         earth_to_body(ch_[static_cast<std::size_t>(j)].frame.estimate.q) * Vec3::UnitZ();
-    const double tilt = std::atan2(down_i.cross(down_j).norm(), down_i.dot(down_j));
+    const double tilt = angle_between(down_i, down_j);
     if (tilt > config_.output.readmit_attitude) return false;
   }
   return true;

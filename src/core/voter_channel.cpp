@@ -103,8 +103,10 @@ void FaultTolerantVoter::update_biases() {
 
 // The static difference of healthy IMUs of the same type (scale factor, bias,
 // mounting: a few tenths of m/s² and a few % of |M_E| for MEMS parts) is learned
-// as each IMU's departure from their mean, while the automaton is Normal and
-// agreeing; a running mean at first, then a low-pass of offset_time_constant.
+// as each IMU's departure from their mean, while the automaton is Normal (also
+// between δ_Z2 and δ_Z1: a legitimate step of the difference, the motors starting, must
+// not freeze them there; a fault crosses δ_Z1 in well under offset_time_constant); a
+// running mean at first, then a low-pass of offset_time_constant.
 // Per sensor, over the IMUs that sensor's automaton compares (not isolated by it,
 // link up): a fault of another sensor of IMU i says nothing about this sensor of
 // IMU i, which that automaton keeps comparing, so its offset must stay on the same
@@ -164,8 +166,7 @@ void FaultTolerantVoter::update_offsets() {
 // currents add each unit's own field (a few µT at hover, ∝ thrust^1.5) and the rotors'
 // vibration, so the static differences learned at rest no longer hold. They are learned
 // afresh (a running mean again) rather than waited out with offset_time_constant, in
-// which the step would cross the magnetometer's alert threshold or leave the offsets
-// frozen just above its clear threshold.
+// which the step would cross the magnetometer's alert threshold.
 void FaultTolerantVoter::restart_offsets_on_motion() {
   const std::uint8_t usable = usable_mask();
   bool still = usable != 0;

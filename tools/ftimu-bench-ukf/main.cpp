@@ -19,6 +19,7 @@ std::vector<ftimu::ImuSample> make_stream(std::size_t n) {
   ftimu::sim::Scenario scenario;
   scenario.imus = 1;
   scenario.seed = 42;
+  scenario.profile.ground_time = 0.0;  // in the air from the first sample: the flying step
   ftimu::sim::Flight flight(scenario);
   std::vector<ftimu::ImuSample> out;
   ftimu::sim::FlightStep step;

@@ -28,7 +28,8 @@ constexpr double kSettleS = 20.0;
 
 void print_sim_flights(int seeds, const ftimu::FilterConfig& config) {
   std::printf(
-      "\n| simulated flights, IMU 1 | flights | RMS [°] | RMS after %.0f s [°] | max [°] | "
+      "\n| simulated flights, IMU 1 | flights | RMS [°] | RMS from %.0f s after take-off [°] | "
+      "max [°] | "
       "RMS, true bias at start [°] | max, true bias at start [°] |\n",
       kSettleS);
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");

@@ -20,6 +20,8 @@ SimFlightsResult evaluate_sim_flights(sim::ProfileKind kind, int seeds, int seed
     scenario.seed = static_cast<std::uint64_t>(seed0 + k);
     scenario.profile.kind = kind;
     sim::Flight flight(scenario);
+    // The error counts from take-off: standing still on the ground is the easy part.
+    const double take_off = flight.scenario().profile.ground_time;
     AttitudeFilter filter(config);
     sim::FlightStep step;
     while (flight.next(step)) {
@@ -28,12 +30,13 @@ SimFlightsResult evaluate_sim_flights(sim::ProfileKind kind, int seeds, int seed
       const AttitudeEstimate& e = filter.step(*step.imu[0]);
       if (starting && filter.initialized() && true_bias_at_start)
         filter.reset(step.imu[0]->t_ns, e.q, flight.imu_model(0).gyro_bias(), e.mag_reference);
-      if (!filter.initialized()) continue;
+      const double t = ns_to_seconds(step.truth.t_ns) - take_off;
+      if (!filter.initialized() || t < 0.0) continue;
       const double a = angle_between(filter.estimate().q, step.truth.q);
       sum2 += a * a;
       ++n;
       out.max_rad = std::max(out.max_rad, a);
-      if (ns_to_seconds(step.truth.t_ns) >= settle_s) {
+      if (t >= settle_s) {
         sum2_after += a * a;
         ++n_after;
       }

@@ -9,9 +9,9 @@ namespace ftimu::eval {
 
 struct SimFlightsResult {
   int flights = 0;
-  double rms_rad = 0.0;  // total attitude error, over every sample of every flight
+  double rms_rad = 0.0;  // total attitude error, over every sample from take-off on
   double max_rad = 0.0;
-  double rms_after_rad = 0.0;  // the same from `settle_s` into each flight on
+  double rms_after_rad = 0.0;  // the same from `settle_s` after take-off on
 };
 
 // `seeds` flights of `kind` (seeds seed0 + 1 .. seed0 + seeds), IMU 1 of each.

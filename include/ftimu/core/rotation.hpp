@@ -85,6 +85,13 @@ inline double angle_between(const Quat& a, const Quat& b) {
   return quat_log(a.conjugate() * b).norm();
 }
 
+// Angle between two directions (any non-zero lengths), rad in [0, π]: atan2 of the
+// cross and dot products keeps its digits near 0 and π, where acos of the cosine loses
+// half of them.
+inline double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
 // The rotation the fraction t of the way from a to b (unit quaternions) along the
 // shorter arc: Eigen's slerp, a ⊗ (a⁻¹ ⊗ b)^t, computed with quat_log and quat_exp,
 // whose series cover the small rotations the voter interpolates every step without
