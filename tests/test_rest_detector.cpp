@@ -72,6 +72,23 @@ TEST_CASE("rest detector: a shaking gyro is never rest", "[rest]") {
   CHECK(t.still == 0);
 }
 
+TEST_CASE("rest detector: a frozen IMU, every reading repeated, is not rest", "[rest]") {
+  // A stuck driver repeating the last frame of a manoeuvre: no noise at all, and a rate
+  // that is not a bias. Learning it would turn the filter at that rate.
+  test::StaticImu imu;
+  const ImuSample stuck = [&] {
+    ImuSample s = imu.sample(0);
+    s.gyro = Vec3(0.5, -0.2, 0.1);
+    return s;
+  }();
+  const Tally t = run(imu, FilterConfig{}, 5.0, [&](ImuSample& s, double) {
+    const std::int64_t time = s.t_ns;
+    s = stuck;
+    s.t_ns = time;
+  });
+  CHECK(t.still == 0);
+}
+
 TEST_CASE("rest detector: a slow steady rotation, which a gyro alone cannot tell, is not rest",
           "[rest]") {
   const double rate = 0.02;  // rad/s: four times rest_max_rate

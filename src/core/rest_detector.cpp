@@ -1,9 +1,9 @@
 #include "ftimu/core/rest_detector.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace ftimu {
+
 void RestDetector::Moments::add(const Vec3& v) {
   if (n == 0) shift = v;
   const Vec3 d = v - shift;
@@ -49,8 +49,12 @@ bool RestDetector::close(const FilterConfig& config, RestWindow& out) {
   const double gyro_limit = config.rest_gyro_std * config.rest_gyro_std;
   const double accel_limit = config.rest_accel_std * config.rest_accel_std;
   const Vec3 accel_mean = accel_.mean();
+  // Quiet, but alive: a live MEMS output carries several LSB of noise on every axis, so
+  // an axis that repeated one value for the whole window is frozen (a stuck driver or a
+  // dead sensor), and its value may be any rate at all, not a bias.
   now.quiet = gyro_.n >= 2 && gyro_var.maxCoeff() < gyro_limit &&
-              accel_var.maxCoeff() < accel_limit && accel_mean.norm() > 0.0;
+              accel_var.maxCoeff() < accel_limit && gyro_var.minCoeff() > 0.0 &&
+              accel_var.minCoeff() > 0.0 && accel_mean.norm() > 0.0;
   if (now.quiet) {
     now.accel_dir = accel_mean.normalized();
     now.accel_noise = std::sqrt(accel_var.sum() / accel_.n) / accel_mean.norm();

@@ -12,7 +12,7 @@
 // - every gyro axis's standard deviation below `rest_gyro_std` and every accelerometer
 //   axis's below `rest_accel_std`: spinning rotors shake a board far beyond either (a few
 //   tenths of m/s² even behind an isolator), so a vehicle with motors running is never
-//   at rest;
+//   at rest; and every axis must vary at all (an axis repeating one value is frozen);
 // - the mean accelerometer and magnetometer directions turned by less than
 //   `rest_max_rate`·window (plus three noise σ of the means) since the previous window,
 //   which also passed: a slow constant rotation has a steady gyro but turns gravity or
