@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/io/cli.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/sim/recorded_unit.hpp"
@@ -285,6 +286,19 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
   return out;
 }
 
+constexpr const char* kUsage =
+    "usage: ftimu-bench-fdir [--report FILE] [--figures DIR] [--flights N] [--clean N]\n"
+    "                        [--double N] [--seed N] [--data DIR] [--threads N] [--config FILE]\n"
+    "  --report FILE  markdown report (default docs/fdir_results.md)\n"
+    "  --figures DIR  where the traces of Figures 2-7 are written (default: none)\n"
+    "  --flights N    flights per fault row (default 20)\n"
+    "  --clean N      fault-free flights per profile (default 100)\n"
+    "  --double N     double-fault flights per row (default 10)\n"
+    "  --seed N       first seed (default 1000)\n"
+    "  --data DIR     the real recordings (default ../shared/data)\n"
+    "  --threads N    worker threads (default 2)\n"
+    "  --config FILE  an ftimu.yaml whose filter, pairing and fdir are used (default built-in)\n";
+
 std::string fmt(const char* f, double v) {
   char buf[64];
   if (std::isnan(v)) return "–";
@@ -292,36 +306,31 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   std::string report = "docs/fdir_results.md", figures, data = "../shared/data", config_path;
   int flights = 20, clean = 100, doubles = 10, threads = 2;
   std::uint64_t seed0 = 1000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--report")
-      report = v;
-    else if (a == "--figures")
-      figures = v;
-    else if (a == "--flights")
-      flights = std::stoi(v);
-    else if (a == "--clean")
-      clean = std::stoi(v);
-    else if (a == "--double")
-      doubles = std::stoi(v);
-    else if (a == "--seed")
-      seed0 = std::stoull(v);
-    else if (a == "--data")
-      data = v;
-    else if (a == "--threads")
-      threads = std::stoi(v);
-    else if (a == "--config")
-      config_path = v;
-    else {
-      std::fprintf(stderr, "ftimu-bench-fdir: unknown option %s\n", a.c_str());
-      return 2;
-    }
+  while (args.next()) {
+    if (args.is("--report"))
+      report = args.value();
+    else if (args.is("--figures"))
+      figures = args.value();
+    else if (args.is("--flights"))
+      flights = static_cast<int>(args.integer(1, 10000));
+    else if (args.is("--clean"))
+      clean = static_cast<int>(args.integer(0, 100000));
+    else if (args.is("--double"))
+      doubles = static_cast<int>(args.integer(0, 10000));
+    else if (args.is("--seed"))
+      seed0 = static_cast<std::uint64_t>(args.integer(0, 1'000'000'000'000LL));
+    else if (args.is("--data"))
+      data = args.value();
+    else if (args.is("--threads"))
+      threads = static_cast<int>(args.integer(1, 1024));
+    else if (args.is("--config"))
+      config_path = args.value();
+    else
+      args.unknown();
   }
   Config config;
   if (!config_path.empty()) config = io::load_config(config_path);
@@ -590,4 +599,10 @@ int main(int argc, char** argv) {
   std::fclose(f);
   std::fprintf(stderr, "wrote %s (%.0f s)\n", report.c_str(), seconds);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-bench-fdir", kUsage, argc, argv, run);
 }

@@ -8,29 +8,41 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/io/cli.hpp"
 #include "ftimu/sim/flight.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ftimu-bench-sim [--runs N] [--duration S] [--imus N] [--rate HZ] [--profile NAME]\n"
+    "  --runs N       flights generated, the median is printed (default 9)\n"
+    "  --duration S   flight length (default 40 s)\n"
+    "  --imus N       IMUs per flight, 1-3 (default 3)\n"
+    "  --rate HZ      sample rate (default the simulator's, 200 Hz)\n"
+    "  --profile NAME paper|aggressive|hover|setpoints (default paper)\n";
+
+int run(ftimu::cli::Args& args) {
   ftimu::sim::Scenario s;
   s.imus = 3;
   s.duration = 40.0;
   s.profile.kind = ftimu::sim::ProfileKind::paper;
   int runs = 9;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--runs")
-      runs = std::max(1, std::atoi(v.c_str()));
-    else if (a == "--duration")
-      s.duration = std::atof(v.c_str());
-    else if (a == "--imus")
-      s.imus = std::atoi(v.c_str());
-    else if (a == "--rate")
-      s.rate = std::atof(v.c_str());
-    else if (a == "--profile" && ftimu::sim::profile_kind_from_string(v))
-      s.profile.kind = *ftimu::sim::profile_kind_from_string(v);
-    else {
-      std::fprintf(stderr, "ftimu-bench-sim: bad option %s\n", a.c_str());
-      return 2;
+  while (args.next()) {
+    if (args.is("--runs")) {
+      runs = static_cast<int>(args.integer(1, 100000));
+    } else if (args.is("--duration")) {
+      s.duration = args.number(0.1, 36000.0);
+    } else if (args.is("--imus")) {
+      s.imus = static_cast<int>(args.integer(1, 3));
+    } else if (args.is("--rate")) {
+      s.rate = args.number(1.0, 10000.0);
+    } else if (args.is("--profile")) {
+      const std::string v = args.value();
+      const auto kind = ftimu::sim::profile_kind_from_string(v);
+      if (!kind) throw ftimu::cli::UsageError("--profile: unknown profile '" + v + "'");
+      s.profile.kind = *kind;
+    } else {
+      args.unknown();
     }
   }
   // A realistic load: one bias and one noise fault as in a benchmark scenario.
@@ -60,4 +72,10 @@ int main(int argc, char** argv) {
       ftimu::sim::to_string(s.profile.kind), s.imus, s.rate, s.duration,
       static_cast<long long>(samples), ms[ms.size() / 2], runs, ms.front(), ms.back(), checksum);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-bench-sim", kUsage, argc, argv, run);
 }

@@ -9,9 +9,15 @@
 #include <vector>
 
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/io/cli.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace {
+
+constexpr const char* kUsage =
+    "usage: ftimu-bench-ukf [--batches N] [--steps N]\n"
+    "  --batches N  timed batches, the median is printed (default 201)\n"
+    "  --steps N    filter steps per batch (default 2000)\n";
 
 // A realistic 200 Hz stream: the simulator's paper flight (three manoeuvres,
 // rotor vibration, MEMS errors), one IMU, repeated with shifted time.
@@ -42,22 +48,21 @@ double median_ns_per_step(int batches, std::size_t steps, F&& run_batch) {
   return per_step[per_step.size() / 2];
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(ftimu::cli::Args& args) {
   int batches = 201;
   std::size_t steps = 2000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--batches")
-      batches = std::atoi(argv[i + 1]);
-    else if (a == "--steps")
-      steps = static_cast<std::size_t>(std::atol(argv[i + 1]));
+  while (args.next()) {
+    if (args.is("--batches"))
+      batches = static_cast<int>(args.integer(1, 1000000));
+    else if (args.is("--steps"))
+      steps = static_cast<std::size_t>(args.integer(1, 10000000));
+    else
+      args.unknown();
   }
   const std::vector<ftimu::ImuSample> stream = make_stream(steps + 1);
   if (stream.size() < steps + 1) {
     std::fprintf(stderr, "ftimu-bench-ukf: the flight has only %zu samples\n", stream.size());
-    return 2;
+    return ftimu::cli::kExitFailure;
   }
   ftimu::AttitudeFilter filter;
   filter.step(stream[0]);  // initialise
@@ -105,4 +110,10 @@ int main(int argc, char** argv) {
       "(checksum %.3f; over the run: %u Cholesky repairs, %u covariance resets, %u accel gated)\n",
       sink, c.ukf.cholesky_repairs, c.ukf.covariance_resets, c.accel_gated);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return ftimu::cli::run_tool("ftimu-bench-ukf", kUsage, argc, argv, run);
 }
