@@ -154,6 +154,73 @@ TEST_CASE("automaton A: in a banked manoeuvre the healthy IMU still vouches (rig
   CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
 }
 
+TEST_CASE(
+    "automaton A: a drift that cancels the gravity model's error in a sustained pitch "
+    "isolates the faulty IMU after the pitch, never the healthy one",
+    "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  // The vehicle pitches to 20° over 2 s, accelerating: the filters' predicted gravity
+  // turns in body x by up to g·sin 20° ≈ 3.3 m/s² while a multirotor's accelerometers
+  // keep reading along the thrust axis, less a drag that grows by 0.4 m/s² per s. From
+  // the start IMU 2's a_x drifts at 0.2 g/s, nearly as fast as the pitch turns gravity,
+  // so against gravity the faulty IMU looks explained throughout, and after ~1.3 s the
+  // drag takes the healthy IMU's rigid-body statistic past δ_A3: explained by no model.
+  // The rigid-body model has IMU 2 far worse: wait.
+  int k = 0;
+  auto drift = [&](VoterHarness& x) { x.frame(1).sample.accel.x() += 1.96 * k / 200.0; };
+  h.run(2.5, [&](VoterHarness& x) {
+    ++k;
+    const double t = k / 200.0;
+    for (int i = 0; i < 2; ++i) {
+      x.frame(i).estimate.accel_predicted.x() += 3.3 * std::min(1.0, t / 2.0);
+      x.frame(i).sample.accel.x() -= 0.4 * t;
+    }
+    drift(x);
+  });
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu2) == nullptr);
+  // Level and unaccelerated again: the healthy IMU's plain gravity residual is back to
+  // ≈ 0 and vouches, although both baselines still hold the pitch of the moment they parted.
+  h.run(0.5, [&](VoterHarness& x) {
+    ++k;
+    drift(x);
+  });
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+}
+
+TEST_CASE(
+    "automaton A: an alert that started mid-manoeuvre isolates in steady flight "
+    "(unaccelerated model)",
+    "[automaton]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  // IMU 2's a_x drifts at 0.2 g/s from the start of a fast 20° pitch (0.5 s): the IMUs
+  // part after 0.15 s, when the pitch had already turned gravity by ~1 m/s², and both
+  // baselines keep that. Then steady cruise: a drag of 1.2 m/s² held by a tilt that turns
+  // gravity by as much, so the healthy IMU's residual is ≈ 0 again but 1 m/s² from its
+  // baseline, and its raw reading 1.2 m/s² from its own: only the unaccelerated model
+  // explains it.
+  int k = 0;
+  auto drift = [&](VoterHarness& x) { x.frame(1).sample.accel.x() += 1.96 * k / 200.0; };
+  h.run(0.5, [&](VoterHarness& x) {
+    ++k;
+    for (int i = 0; i < 2; ++i) x.frame(i).estimate.accel_predicted.x() += 3.3 * k / 100.0;
+    drift(x);
+  });
+  h.run(2.0, [&](VoterHarness& x) {
+    ++k;
+    for (int i = 0; i < 2; ++i) {
+      x.frame(i).estimate.accel_predicted.x() -= 1.2;
+      x.frame(i).sample.accel.x() -= 1.2;
+    }
+    drift(x);
+  });
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+}
+
 TEST_CASE("automaton M: a step of the static difference below δ_M1 is learned, not frozen",
           "[automaton]") {
   // The motor currents add each unit's own field when the motors start: a difference of

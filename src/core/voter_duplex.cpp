@@ -98,24 +98,42 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
                                          : s == Sensor::kMag ? Vec3(c.mag_res - c.mag_base)
                                                              : c.gyro_res;
   }
-  a.statistic = isolation_statistics(delta, active);
+  // Each IMU's statistic under each model of the sensor: one for gyro and magnetometer,
+  // three for the accelerometer (below). a.statistic: the smallest over the models, so an
+  // IMU counts against itself only as far as no model explains its reading.
+  std::array<std::array<double, kMaxImus>, 3> by_model{};
+  int models = 1;
+  by_model[0] = isolation_statistics(delta, active);
   if (s == Sensor::kAccel) {
-    // Eq. 4's model, gravity alone, fails in a multirotor's manoeuvre: banked, its
+    // 0, eq. 4's model, gravity alone, fails in a multirotor's manoeuvre: banked, its
     // accelerometer still reads along the thrust axis, so a healthy IMU's residual
-    // changes by g·Δφ (≈ 6 m/s² per s in the paper's roll doublet) and no IMU vouches.
-    // The rigid body's own model, a specific force that keeps its body direction, fails
-    // the other way (a vehicle turned by hand). An IMU counts against itself only as far
-    // as neither model explains its reading, and one that either explains vouches.
-    std::array<Vec3, kMaxImus> raw;
+    // changes by g·Δφ (≈ 6 m/s² per s in the paper's roll doublet) and none vouches.
+    // 1, the rigid body's own model, a specific force that keeps its body direction
+    // (the raw reading, same low-pass and baseline), fails the other way (a vehicle
+    // turned by hand).
+    // 2, unaccelerated flight, gravity without the baseline: the baseline removes the
+    // linear acceleration of the moment the IMUs parted, so an alert that starts in a
+    // manoeuvre keeps that acceleration in models 0-1 after the manoeuvre, when the
+    // plain residual of a healthy IMU is back to ≈ 0 (the specific force is gravity's
+    // reaction again). Without it a drift that started in a pitch doublet stayed
+    // Undecidable.
+    std::array<Vec3, kMaxImus> raw, plain;
     raw.fill(Vec3::Zero());
+    plain.fill(Vec3::Zero());
     for (int i = 0; i < imu_count_; ++i) {
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       raw[static_cast<std::size_t>(i)] = c.accel_raw - c.accel_raw_base;
+      plain[static_cast<std::size_t>(i)] = c.accel_res;
     }
-    const std::array<double, kMaxImus> rigid = isolation_statistics(raw, active);
-    for (int i = 0; i < imu_count_; ++i)
-      a.statistic[static_cast<std::size_t>(i)] =
-          std::min(a.statistic[static_cast<std::size_t>(i)], rigid[static_cast<std::size_t>(i)]);
+    by_model[1] = isolation_statistics(raw, active);
+    by_model[2] = isolation_statistics(plain, active);
+    models = 3;
+  }
+  for (int i = 0; i < imu_count_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    a.statistic[k] = by_model[0][k];
+    for (int m = 1; m < models; ++m)
+      a.statistic[k] = std::min(a.statistic[k], by_model[static_cast<std::size_t>(m)][k]);
   }
 
   // Baselines follow while the IMUs agree; they freeze the moment they part.
@@ -136,20 +154,33 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     return;
   }
 
-  // Isolation evidence on IMU i: its statistic beyond δ_Z3 while at least one other
-  // candidate stays below δ_Z4 (that one vouches for the model being right).
+  // Isolation evidence on IMU i (eqs. 32-35): no model explains it (a.statistic beyond
+  // δ_Z3) while another candidate j stays below δ_Z4 under some model (j vouches), and
+  // no model relative to the moment they agreed (0, 1) finds j worse than i by more than
+  // δ_Z3. The IMUs share one motion, so a model that points the other way is a reason to
+  // wait: without that check, a drift that cancelled the gravity model's error of a
+  // sustained pitch made the faulty IMU look explained and the healthy one was isolated
+  // (the rigid-body model had the faulty one 2 m/s² worse). The unaccelerated model (2)
+  // explains but never speaks against: it fails in every manoeuvre by design.
   std::uint8_t evidence = 0;
   bool all_high = n_active >= 2;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(active >> i & 1)) continue;
-    const double si = a.statistic[static_cast<std::size_t>(i)];
-    if (si <= cfg.fault_threshold) all_high = false;
+    const auto ki = static_cast<std::size_t>(i);
+    const bool unexplained = a.statistic[ki] > cfg.fault_threshold;
+    if (!unexplained) all_high = false;
     bool vouched = false;
-    for (int j = 0; j < imu_count_; ++j)
-      if (j != i && (active >> j & 1) &&
-          a.statistic[static_cast<std::size_t>(j)] <= cfg.recover_threshold)
-        vouched = true;
-    if (si > cfg.fault_threshold && vouched) evidence |= static_cast<std::uint8_t>(1u << i);
+    for (int j = 0; j < imu_count_ && unexplained && !vouched; ++j) {
+      const auto kj = static_cast<std::size_t>(j);
+      if (j == i || !(active >> j & 1) || a.statistic[kj] > cfg.recover_threshold) continue;
+      bool none_against = true;
+      for (int m = 0; m < std::min(models, 2); ++m) {
+        const auto& sm = by_model[static_cast<std::size_t>(m)];
+        none_against = none_against && sm[kj] - sm[ki] <= cfg.fault_threshold;
+      }
+      vouched = none_against;
+    }
+    if (vouched) evidence |= static_cast<std::uint8_t>(1u << i);
   }
 
   const MonitorState st = a.state;
