@@ -125,6 +125,7 @@ fdir:
   startup_time: 2.0            # s, >= 0: automata start this long after every filter is up;
                                # meanwhile the IMUs' static differences are learned.
   undecidable_after: 3.0       # s, > 0: an Alert neither cleared nor isolated -> Undecidable.
+  undecidable_retry: 1.0       # s, > 0: while Undecidable the isolation test restarts this often.
   residual_time_constant: 0.03  # s, > 0: low-pass of the isolation residuals (vibration).
   offset_time_constant: 20.0   # s, > 0: learning of the healthy IMUs' static difference.
   bias_time_constant: 1.0      # s, > 0: the gyro isolation's bias follows the filter's while

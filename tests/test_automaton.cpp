@@ -286,6 +286,56 @@ TEST_CASE("automaton G: a gyro fault is isolated through its own magnetometer", 
   CHECK(h.find(Sensor::kGyro, MonitorState::kFaultImu1) == nullptr);
 }
 
+TEST_CASE(
+    "automaton G: Undecidable restarts the isolation test, so a double gyro drift in a "
+    "turn leaves the healthy IMU in charge",
+    "[automaton]") {
+  // Triplex-ukf, IMUs 1 and 2 drifting alike about z at 0.2 rad/s² from the start of a
+  // 0.6 rad/s turn. IMU 3 carries a body-fixed hard iron of 0.08 |M_E|, which its gyro's
+  // open-loop prediction turns with the body: a healthy error of ~0.05 |M_E| per second
+  // of this turn, past δ_G3 before the drifts are, so the first test ends Undecidable.
+  // In a fresh window the healthy IMU's error starts from zero and the drifts, fast by
+  // then, show within 0.2 s.
+  auto run = [](double retry) {
+    FdirConfig cfg;
+    cfg.undecidable_retry = retry;
+    VoterHarness h(3, VoteMode::kTriplexUkf, cfg);
+    const Vec3 hard_iron = Vec3(0.08, 0.0, 0.0) * VoterHarness::field().norm();
+    double tau = -1.0;  // s since the turn and the drifts started; < 0 before
+    auto edit = [&](VoterHarness& x) {
+      const double psi = tau >= 0.0 ? 0.6 * tau : 0.0;
+      const Mat3 body_to_ned = Eigen::AngleAxisd(psi, Vec3::UnitZ()).toRotationMatrix();
+      for (int i = 0; i < 3; ++i) {
+        ImuFrame& f = x.frame(i);
+        const Vec3 noise = f.sample.mag - VoterHarness::field();
+        f.estimate.mag_predicted = body_to_ned.transpose() * VoterHarness::field();
+        f.sample.mag = f.estimate.mag_predicted + noise + (i == 2 ? hard_iron : Vec3::Zero());
+        f.estimate.q = Quat(body_to_ned);
+        if (tau >= 0.0) f.sample.gyro.z() += 0.6 + (i < 2 ? 0.2 * tau : 0.0);
+      }
+    };
+    h.run(kWarm + 1.0, edit);
+    tau = 0.0;
+    const VotedAttitude& v = h.run(4.0, [&](VoterHarness& x) {
+      tau += 1.0 / 200.0;
+      edit(x);
+    });
+    struct Outcome {
+      bool undecidable, imu3_isolated;
+      std::uint8_t faulty_mask;
+    };
+    return Outcome{h.find(Sensor::kGyro, MonitorState::kUndecidable) != nullptr,
+                   h.find(Sensor::kGyro, MonitorState::kFaultImu3) != nullptr, v.faulty_mask};
+  };
+  const auto retried = run(1.0);
+  CHECK(retried.undecidable);
+  CHECK(retried.faulty_mask == 0b011);
+  CHECK_FALSE(retried.imu3_isolated);
+  const auto once = run(1e6);  // one test, run open loop for ever: Undecidable to the end
+  CHECK(once.undecidable);
+  CHECK(once.faulty_mask == 0);
+}
+
 TEST_CASE("automaton M: bias and field norm (eqs. 28, 30) isolate the magnetometer",
           "[automaton]") {
   VoterHarness h(2, VoteMode::kDuplex);
@@ -353,6 +403,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.fdir.mag.norm_recover_threshold == d.mag.norm_recover_threshold);
   CHECK(c.fdir.startup_time == d.startup_time);
   CHECK(c.fdir.undecidable_after == d.undecidable_after);
+  CHECK(c.fdir.undecidable_retry == d.undecidable_retry);
   CHECK(c.fdir.residual_time_constant == d.residual_time_constant);
   CHECK(c.fdir.offset_time_constant == d.offset_time_constant);
   CHECK(c.fdir.bias_time_constant == d.bias_time_constant);
@@ -371,7 +422,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.pairing.tolerance_periods == PairingConfig{}.tolerance_periods);
   CHECK(c.pairing.max_wait_periods == PairingConfig{}.max_wait_periods);
   // Trip-wire: a new field changes the size; bind, document, validate and check it.
-  CHECK(sizeof(FdirConfig) == 50 * sizeof(double));
+  CHECK(sizeof(FdirConfig) == 51 * sizeof(double));
   CHECK(validate(d).empty());
 }
 

@@ -60,6 +60,7 @@ std::vector<ConfigIssue> validate(const FdirConfig& f, const std::string& prefix
               "mag.norm_fault_threshold", f.mag.norm_fault_threshold);
   c.non_negative("startup_time", f.startup_time);
   c.positive("undecidable_after", f.undecidable_after);
+  c.positive("undecidable_retry", f.undecidable_retry);
   c.positive("residual_time_constant", f.residual_time_constant);
   c.positive("offset_time_constant", f.offset_time_constant);
   c.positive("bias_time_constant", f.bias_time_constant);

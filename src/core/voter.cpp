@@ -42,6 +42,7 @@ void FaultTolerantVoter::set_state(detail::SensorAutomaton& a, Sensor s, Monitor
   const MonitorState from = a.state;
   a.state = to;
   if (to == MonitorState::kAlert) a.alert_since_ns = t_ns_;
+  if (to == MonitorState::kUndecidable) a.retry_ns = t_ns_;
   emit(s, from, to, imu);
 }
 

@@ -44,6 +44,22 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
   return st;
 }
 
+// The isolation test of `s` starts afresh for `imus` from their current readings: the
+// residual baselines follow them, and the gyro's open-loop magnetometer prediction
+// starts from the measured field (low-passed, as the residual is).
+void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(imus >> i & 1)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (s == Sensor::kAccel) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
+    if (s == Sensor::kMag) c.mag_base = c.mag_res;
+    if (s == Sensor::kGyro) {
+      c.gyro_mag_pred += c.gyro_res;  // onto the (low-passed) measured field
+      c.gyro_res.setZero();
+    }
+  }
+}
+
 void FaultTolerantVoter::step_duplex_like(Sensor s) {
   const int z = static_cast<int>(s);
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
@@ -241,6 +257,10 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
         const bool both = a.both.update(all_high, t, cfg.fault_window);
         if (both || t - a.alert_since_ns >= seconds_to_ns(config_.undecidable_after))
           set_state(a, s, MonitorState::kUndecidable, 0);
+      } else if (t - a.retry_ns >= seconds_to_ns(config_.undecidable_retry)) {
+        restart_isolation(s, active);
+        for (auto& p : a.isolate) p.reset();
+        a.retry_ns = t;
       }
       break;
     }

@@ -132,6 +132,7 @@ void bind(MapBinder& m, FdirConfig& c) {
   m.section("mag", [&](MapBinder& s) { bind(s, c.mag); });
   m.field("startup_time", c.startup_time);
   m.field("undecidable_after", c.undecidable_after);
+  m.field("undecidable_retry", c.undecidable_retry);
   m.field("residual_time_constant", c.residual_time_constant);
   m.field("offset_time_constant", c.offset_time_constant);
   m.field("bias_time_constant", c.bias_time_constant);

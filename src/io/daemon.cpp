@@ -225,6 +225,7 @@ ReloadReport Daemon::reload(const Config& next, std::int64_t ack_timeout_ns) {
   for (const auto& [same, key] : fdir)
     if (!same) r.changed.push_back(key);
   if (a.startup_time != b.startup_time || a.undecidable_after != b.undecidable_after ||
+      a.undecidable_retry != b.undecidable_retry ||
       a.residual_time_constant != b.residual_time_constant ||
       a.offset_time_constant != b.offset_time_constant ||
       a.bias_time_constant != b.bias_time_constant)

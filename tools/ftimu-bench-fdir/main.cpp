@@ -177,7 +177,7 @@ void run_parallel(std::vector<std::function<void()>>& jobs, int threads, const c
 
 struct Agg {  // one mode over the flights of one row
   int n = 0, detected = 0, isolated = 0, wrong = 0, undecidable = 0;
-  double td_sum = 0.0, td_max = 0.0, e_sum = 0.0, e_max = 0.0, err_max = 0.0;
+  double td_sum = 0.0, td_max = 0.0, e_sum = 0.0, e_max = 0.0, err_max = 0.0, ideal_sum = 0.0;
   std::array<int, 3> axis{};
   void add(const bench::ModeResult& r) {
     ++n;
@@ -188,12 +188,14 @@ struct Agg {  // one mode over the flights of one row
     undecidable += r.undecidable;
     if (ok) td_sum += r.t_isolated, td_max = std::max(td_max, r.t_isolated);
     e_sum += r.e_max;
+    ideal_sum += r.e_ideal;
     if (r.e_max >= e_max) e_max = r.e_max;
     ++axis[static_cast<std::size_t>(r.e_axis)];
     err_max = std::max(err_max, r.err_max);
   }
   double td_mean() const { return isolated ? td_sum / isolated : NAN; }
   double e_mean() const { return n ? e_sum / n : NAN; }
+  double ideal_mean() const { return n ? ideal_sum / n : NAN; }
   const char* angle() const {
     int best = 0;
     for (int a = 1; a < 3; ++a)
@@ -357,6 +359,17 @@ int run(ftimu::cli::Args& args) {
             spec, config, nullptr,
             p == 0 && k < n_ref ? &refs[static_cast<std::size_t>(k)] : nullptr, nullptr);
       });
+  // The ideal isolation of each single-fault flight: fault-free, the IMU that the fault
+  // rows make faulty (the same for every row) withheld from the fault time on.
+  std::vector<bench::Reference> ideal(static_cast<std::size_t>(flights));
+  for (int k = 0; k < flights; ++k)
+    jobs.push_back([&, k] {
+      bench::RunSpec spec;
+      spec.scenario = scenario(sim::ProfileKind::paper, seed0 + static_cast<std::uint64_t>(k));
+      spec.t_fault = fault_time(k, flights);
+      spec.withhold_imu = k % 2;
+      bench::run_flight(spec, config, nullptr, &ideal[static_cast<std::size_t>(k)], nullptr);
+    });
   run_parallel(jobs, threads, "fault-free");
 
   // Phase 2: single faults (every row, `flights` flights) and double faults.
@@ -375,7 +388,8 @@ int run(ftimu::cli::Args& args) {
         spec.faulty_mask = static_cast<std::uint8_t>(1u << (imu - 1));
         spec.scenario.faults.push_back(fault_of(kRows[r], imu, spec.t_fault));
         single[r][static_cast<std::size_t>(k)] =
-            bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr);
+            bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr,
+                              &ideal[static_cast<std::size_t>(k)]);
       });
     for (int k = 0; k < doubles; ++k)
       jobs.push_back([&, r, k] {
@@ -461,11 +475,14 @@ int run(ftimu::cli::Args& args) {
       "the fault (mean over flights / max; the angle where it occurs most often). err: largest "
       "angle "
       "of the voted attitude to truth after the fault. det / iso: flights detected / isolated on "
-      "the right IMU.\n\n"
+      "the right IMU. e_ideal: as e_max, but against the same flight without the fault and "
+      "with the faulty IMU isolated ideally (its frames withheld from the fault time on), so "
+      "that the two healthy units' own difference, which any isolation shows, is left out "
+      "(mean over flights).\n\n"
       "| sensor | fault | paper t_d | t_d mean | t_d max | paper e_max | e_max mean | e_max max | "
-      "err max | det | iso | meets paper |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  int meets = 0, full = 0;
+      "e_ideal mean | err max | det | iso | meets paper |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  int meets = 0, full = 0, meets_ideal = 0;
   std::vector<std::array<Agg, kModes>> aggs(kRows.size());
   for (std::size_t r = 0; r < kRows.size(); ++r) {
     for (const auto& rr : single[r])
@@ -476,21 +493,25 @@ int run(ftimu::cli::Args& args) {
     const bool ok_td = a.isolated > 0 && a.td_mean() <= row.paper_td;
     const bool ok_e = a.e_mean() <= row.paper_emax;
     meets += ok_td && ok_e;
+    meets_ideal += ok_td && a.ideal_mean() <= row.paper_emax;
     full += a.isolated == a.n && a.detected == a.n;
     std::snprintf(
         line, sizeof line,
-        "| %s | %s %s | %.3f | %s | %s | %.3f (%s) | %s (%s) | %s | %s | %d/%d | %d/%d | %s |\n",
+        "| %s | %s %s | %.3f | %s | %s | %.3f (%s) | %s (%s) | %s | %s | %s | %d/%d | %d/%d | %s "
+        "|\n",
         kSensorNames[r / 5], row.label, row.value != 0.0 ? fmt("%g", row.value).c_str() : "",
         row.paper_td, fmt("%.3f", a.td_mean()).c_str(), fmt("%.3f", a.td_max).c_str(),
         row.paper_emax, row.paper_angle, fmt("%.3f", a.e_mean()).c_str(), a.angle(),
-        fmt("%.3f", a.e_max).c_str(), fmt("%.3f", a.err_max).c_str(), a.detected, a.n, a.isolated,
-        a.n, ok_td && ok_e ? "yes" : (ok_td ? "t_d only" : (ok_e ? "e_max only" : "no")));
+        fmt("%.3f", a.e_max).c_str(), fmt("%.3f", a.ideal_mean()).c_str(),
+        fmt("%.3f", a.err_max).c_str(), a.detected, a.n, a.isolated, a.n,
+        ok_td && ok_e ? "yes" : (ok_td ? "t_d only" : (ok_e ? "e_max only" : "no")));
     add(line);
   }
   std::snprintf(line, sizeof line,
                 "\nRows meeting the paper (mean t_d and mean e_max no worse): **%d of %zu**; rows "
-                "with every flight detected and isolated: **%d of %zu**.\n\n",
-                meets, kRows.size(), full, kRows.size());
+                "with every flight detected and isolated: **%d of %zu**. With e_ideal in place "
+                "of e_max: **%d of %zu**.\n\n",
+                meets, kRows.size(), full, kRows.size(), meets_ideal, kRows.size());
   add(line);
 
   add("### Triplex and triplex-ukf: single faults\n\n"

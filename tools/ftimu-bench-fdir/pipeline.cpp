@@ -12,7 +12,7 @@ namespace bench {
 using namespace ftimu;
 
 RunResult run_flight(const RunSpec& spec, const Config& config, const Reference* ref,
-                     Reference* record, Trace* trace) {
+                     Reference* record, Trace* trace, const Reference* ideal) {
   sim::Flight flight(spec.scenario);
   const int n = flight.imu_count();
   std::array<AttitudeFilter, kMaxImus> filters{
@@ -35,6 +35,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   while (flight.next(step)) {
     for (int i = 0; i < n; ++i) {
       if (!step.imu[static_cast<std::size_t>(i)]) continue;
+      if (i == spec.withhold_imu && ns_to_seconds(step.truth.t_ns) >= spec.t_fault) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(i);
       step_frame(filters[static_cast<std::size_t>(i)], *step.imu[static_cast<std::size_t>(i)], f);
@@ -89,6 +90,10 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
             const double e = std::abs(wrap_pi(d[a]));
             if (e > mr.e_max) mr.e_max = e, mr.e_axis = a;
           }
+        }
+        if (m == 0 && ideal && after && k < (*ideal)[0].size()) {
+          const Vec3 d = v.euler - (*ideal)[0][k];
+          for (int a = 0; a < 3; ++a) mr.e_ideal = std::max(mr.e_ideal, std::abs(wrap_pi(d[a])));
         }
         if (t > warmup && (after || spec.t_fault > 1e8)) {
           const double e = angle_between(v.q, step.truth.q);

@@ -25,9 +25,13 @@ struct ModeResult {
   bool undecidable = false;
   bool no_output = false;  // kNoValidOutput after the start
   double e_max = 0.0;      // rad, largest Euler-angle displacement against the fault-free run
-  int e_axis = 0;          // 0 roll, 1 pitch, 2 yaw
-  double err_max = 0.0;    // rad, largest angle to truth (after warm-up)
-  double err_sq = 0.0;     // Σ angle² (after warm-up)
+  // rad, the same against the fault-free run with the faulty IMU isolated ideally (its
+  // frames withheld from t_f on): what detection and isolation cost beyond losing the
+  // unit (duplex only)
+  double e_ideal = 0.0;
+  int e_axis = 0;        // 0 roll, 1 pitch, 2 yaw
+  double err_max = 0.0;  // rad, largest angle to truth (after warm-up)
+  double err_sq = 0.0;   // Σ angle² (after warm-up)
   std::int64_t err_n = 0;
   int final_source = 0;  // OutputSource at the end
   int alerts = 0;        // Normal → Alert transitions
@@ -50,9 +54,12 @@ struct RunSpec {
   std::uint8_t faulty_mask = 0;  // IMUs (bit 0 = IMU 1) the faults act on
   int trace_angle = -1;          // ≥ 0: record a Trace of this angle (duplex)
   double warmup = 2.0;           // s after take-off excluded from the error against truth
+  int withhold_imu = -1;         // ≥ 0: this IMU's frames are withheld from t_fault on
 };
 
+// `ref`: the fault-free run (e_max); `ideal`: the ideal isolation's run (e_ideal);
+// `record`: filled with this run's voted angles.
 RunResult run_flight(const RunSpec& spec, const ftimu::Config& config, const Reference* ref,
-                     Reference* record, Trace* trace);
+                     Reference* record, Trace* trace, const Reference* ideal = nullptr);
 
 }  // namespace bench

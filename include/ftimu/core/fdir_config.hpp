@@ -115,6 +115,12 @@ struct FdirConfig {
   double startup_time = 2.0;
   // s: an Alert that neither clears nor isolates for this long becomes Undecidable.
   double undecidable_after = 3.0;
+  // s: while Undecidable, the isolation test restarts from the current readings this
+  // often (baselines, the gyro's open-loop prediction). A test run open loop for long
+  // fails for healthy IMUs too (a body-fixed hard iron turns with the gyro prediction:
+  // ~0.06 |M_E| per rad turned; drag and thrust change the accelerometer), while a
+  // fault that goes on shows again in every fresh window.
+  double undecidable_retry = 1.0;
   // s: low-pass time constant of the isolation residuals (vibration aliasing).
   double residual_time_constant = 0.03;
   // s: the static difference of two healthy IMUs (scale, bias, mounting) is learned

@@ -95,6 +95,7 @@ struct SensorAutomaton {
   Persistence both;  // isolation evidence against every candidate at once
   std::array<Persistence, kMaxImus> recover{};
   std::int64_t alert_since_ns = -1;
+  std::int64_t retry_ns = -1;  // Undecidable: when the isolation test last (re)started
   double disagreement = 0.0;
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
