@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <random>
@@ -294,8 +296,16 @@ TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate 
   h.run(2.0);
   const std::string log = h.log_text();
   INFO(log);
-  CHECK(log.find("imu 1 streams at 4") != std::string::npos);
-  CHECK(log.find("imu 2 streams at 4") != std::string::npos);
+  // The rate is measured from arrival times, so a loaded machine reads a little less
+  // than 400 Hz (398 in a CI run): the warning must name a rate near 400, not exactly.
+  for (const char* imu : {"imu 1 streams at ", "imu 2 streams at "}) {
+    const std::size_t at = log.find(imu);
+    REQUIRE(at != std::string::npos);
+    const double hz = std::strtod(log.c_str() + at + std::strlen(imu), nullptr);
+    INFO(imu << hz << " Hz");
+    CHECK(hz > 300.0);
+    CHECK(hz < 500.0);
+  }
   CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the IMU's rate") != std::string::npos);
 }
 
