@@ -154,6 +154,13 @@ TEST_CASE("automaton A: in a banked manoeuvre the healthy IMU still vouches (rig
   CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
 }
 
+namespace {
+// IMU 2's a_x drifting at 0.2 g/s (the tables' slow drift), `k` samples after its start.
+void drift_imu2_ax(VoterHarness& x, int k) {
+  x.frame(1).sample.accel.x() += 1.96 * k / 200.0;
+}
+}  // namespace
+
 TEST_CASE(
     "automaton A: a drift that cancels the gravity model's error in a sustained pitch "
     "isolates the faulty IMU after the pitch, never the healthy one",
@@ -168,7 +175,7 @@ TEST_CASE(
   // drag takes the healthy IMU's rigid-body statistic past δ_A3: explained by no model.
   // The rigid-body model has IMU 2 far worse: wait.
   int k = 0;
-  auto drift = [&](VoterHarness& x) { x.frame(1).sample.accel.x() += 1.96 * k / 200.0; };
+  auto drift = [&](VoterHarness& x) { drift_imu2_ax(x, k); };
   h.run(2.5, [&](VoterHarness& x) {
     ++k;
     const double t = k / 200.0;
@@ -203,7 +210,7 @@ TEST_CASE(
   // baseline, and its raw reading 1.2 m/s² from its own: only the unaccelerated model
   // explains it.
   int k = 0;
-  auto drift = [&](VoterHarness& x) { x.frame(1).sample.accel.x() += 1.96 * k / 200.0; };
+  auto drift = [&](VoterHarness& x) { drift_imu2_ax(x, k); };
   h.run(0.5, [&](VoterHarness& x) {
     ++k;
     for (int i = 0; i < 2; ++i) x.frame(i).estimate.accel_predicted.x() += 3.3 * k / 100.0;

@@ -44,19 +44,28 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
   return st;
 }
 
-// The isolation test of `s` starts afresh for `imus` from their current readings: the
-// residual baselines follow them, and the gyro's open-loop magnetometer prediction
-// starts from the measured field (low-passed, as the residual is).
-void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
+// The residual baselines of `s` (accelerometer, magnetometer) move to the current
+// residuals of `imus`.
+void FaultTolerantVoter::follow_baselines(Sensor s, std::uint8_t imus) {
   for (int i = 0; i < imu_count_; ++i) {
     if (!(imus >> i & 1)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     if (s == Sensor::kAccel) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
     if (s == Sensor::kMag) c.mag_base = c.mag_res;
-    if (s == Sensor::kGyro) {
-      c.gyro_mag_pred += c.gyro_res;  // onto the (low-passed) measured field
-      c.gyro_res.setZero();
-    }
+  }
+}
+
+// The isolation test of `s` starts afresh for `imus` from their current readings: the
+// baselines follow them, and the gyro's open-loop magnetometer prediction starts from
+// the measured field (low-passed, as the residual is).
+void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
+  follow_baselines(s, imus);
+  if (s != Sensor::kGyro) return;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(imus >> i & 1)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    c.gyro_mag_pred += c.gyro_res;
+    c.gyro_res.setZero();
   }
 }
 
@@ -155,14 +164,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   // Baselines follow while the IMUs agree; they freeze the moment they part.
   a.agreeing =
       in_startup() || (within && (a.state == MonitorState::kNormal || (a.faulty && !exceed)));
-  if (a.agreeing) {
-    for (int i = 0; i < imu_count_; ++i) {
-      detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      if (!(active >> i & 1)) continue;
-      if (s == Sensor::kAccel) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
-      if (s == Sensor::kMag) c.mag_base = c.mag_res;
-    }
-  }
+  if (a.agreeing) follow_baselines(s, active);
 
   if (in_startup()) {
     // Learning only: offsets, references and baselines settle before any verdict.

@@ -84,17 +84,18 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           mr.t_isolated = t - spec.t_fault;
         mr.final_source = static_cast<int>(v.source);
         if (record) (*record)[static_cast<std::size_t>(m)].push_back(v.euler);
-        if (ref && after && k < (*ref)[static_cast<std::size_t>(m)].size()) {
-          const Vec3 d = v.euler - (*ref)[static_cast<std::size_t>(m)][k];
+        // The largest Euler-angle displacement so far against a reference run, and its angle.
+        auto displacement = [&](const Reference* against, double& e_max, int& axis) {
+          if (!against || !after || k >= (*against)[static_cast<std::size_t>(m)].size()) return;
+          const Vec3 d = v.euler - (*against)[static_cast<std::size_t>(m)][k];
           for (int a = 0; a < 3; ++a) {
             const double e = std::abs(wrap_pi(d[a]));
-            if (e > mr.e_max) mr.e_max = e, mr.e_axis = a;
+            if (e > e_max) e_max = e, axis = a;
           }
-        }
-        if (m == 0 && ideal && after && k < (*ideal)[0].size()) {
-          const Vec3 d = v.euler - (*ideal)[0][k];
-          for (int a = 0; a < 3; ++a) mr.e_ideal = std::max(mr.e_ideal, std::abs(wrap_pi(d[a])));
-        }
+        };
+        displacement(ref, mr.e_max, mr.e_axis);
+        int ideal_axis = 0;
+        if (m == 0) displacement(ideal, mr.e_ideal, ideal_axis);
         if (t > warmup && (after || spec.t_fault > 1e8)) {
           const double e = angle_between(v.q, step.truth.q);
           mr.err_max = std::max(mr.err_max, e);

@@ -110,6 +110,7 @@ class FaultTolerantVoter {
   void restart_offsets_on_motion();
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
+  void follow_baselines(Sensor s, std::uint8_t imus);   // residual baselines := residuals
   void restart_isolation(Sensor s, std::uint8_t imus);  // a fresh test window (Undecidable)
   std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
                                                     std::uint8_t active) const;
