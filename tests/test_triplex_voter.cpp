@@ -95,6 +95,69 @@ TEST_CASE("triplex-ukf: a simultaneous double fault leaves the healthy IMU in ch
   CHECK(v.status == OutputStatus::kDegraded);
 }
 
+TEST_CASE("triplex-ukf: Alert leaves the suspect IMU out of the blend", "[triplex]") {
+  FdirConfig cfg;
+  cfg.accel.fault_window = 1.0;  // hold the Alert long enough to look at it
+  VoterHarness h(3, VoteMode::kTriplexUkf, cfg);
+  h.run(3.0);
+  // IMU 1's accelerometer moves and its filter is pulled 0.3 rad away: a blend of
+  // all three would publish a third of that.
+  const Quat pulled = quat_exp(Vec3(0.0, 0.0, 0.15));  // 0.3 rad
+  const VotedAttitude& v = h.run(0.9, [&](VoterHarness& x) {
+    x.frame(0).sample.accel.x() += 2.0;
+    x.frame(0).estimate.q = pulled;
+  });
+  REQUIRE(v.states[0] == MonitorState::kAlert);
+  CHECK(v.faulty_mask == 0);
+  CHECK(v.source == OutputSource::kBlend);  // IMUs 2 and 3
+  CHECK(angle_between(v.q, Quat::Identity()) < 0.01);
+}
+
+TEST_CASE("triplex-ukf: a double fault still undecided leaves the consistent IMU in charge",
+          "[triplex]") {
+  VoterHarness h(3, VoteMode::kTriplexUkf);
+  h.run(3.0);
+  // IMUs 1 and 2 fail alike; IMU 3's own residual is off too (beyond δ_A3, so no IMU
+  // vouches and the test is Undecidable), but by less than half as much.
+  const VotedAttitude& v = h.run(0.5, [](VoterHarness& x) {
+    x.frame(0).sample.accel.x() += 2.0;
+    x.frame(1).sample.accel.x() += 2.0;
+    x.frame(2).sample.accel.x() += 0.6;
+  });
+  REQUIRE(v.states[0] == MonitorState::kUndecidable);
+  CHECK(v.faulty_mask == 0);
+  CHECK(v.status == OutputStatus::kDegraded);
+  CHECK(v.source == OutputSource::kImu3);
+}
+
+TEST_CASE("triplex-ukf: the restart of an undecided test keeps the output on the consistent IMU",
+          "[triplex]") {
+  VoterHarness h(3, VoteMode::kTriplexUkf);
+  h.run(3.0);
+  const double t0 = h.t();
+  // Two drifts at different rates; IMU 3 is off by a constant beyond δ_A3, so the test
+  // is Undecidable until its restart (fdir.undecidable_retry) folds the constant into
+  // the baselines. After it the faster drift passes δ_Z4 first: the slower one must
+  // not come back into the output meanwhile.
+  auto faults = [&](VoterHarness& x) {
+    const double t = x.t() - t0;
+    x.frame(0).sample.accel.x() += 2.0 + 4.0 * t;
+    x.frame(1).sample.accel.x() += 2.0 + 1.0 * t;
+    x.frame(2).sample.accel.x() += 0.6;
+  };
+  h.run(0.5, faults);
+  REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
+  const std::uint32_t resets = h.run(0.01, faults).reset_counter;
+  const double retry = h.voter().config().undecidable_retry;
+  bool always_imu3 = true;
+  while (h.t() - t0 < retry + 1.0) {
+    const VotedAttitude& v = h.run(0.005, faults);
+    always_imu3 = always_imu3 && v.source == OutputSource::kImu3 && v.reset_counter == resets;
+  }
+  CHECK(always_imu3);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1));
+}
+
 TEST_CASE("triplex-ukf: double faults on different sensors", "[triplex]") {
   VoterHarness h(3, VoteMode::kTriplexUkf);
   h.run(3.0);

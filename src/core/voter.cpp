@@ -167,7 +167,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
       if (mode_ == VoteMode::kTriplex)
         step_triplex(s);
       else
-        step_duplex_like(s);
+        step_duplex_like(s), update_suspects(s);
     }
     restart_offsets_on_motion();
     update_offsets();

@@ -10,12 +10,6 @@
 namespace ftimu {
 namespace {
 
-const SensorFdirConfig& sensor_config(const FdirConfig& c, Sensor s) {
-  return s == Sensor::kAccel  ? c.accel
-         : s == Sensor::kGyro ? c.gyro
-                              : static_cast<const SensorFdirConfig&>(c.mag);
-}
-
 int lowest_bit(std::uint8_t m) {
   return m ? std::countr_zero(static_cast<unsigned>(m)) : -1;
 }
@@ -72,7 +66,7 @@ void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
 void FaultTolerantVoter::step_duplex_like(Sensor s) {
   const int z = static_cast<int>(s);
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
-  const SensorFdirConfig& cfg = sensor_config(config_, s);
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   const std::int64_t t = t_ns_;
   // Candidates: IMUs with a usable frame now, not isolated by this automaton.
   const std::uint8_t usable = usable_mask();

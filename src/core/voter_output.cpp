@@ -5,9 +5,9 @@
 // every IMU is healthy). The mapping is what makes a later switch to one IMU land
 // where the blend would have been: two healthy filters differ by a slowly varying
 // rotation (mounting, hard iron in the heading), and the output keeps that frame.
-// Alert: the IMU whose isolation statistic is clearly the smaller (it is the
-// likely healthy one) once the statistics separate, else the blend: nothing is
-// known yet, and the mean halves the error of either choice.
+// Alert and Undecidable: the blend less every IMU whose isolation statistic is
+// clearly the larger once the statistics separate (the likely healthy ones stay),
+// else the blend: nothing is known yet, and the mean halves the error of either choice.
 // Fault on i: IMU j ≠ i only (paper section IV).
 // Any change of weights, or a restart of a weighted filter, makes the output carry
 // the offset target⁻¹ ⊗ published, which then decays with blend_time_constant, so
@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "ftimu/core/voter.hpp"
 
@@ -71,6 +72,48 @@ void FaultTolerantVoter::learn_alignment() {
   }
 }
 
+// Suspects of an automaton in Alert or Undecidable, or with an IMU isolated and the
+// others still apart: the IMUs whose isolation statistic is clearly the larger (beyond
+// δ_Z4, more than twice the smallest); the ones left are the likely healthy ones. With
+// two IMUs that leaves the one with the smaller statistic; with three it drops one
+// faulty IMU from the blend, or two at once (a double fault the test cannot yet decide
+// leaves the one consistent IMU in charge instead of a blend that carries two thirds of
+// the drift). The suspects hold while the statistics do not separate again: the
+// Undecidable restart starts every statistic from zero, and a blend that took the
+// drifting filters back in stepped the output by 1 rad (a double gyro drift, benchmark
+// seed 5008, the faster drift past δ_Z4 first).
+void FaultTolerantVoter::update_suspects(Sensor s) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
+  const std::uint8_t active = usable_mask() & static_cast<std::uint8_t>(~a.faulty);
+  a.suspects &= active;
+  // Normal, or an IMU isolated and the rest agreeing: nobody is suspected. With an IMU
+  // isolated and the rest still apart (the second of a double fault), the suspects stay.
+  const bool undecided = a.state == MonitorState::kAlert || a.state == MonitorState::kUndecidable;
+  if (a.state == MonitorState::kNormal || std::popcount(active) < 2 ||
+      (!undecided && a.disagreement <= cfg.clear_threshold)) {
+    a.suspects = 0;
+    return;
+  }
+  double lo = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < imu_count_; ++i)
+    if (active >> i & 1) lo = std::min(lo, a.statistic[static_cast<std::size_t>(i)]);
+  std::uint8_t now = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    const double si = a.statistic[static_cast<std::size_t>(i)];
+    if ((active >> i & 1) && si > cfg.recover_threshold && lo < 0.5 * si)
+      now |= static_cast<std::uint8_t>(1u << i);
+  }
+  if (!now) return;
+  // A suspect leaves only as the smallest statistic of a separation (below half of
+  // another's): one drifting IMU past the bound before the other after a restart must
+  // not take the other back in.
+  a.suspects |= now;
+  for (int i = 0; i < imu_count_; ++i)
+    if ((active >> i & 1) && a.statistic[static_cast<std::size_t>(i)] == lo)
+      a.suspects &= static_cast<std::uint8_t>(~(1u << i));
+}
+
 void FaultTolerantVoter::publish() {
   const std::uint8_t u = usable_mask();
   const std::uint8_t h = healthy_mask() & u;
@@ -78,27 +121,14 @@ void FaultTolerantVoter::publish() {
   std::array<double, kMaxImus> w{};
   for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
 
-  // Alert: lean on the IMU whose own filter is consistent with its measurements.
-  if (nh == 2 && mode_ != VoteMode::kTriplex && mode_ != VoteMode::kSingle) {
-    int lean = -1;
-    bool conflict = false;
-    for (int z = 0; z < 3; ++z) {
-      const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
-      if (a.state != MonitorState::kAlert) continue;
-      const SensorFdirConfig& cfg = z == 0 ? config_.accel : z == 1 ? config_.gyro : config_.mag;
-      const int i0 = std::countr_zero(static_cast<unsigned>(h));
-      const int i1 = std::countr_zero(static_cast<unsigned>(h & (h - 1)));
-      const double s0 = a.statistic[static_cast<std::size_t>(i0)],
-                   s1 = a.statistic[static_cast<std::size_t>(i1)];
-      const double hi = std::max(s0, s1), lo = std::min(s0, s1);
-      if (hi > cfg.recover_threshold && lo < 0.5 * hi) {
-        const int pick = s0 < s1 ? i0 : i1;
-        if (lean >= 0 && lean != pick) conflict = true;
-        lean = pick;
-      }
-    }
-    if (lean >= 0 && !conflict)
-      for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = i == lean ? 1.0 : 0.0;
+  // Alert and Undecidable: leave the suspects out. Automata that suspect different
+  // IMUs so that none is left: the blend.
+  if (nh >= 2 && mode_ != VoteMode::kTriplex && mode_ != VoteMode::kSingle) {
+    std::uint8_t keep = h;
+    for (const auto& a : automata_) keep &= static_cast<std::uint8_t>(~a.suspects);
+    if (keep)
+      for (int i = 0; i < imu_count_; ++i)
+        w[static_cast<std::size_t>(i)] = (keep >> i & 1) ? 1.0 : 0.0;
   }
 
   VotedAttitude& o = out_;

@@ -88,9 +88,7 @@ void FaultTolerantVoter::step_triplex(Sensor s) {
       for (int k = 0; k < n; ++k) dep = std::min(dep, departure(s, idx[k]));
       ok = (sensor_reading(s, i) - ref / m).norm() - relative_threshold(s) * dep <= 0.5 * thr;
     }
-    const SensorFdirConfig& zc = s == Sensor::kAccel  ? config_.accel
-                                 : s == Sensor::kGyro ? config_.gyro
-                                                      : config_.mag;
+    const SensorFdirConfig& zc = detail::sensor_config(config_, s);
     if (a.recover[static_cast<std::size_t>(i)].update(ok, t, zc.probation)) {
       a.faulty &= static_cast<std::uint8_t>(~(1u << i));
       a.recover[static_cast<std::size_t>(i)].reset();

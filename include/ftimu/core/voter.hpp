@@ -18,8 +18,9 @@
 //   "level" in a coordinated bank) sees every axis of attitude error. Plus two
 //   per-IMU checks: eq. 30 (field norm) and an exact-repeat test (frozen / zero).
 // - Output: Normal — the mean of the healthy filters' attitudes, each mapped by
-//   its learned rotation to the blend; Alert — the IMU whose isolation statistic
-//   is smaller once they separate, else the blend; Fault on i — IMU j ≠ i only.
+//   its learned rotation to the blend; Alert and Undecidable — the blend less the
+//   IMUs whose isolation statistic is clearly the larger once they separate (with
+//   two IMUs, the smaller one alone); Fault on i — IMU j ≠ i only.
 //   Every change of source is bumpless (a decaying offset); a step beyond
 //   output.max_step is published with reset_counter / delta_q_reset.
 // - Both IMUs suspect, or isolation undecided → kUndecidable, status kDegraded;
@@ -116,6 +117,7 @@ class FaultTolerantVoter {
                                                     std::uint8_t active) const;
   void step_triplex(Sensor s);  // hardware voting
   void update_biases();
+  void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
   void learn_alignment();
   void publish();
   std::uint8_t healthy_mask() const;

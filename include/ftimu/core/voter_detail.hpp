@@ -10,6 +10,13 @@
 
 namespace ftimu::detail {
 
+// The thresholds of automaton `s` (accelerometer, gyro or magnetometer).
+inline const SensorFdirConfig& sensor_config(const FdirConfig& c, Sensor s) {
+  return s == Sensor::kAccel  ? c.accel
+         : s == Sensor::kGyro ? c.gyro
+                              : static_cast<const SensorFdirConfig&>(c.mag);
+}
+
 // The paper's "for all h ∈ [k − k_Z, k]" in seconds: true once `cond` has held
 // without a break for `window_s`. Rate-independent, allocation-free.
 struct Persistence {
@@ -99,6 +106,7 @@ struct SensorAutomaton {
   double disagreement = 0.0;
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
+  std::uint8_t suspects = 0;  // Alert, Undecidable: IMUs the output leaves out (voter_output)
 };
 
 // The link automaton of one IMU.
