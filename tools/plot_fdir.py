@@ -59,7 +59,7 @@ def main():
         if not os.path.exists(path):
             continue
         c = read(path)
-        fig, ax = plt.subplots(figsize=(8, 3.6))
+        fig, ax = plt.subplots(figsize=(8, 3.9))
         for key, style, label in (("healthy", "g-", angle + "_h (healthy IMU)"),
                                   ("faulty", "r--", angle + "_f (faulty IMU)"),
                                   ("voted", "k-", angle + "_v (voted)")):
@@ -70,7 +70,8 @@ def main():
         ax.set_ylim(min(ref) - 15.0, max(ref) + 15.0)
         ax.set_xlabel("t [s]")
         ax.set_ylabel(angle + " [deg]")
-        ax.set_title(title + " (duplex, simulated paper profile)")
+        # Two lines: the longest title did not fit the figure's width on one.
+        ax.set_title(title + "\n(duplex, simulated paper profile)", fontsize=10)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
