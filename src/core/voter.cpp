@@ -164,10 +164,12 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   update_links(frames);
   if (mode_ != VoteMode::kSingle) {
     for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
-      if (mode_ == VoteMode::kTriplex)
+      if (mode_ == VoteMode::kTriplex) {
         step_triplex(s);
-      else
-        step_duplex_like(s), update_suspects(s);
+      } else {
+        step_duplex_like(s);
+        update_suspects(s);
+      }
     }
     restart_offsets_on_motion();
     update_offsets();

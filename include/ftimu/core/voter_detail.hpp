@@ -106,7 +106,8 @@ struct SensorAutomaton {
   double disagreement = 0.0;
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
-  std::uint8_t suspects = 0;  // Alert, Undecidable: IMUs the output leaves out (voter_output)
+  // IMUs the output leaves out until this automaton decides (update_suspects).
+  std::uint8_t suspects = 0;
 };
 
 // The link automaton of one IMU.
