@@ -193,10 +193,7 @@ double FaultTolerantVoter::departure(Sensor s, int i) const {
 }
 
 double FaultTolerantVoter::relative_threshold(Sensor s) const {
-  return s == Sensor::kAccel  ? config_.accel.relative_threshold
-         : s == Sensor::kGyro ? config_.gyro.relative_threshold
-         : s == Sensor::kMag  ? config_.mag.relative_threshold
-                              : 0.0;
+  return s == Sensor::kLink ? 0.0 : detail::sensor_config(config_, s).relative_threshold;
 }
 
 double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {

@@ -121,9 +121,10 @@ void FaultTolerantVoter::publish() {
   std::array<double, kMaxImus> w{};
   for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
 
-  // Leave every automaton's suspects out (update_suspects). Automata that suspect
-  // different IMUs so that none is left: the blend.
-  if (nh >= 2 && mode_ != VoteMode::kTriplex && mode_ != VoteMode::kSingle) {
+  // Leave every automaton's suspects out (update_suspects; none in triplex and single,
+  // which have no isolation statistic). Automata that suspect different IMUs so that
+  // none is left: the blend.
+  if (nh >= 2) {
     std::uint8_t keep = h;
     for (const auto& a : automata_) keep &= static_cast<std::uint8_t>(~a.suspects);
     if (keep)
