@@ -1,5 +1,5 @@
 // The automata of voter.hpp, one transition at a time, with injected time: the
-// persistence windows, the exact-repeat detector, every transition of A, G, M
+// persistence windows, every transition of A, G, M
 // (eqs. 24-35) and of the link automaton, and the fdir configuration.
 #include <catch2/catch.hpp>
 
@@ -23,36 +23,6 @@ TEST_CASE("automaton: persistence counts seconds without a break", "[automaton]"
   CHECK(p.update(true, 50'000'000, 0.02));
   detail::Persistence zero;
   CHECK(zero.update(true, 7, 0.0));  // window 0: on the first sample
-}
-
-TEST_CASE("automaton: exact repeats of an axis mean frozen or zero", "[automaton]") {
-  detail::StuckDetector s;
-  Vec3 v(1.0, 2.0, 3.0);
-  bool stuck = false;
-  for (int k = 0; k <= 20; ++k) {
-    v.x() += 1e-3;  // x and y live, z frozen
-    v.y() = (k % 2) ? 2.0 : 2.001;
-    stuck = s.update(v, k * 5'000'000LL, 0.1);
-    if (k < 20) CHECK_FALSE(stuck);
-  }
-  CHECK(stuck);
-  detail::StuckDetector live;
-  for (int k = 0; k <= 40; ++k)
-    CHECK_FALSE(live.update(Vec3(k, -k, 0.5 * k), k * 5'000'000LL, 0.1));
-}
-
-TEST_CASE("automaton: a repeat across a gap in the samples is not a frozen axis", "[automaton]") {
-  // Found by the daemon's unplug tests: a magnetometer quantised at 0.15 µT read
-  // the same z before and after a 1 s link loss, and was isolated as frozen.
-  detail::StuckDetector s;
-  CHECK_FALSE(s.update(Vec3(25.8, -0.45, 42.45), 1'990'000'000, 0.15));
-  CHECK_FALSE(s.update(Vec3(26.1, 0.75, 42.45), 3'000'000'000, 0.15));
-  CHECK_FALSE(s.update(Vec3(25.35, 0.6, 42.45), 3'010'000'000, 0.15));
-  // A real freeze after the gap is still found, a window after it began.
-  bool stuck = false;
-  for (int k = 2; k <= 20; ++k)
-    stuck = s.update(Vec3(25.0 + k, k, 42.45), 3'000'000'000 + k * 10'000'000LL, 0.15);
-  CHECK(stuck);
 }
 
 TEST_CASE("automaton: no verdict during the start-up learning time", "[automaton]") {

@@ -7,6 +7,7 @@
 
 #include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/stuck_detector.hpp"
 
 namespace ftimu::detail {
 
@@ -24,17 +25,6 @@ struct Persistence {
   bool update(bool cond, std::int64_t t_ns, double window_s);
   void reset() { since_ns = -1; }
   bool holding() const { return since_ns >= 0; }
-};
-
-// Exact repeats of one sensor's reading: a live MEMS output always carries noise
-// of several LSB, so an axis that holds the same value bit for bit for a window is
-// frozen or switched to zero (paper section II, fault models Z and F).
-struct StuckDetector {
-  Vec3 last = Vec3::Zero();
-  std::array<std::int64_t, 3> since{-1, -1, -1};
-  std::int64_t last_t_ns = -1;
-  bool update(const Vec3& v, std::int64_t t_ns, double window_s);  // true: some axis stuck
-  void reset() { since = {-1, -1, -1}; }
 };
 
 // What the voter derives from one IMU's frames over time.
