@@ -84,6 +84,29 @@ TEST_CASE("duplex: both IMUs faulted -> no valid output, reported", "[duplex]") 
   CHECK(v.source == OutputSource::kNone);
 }
 
+TEST_CASE("duplex: magnetometers frozen alike stay Undecidable, without an event flood",
+          "[duplex]") {
+  // Found by a replay of two logs whose magnetometer columns were held constant: the
+  // IMUs agree, so the alert cleared, and the next sample's exact repeats raised it
+  // again, four events per sample.
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  // Both from the same sample (one of them earlier would be isolated first, alone).
+  const Vec3 held = VoterHarness::field() + Vec3(0.3, 0.0, 0.0);
+  const std::size_t before = h.log().size();
+  const VotedAttitude& v = h.run(3.0, [&](VoterHarness& x) {
+    x.frame(0).sample.mag = held;
+    x.frame(1).sample.mag = held;
+  });
+  CHECK(v.states[2] == MonitorState::kUndecidable);
+  CHECK(v.status == OutputStatus::kDegraded);
+  CHECK(v.faulty_mask == 0);
+  CHECK(h.log().size() - before == 2);  // Normal → Alert → Undecidable, once
+  // Live again: back to Normal once they agree for the clear window.
+  const VotedAttitude& w = h.run(1.0);
+  CHECK(w.states[2] == MonitorState::kNormal);
+}
+
 TEST_CASE("duplex: Alert leans on the IMU whose own filter stays consistent", "[duplex]") {
   FdirConfig cfg;
   cfg.accel.fault_window = 1.0;  // hold the Alert long enough to look at it

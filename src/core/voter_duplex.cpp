@@ -212,6 +212,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
       if (st != MonitorState::kUndecidable && !a.faulty) {
         if (st == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
         set_state(a, s, MonitorState::kUndecidable, 0);
+        a.clear.reset();
       }
     } else {
       newly |= direct & active;
@@ -243,7 +244,10 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
       break;
     case MonitorState::kAlert:
     case MonitorState::kUndecidable: {
-      if (a.clear.update(within, t, cfg.clear_window)) {
+      // Agreement clears the alert only without direct evidence: IMUs frozen alike
+      // agree, and clearing them made the automaton cycle Normal → Alert →
+      // Undecidable → Normal at every sample (an event flood, a state that flickers).
+      if (a.clear.update(within && !(direct & active), t, cfg.clear_window)) {
         set_state(a, s, MonitorState::kNormal, 0);
         a.alert.reset();
         for (auto& p : a.isolate) p.reset();
