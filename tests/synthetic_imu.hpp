@@ -1,7 +1,9 @@
 // Deterministic synthetic IMU streams for filter tests (seeded, no simulator).
 #pragma once
 
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "ftimu/core/imu_sample.hpp"
 
@@ -29,5 +31,20 @@ struct StaticImu {
     return out;
   }
 };
+
+// A StaticImu's first `rows` samples as an IMU log (CONVENTIONS.md), t to microseconds.
+inline std::string static_imu_log(int rows) {
+  StaticImu imu;
+  std::string text = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";
+  char line[256];
+  for (int i = 0; i < rows; ++i) {
+    const ImuSample s = imu.sample(i);
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                  ns_to_seconds(s.t_ns), s.accel.x(), s.accel.y(), s.accel.z(), s.gyro.x(),
+                  s.gyro.y(), s.gyro.z(), s.mag.x(), s.mag.y(), s.mag.z());
+    text += line;
+  }
+  return text;
+}
 
 }  // namespace ftimu::test

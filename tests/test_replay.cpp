@@ -9,20 +9,8 @@ using namespace ftimu;
 
 namespace {
 
-const char* kHeader = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";
-
 std::string good_log(int rows) {
-  test::StaticImu imu;
-  std::string text = kHeader;
-  char line[256];
-  for (int i = 0; i < rows; ++i) {
-    const ImuSample s = imu.sample(i);
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                  ns_to_seconds(s.t_ns), s.accel.x(), s.accel.y(), s.accel.z(), s.gyro.x(),
-                  s.gyro.y(), s.gyro.z(), s.mag.x(), s.mag.y(), s.mag.z());
-    text += line;
-  }
-  return text;
+  return test::static_imu_log(rows);
 }
 
 io::ReplayOptions options_for(const test::TempDir& dir, const std::string& imu) {

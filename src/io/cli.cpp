@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "ftimu/io/sim_scenario.hpp"
 #include "ftimu/io/yaml_config.hpp"
@@ -50,6 +51,33 @@ long long Args::integer(long long lo, long long hi) {
 
 void Args::unknown() const {
   throw UsageError("unknown option '" + option_ + "'");
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  // One does not exist yet: resolve the symlinks of the part that does, then compare.
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec), ec);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+  return ca.lexically_normal() == cb.lexically_normal();
+}
+
+void refuse_shared_paths(const std::vector<PathOption>& outputs,
+                         const std::vector<PathOption>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const PathOption& out = outputs[i];
+    auto refuse = [&](const PathOption& other) {
+      if (!out.path.empty() && !other.path.empty() && same_file(out.path, other.path))
+        throw UsageError(out.option + " '" + out.path + "' and " + other.option + " '" +
+                         other.path + "' are the same file");
+    };
+    for (std::size_t j = i + 1; j < outputs.size(); ++j) refuse(outputs[j]);
+    for (const PathOption& in : inputs) refuse(in);
+  }
 }
 
 int run_tool(const char* tool, const char* usage, int argc, char** argv,

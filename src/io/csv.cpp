@@ -240,7 +240,7 @@ void CsvWriter::write(const char* data, std::size_t size) {
   } else {
     ok = std::fwrite(data, 1, size, file_) == size;
   }
-  if (!ok) throw InputError(path_, 0, "write failed (disk full?)");
+  if (!ok) throw InputError(path_, 0, std::string("write failed: ") + std::strerror(errno));
 }
 
 void CsvWriter::line(const std::string& text) {
@@ -266,21 +266,28 @@ void CsvWriter::row(const double* values, std::size_t count, int precision) {
 
 void CsvWriter::commit() {
   if (committed_) return;
-  bool ok = true;
+  committed_ = true;  // whatever fails below, the destructor has nothing left to close
+  // The first call that fails and its errno: "disk full?" hid an EISDIR or an EACCES.
+  const char* failed = nullptr;
+  int error = 0;
+  auto check = [&](bool ok, const char* call) {
+    if (!ok && failed == nullptr) failed = call, error = errno;
+  };
   if (gzip_) {
-    ok = gzclose(static_cast<gzFile>(gz_)) == Z_OK;
+    check(gzclose(static_cast<gzFile>(gz_)) == Z_OK, "close");
     gz_ = nullptr;
   } else {
-    ok = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
-    ok = (std::fclose(file_) == 0) && ok;
+    check(std::fflush(file_) == 0, "flush");
+    check(::fsync(fileno(file_)) == 0, "fsync");
+    check(std::fclose(file_) == 0, "close");
     file_ = nullptr;
   }
-  if (!ok || std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+  if (failed == nullptr) check(std::rename(tmp_path_.c_str(), path_.c_str()) == 0, "rename");
+  if (failed != nullptr) {
     std::remove(tmp_path_.c_str());
-    committed_ = true;
-    throw InputError(path_, 0, "cannot finish writing (disk full?)");
+    throw InputError(
+        path_, 0, std::string("cannot finish writing (") + failed + "): " + std::strerror(error));
   }
-  committed_ = true;
 }
 
 ImuLogWriter::ImuLogWriter(const std::string& path)

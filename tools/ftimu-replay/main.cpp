@@ -44,6 +44,10 @@ int run(ftimu::cli::Args& args) {
   }
   if (options.imu_paths.empty()) throw ftimu::cli::UsageError("at least one --imu is required");
   if (options.out_path.empty()) throw ftimu::cli::UsageError("--out is required");
+  std::vector<ftimu::cli::PathOption> inputs = {{"--config", config_path}};
+  for (const std::string& imu : options.imu_paths) inputs.push_back({"--imu", imu});
+  ftimu::cli::refuse_shared_paths({{"--out", options.out_path}, {"--events", options.events_path}},
+                                  inputs);
   options.mode = mode_text.empty() ? ftimu::io::default_replay_mode(options.imu_paths.size())
                                    : ftimu::io::parse_replay_mode(mode_text);
   ftimu::io::run_replay(options);

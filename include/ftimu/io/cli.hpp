@@ -14,6 +14,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ftimu::cli {
 
@@ -49,6 +50,22 @@ class Args {
   int index_ = 0;
   std::string option_;
 };
+
+// True when the two paths name one file: std::filesystem::equivalent when both
+// exist (hard links, symlinks, `./x` and `x`), else their normalised absolute paths.
+bool same_file(const std::string& a, const std::string& b);
+
+// An option and the path it was given ("--out", "run.csv").
+struct PathOption {
+  std::string option;
+  std::string path;
+};
+
+// UsageError naming both options and the path when an output is the same file as
+// another output or an input: two writers would leave one corrupt file, and an
+// output over an input destroys the user's data before it has been read.
+void refuse_shared_paths(const std::vector<PathOption>& outputs,
+                         const std::vector<PathOption>& inputs);
 
 // Runs `body`, printing `usage` for -h/--help, and maps what escapes to an exit
 // status with one line on stderr prefixed by the tool's name: UsageError (or any
