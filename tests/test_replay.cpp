@@ -1,5 +1,15 @@
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/replay.hpp"
 #include "synthetic_imu.hpp"
@@ -137,4 +147,69 @@ TEST_CASE("a CSV file rejected as empty is closed again", "[replay][errors]") {
     CHECK_THROWS_WITH(io::ImuLogReader(empty), Catch::Contains("empty.csv: empty file"));
   }
   CHECK(open_fds() == before);
+}
+
+TEST_CASE("replay through a symlinked --out replaces the file it points to and keeps the link",
+          "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv", good_log(50));
+  const std::string real = dir.write("real.csv", "old content\n");
+  std::filesystem::create_symlink("real.csv", dir.file("out.csv"));  // relative, as ln -s makes
+  io::run_replay(options_for(dir, imu));
+  CHECK(std::filesystem::is_symlink(dir.file("out.csv")));
+  CHECK(test::slurp(real).rfind("t,qw,qx,qy,qz,", 0) == 0);
+  CHECK(dir.entries() == 4);  // imu1.csv, real.csv, out.csv, events.jsonl: no temporary file
+}
+
+TEST_CASE("replay into a FIFO writes the rows to its reader and leaves the FIFO", "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv", good_log(50));
+  auto o = options_for(dir, imu);
+  REQUIRE(::mkfifo(o.out_path.c_str(), 0600) == 0);
+  // Opened before the replay, non-blocking: the writer's open does not wait, and the
+  // test cannot hang when the FIFO is (wrongly) renamed away and never opened.
+  const int fd = ::open(o.out_path.c_str(), O_RDONLY | O_NONBLOCK);
+  REQUIRE(fd >= 0);
+  std::atomic<bool> replay_done{false};
+  std::string received;
+  std::thread reader([&] {
+    char buf[4096];
+    for (;;) {
+      const bool done = replay_done.load();  // before the read: the rest is in the pipe
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n > 0) {
+        received.append(buf, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (done) break;
+      pollfd p{fd, POLLIN, 0};
+      ::poll(&p, 1, 10);
+    }
+  });
+  io::run_replay(o);
+  replay_done = true;
+  reader.join();
+  ::close(fd);
+  struct stat st {};
+  REQUIRE(::lstat(o.out_path.c_str(), &st) == 0);
+  CHECK(S_ISFIFO(st.st_mode));
+  CHECK(received.rfind("t,qw,qx,qy,qz,", 0) == 0);
+  CHECK(std::count(received.begin(), received.end(), '\n') == 51);
+  CHECK(dir.entries() == 3);  // imu1.csv, the FIFO, events.jsonl
+}
+
+TEST_CASE("replay to /dev/fd/N writes into that descriptor and keeps what it holds", "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv", good_log(50));
+  const std::string log = dir.write("log.txt", "earlier\n");
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND);  // as a shell's `>> log.txt`
+  REQUIRE(fd >= 0);
+  auto o = options_for(dir, imu);
+  o.out_path = "/dev/fd/" + std::to_string(fd);  // a symlink into /proc/self/fd
+  io::run_replay(o);
+  ::close(fd);
+  const std::string text = test::slurp(log);
+  CHECK(text.rfind("earlier\nt,qw,qx,qy,qz,", 0) == 0);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 52);
+  CHECK(dir.entries() == 3);  // imu1.csv, log.txt, events.jsonl
 }

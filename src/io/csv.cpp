@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "ftimu/io/output_target.hpp"
+
 namespace ftimu::io {
 namespace {
 
@@ -210,16 +212,19 @@ std::vector<AttitudeRow> read_attitude_log(const std::string& path,
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), gzip_(ends_with(path, ".gz")) {
-  tmp_path_ = path + ".tmp." + std::to_string(::getpid());
-  if (gzip_) {
-    gz_ = gzopen(tmp_path_.c_str(), "wb6");
-    if (gz_ == nullptr)
-      throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
-  } else {
-    file_ = std::fopen(tmp_path_.c_str(), "wb");
-    if (file_ == nullptr)
-      throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
-  }
+  const OutputTarget target = resolve_output(path);
+  // The temporary file next to the file it replaces: rename() works within one file system.
+  if (target.replace) tmp_path_ = target.path + ".tmp." + std::to_string(::getpid());
+  target_path_ = target.path;
+  // In place, appending: a FIFO or a terminal does not care, and `--out /dev/stdout
+  // >> log` must not truncate what the log already holds.
+  const std::string& open_path = target.replace ? tmp_path_ : target_path_;
+  if (gzip_)
+    gz_ = gzopen(open_path.c_str(), target.replace ? "wb6" : "ab6");
+  else
+    file_ = std::fopen(open_path.c_str(), target.replace ? "wb" : "ab");
+  if (gz_ == nullptr && file_ == nullptr)
+    throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
   std::string h;
   for (const auto& name : header) h += (h.empty() ? "" : ",") + name;
   if (!header.empty()) line(h);  // no header: JSON Lines and other plain text
@@ -229,7 +234,8 @@ CsvWriter::~CsvWriter() {
   if (committed_) return;
   if (gz_ != nullptr) gzclose(static_cast<gzFile>(gz_));
   if (file_ != nullptr) std::fclose(file_);
-  std::remove(tmp_path_.c_str());
+  // Written in place (a FIFO, a terminal): what was written has been read already.
+  if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
 }
 
 void CsvWriter::write(const char* data, std::size_t size) {
@@ -278,13 +284,15 @@ void CsvWriter::commit() {
     gz_ = nullptr;
   } else {
     check(std::fflush(file_) == 0, "flush");
-    check(::fsync(fileno(file_)) == 0, "fsync");
+    // A FIFO or a terminal has nothing to make durable (and fsync says EINVAL).
+    if (!tmp_path_.empty()) check(::fsync(fileno(file_)) == 0, "fsync");
     check(std::fclose(file_) == 0, "close");
     file_ = nullptr;
   }
-  if (failed == nullptr) check(std::rename(tmp_path_.c_str(), path_.c_str()) == 0, "rename");
+  if (failed == nullptr && !tmp_path_.empty())
+    check(std::rename(tmp_path_.c_str(), target_path_.c_str()) == 0, "rename");
   if (failed != nullptr) {
-    std::remove(tmp_path_.c_str());
+    if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
     throw InputError(
         path_, 0, std::string("cannot finish writing (") + failed + "): " + std::strerror(error));
   }

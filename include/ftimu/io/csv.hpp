@@ -1,7 +1,8 @@
 // CSV files of CONVENTIONS.md: IMU logs, truth/reference attitude, replay output.
-// Reading accepts plain `.csv` and gzip `.csv.gz` (zlib reads both). Writing goes
-// to a temporary file that is renamed into place by commit(), so a failed or
-// interrupted run never leaves a half-written file that looks complete.
+// Reading accepts plain `.csv` and gzip `.csv.gz` (zlib reads both). Writing a
+// regular file goes to a temporary file that is renamed into place by commit(),
+// so a failed or interrupted run never leaves a half-written file that looks
+// complete; a FIFO or a character device is written in place (output_target.hpp).
 #pragma once
 
 #include <cstdint>
@@ -88,7 +89,8 @@ double median_sample_period(const std::string& path, int rows = 257);
 std::vector<ImuSample> read_imu_log(const std::string& path,
                                     std::vector<double>* t_seconds = nullptr);
 
-// Writes CSV atomically: rows go to PATH.tmp.PID, commit() renames onto PATH.
+// Writes CSV atomically: rows go to PATH.tmp.PID, commit() renames onto PATH
+// (PATH with its symlinks followed; a FIFO or device is written in place).
 // Destroyed without commit(): the temporary file is removed. `.gz` paths are gzipped.
 class CsvWriter {
  public:
@@ -108,8 +110,9 @@ class CsvWriter {
 
  private:
   void write(const char* data, std::size_t size);
-  std::string path_;
-  std::string tmp_path_;
+  std::string path_;         // as the user gave it, for messages
+  std::string target_path_;  // with its symlinks followed
+  std::string tmp_path_;     // empty: written in place
   bool gzip_ = false;
   void* gz_ = nullptr;  // gzFile when gzip_
   std::FILE* file_ = nullptr;
