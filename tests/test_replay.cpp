@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -212,4 +213,43 @@ TEST_CASE("replay to /dev/fd/N writes into that descriptor and keeps what it hol
   CHECK(text.rfind("earlier\nt,qw,qx,qy,qz,", 0) == 0);
   CHECK(std::count(text.begin(), text.end(), '\n') == 52);
   CHECK(dir.entries() == 3);  // imu1.csv, log.txt, events.jsonl
+}
+
+TEST_CASE("replay ignores the columns after mz, whatever they hold", "[replay]") {
+  test::TempDir dir;
+  const std::string imu = dir.write("imu1.csv",
+                                    "t,ax,ay,az,gx,gy,gz,mx,my,mz,temp,flags,\n"  // trailing comma
+                                    "0.000,0,0,-9.8,0,0,0,0.2,0,0.4,25,abc,\n"
+                                    "0.005,0,0,-9.8,0,0,0,0.2,0,0.4,,,\n"
+                                    "0.010,0,0,-9.8,0,0,0,0.2,0,0.4\n"  // the ten only
+                                    "0.015,0,0,-9.8,0,0,0,0.2,0,0.4,25,ok,x,beyond the header\n");
+  io::run_replay(options_for(dir, imu));
+  io::CsvReader out(dir.file("out.csv"));
+  std::vector<double> row;
+  int rows = 0;
+  while (out.next(row)) ++rows;
+  CHECK(rows == 4);
+  const std::string short_row = dir.write("short.csv",
+                                          "t,ax,ay,az,gx,gy,gz,mx,my,mz,temp\n"
+                                          "0.000,0,0,-9.8,0,0,0,0.2,0,0.4,25\n"
+                                          "0.005,0,0,-9.8,0,0,0,0.2,0\n");  // line 3: no mz
+  CHECK_THAT(replay_error(dir, short_row),
+             Catch::Contains("short.csv:3: truncated line: 9 fields, at least 10 needed"));
+}
+
+TEST_CASE("attitude files keep their further columns: numbers where they hold one, else nan",
+          "[replay]") {
+  test::TempDir dir;
+  const std::string path = dir.write("truth.csv",
+                                     "t,qw,qx,qy,qz,moving,note,\n"
+                                     "0.0,1,0,0,0,1,takeoff,\n"
+                                     "0.1,1,0,0,0\n");
+  std::vector<std::string> names;
+  const std::vector<io::AttitudeRow> rows = io::read_attitude_log(path, &names);
+  REQUIRE(rows.size() == 2);
+  CHECK(names == std::vector<std::string>{"moving", "note", ""});
+  REQUIRE(rows[0].extra.size() == 3);
+  CHECK(rows[0].extra[0] == 1.0);
+  CHECK(std::isnan(rows[0].extra[1]));
+  CHECK(std::isnan(rows[1].extra[0]));
 }

@@ -99,31 +99,33 @@ std::size_t CsvReader::column(const std::string& name) const {
   throw InputError(path_, 1, "header has no column '" + name + "'");
 }
 
-void CsvReader::require_prefix(const std::vector<std::string>& names) const {
+void CsvReader::require_prefix(const std::vector<std::string>& names) {
   std::string expected;
   for (const auto& n : names) expected += (expected.empty() ? "" : ",") + n;
   bool ok = header_.size() >= names.size();
   for (std::size_t i = 0; ok && i < names.size(); ++i) ok = header_[i] == names[i];
   if (!ok) throw InputError(path_, 1, "bad header: expected it to begin '" + expected + "'");
+  required_ = names.size();
 }
 
 bool CsvReader::next(std::vector<double>& fields) {
+  const std::size_t required = required_ > 0 ? required_ : header_.size();
   while (read_line(buffer_)) {
     if (buffer_.find_first_not_of(" \t") == std::string::npos) continue;
     const std::vector<std::string> parts = split(buffer_);
-    if (parts.size() < header_.size())
-      fail("truncated line: " + std::to_string(parts.size()) + " fields, header has " +
-           std::to_string(header_.size()));
-    fields.resize(parts.size());
+    if (parts.size() < required)
+      fail("truncated line: " + std::to_string(parts.size()) + " fields, at least " +
+           std::to_string(required) + " needed");
+    // Later columns are the file's own business (named or not, any text or none):
+    // a number where they hold one, else nan, and never an error.
+    fields.assign(std::max(parts.size(), header_.size()), std::nan(""));
     for (std::size_t i = 0; i < parts.size(); ++i) {
       const char* begin = parts[i].c_str();
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(begin, &end);
       if (parts[i].empty() || end == begin || *end != '\0') {
-        if (i < header_.size())
-          fail("column '" + header_[i] + "': not a number: '" + parts[i] + "'");
-        fields[i] = std::nan("");  // columns past the header are ignored anyway
+        if (i < required) fail("column '" + header_[i] + "': not a number: '" + parts[i] + "'");
         continue;
       }
       fields[i] = v;

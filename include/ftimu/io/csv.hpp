@@ -39,9 +39,13 @@ class CsvReader {
   const std::vector<std::string>& header() const { return header_; }
   // Index of a header column, or throws InputError naming the file.
   std::size_t column(const std::string& name) const;
-  // Requires the header to begin with exactly these names.
-  void require_prefix(const std::vector<std::string>& names) const;
-  // Next data row as numbers (`nan` allowed); false at end of file. Empty lines are skipped.
+  // Requires the header to begin with exactly these names, and from then on only
+  // these columns in each row (CONVENTIONS.md: further columns are allowed and ignored).
+  void require_prefix(const std::vector<std::string>& names);
+  // Next data row as numbers (`nan` allowed), at least one per header column; false
+  // at end of file. Empty lines are skipped. The required columns (all of the
+  // header's without require_prefix) must be there and be numbers; later ones are
+  // nan where missing or not a number.
   bool next(std::vector<double>& fields);
   std::size_t line() const { return line_; }
   const std::string& path() const { return path_; }
@@ -53,6 +57,7 @@ class CsvReader {
   void* gz_ = nullptr;  // gzFile
   std::size_t line_ = 0;
   std::vector<std::string> header_;
+  std::size_t required_ = 0;  // 0: every header column
   std::string buffer_;
 };
 
