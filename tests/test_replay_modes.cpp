@@ -2,6 +2,8 @@
 // JSON Lines of CONVENTIONS.md, missing rows as missed samples, determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <regex>
 #include <sstream>
 
@@ -126,4 +128,33 @@ TEST_CASE("replay triplex and triplex-ukf: three logs, the far IMU flagged", "[r
   // The mode must match the number of logs.
   CHECK_THROWS_AS(io::run_replay(options({imus[0], imus[1]}, dir, io::ReplayMode::kTriplex)),
                   std::invalid_argument);
+}
+
+TEST_CASE("replay: single and duplex write the same timestamp identically", "[replay_modes]") {
+  TempDir dir;
+  // Two copies of one log: the voted sets carry exactly the log's timestamps.
+  const std::vector<std::string> imus = {write_flight(dir, 1, {}, 2.0)[0], dir.file("copy.csv")};
+  std::filesystem::copy_file(imus[0], imus[1]);
+  auto t_column = [](const std::string& csv) {
+    std::vector<std::string> t;
+    std::istringstream lines(csv);
+    std::string line;
+    std::getline(lines, line);  // header
+    while (std::getline(lines, line)) t.push_back(line.substr(0, line.find(',')));
+    return t;
+  };
+  io::run_replay(options({imus[0]}, dir, io::ReplayMode::kSingle));
+  const std::vector<std::string> single = t_column(slurp(dir.file("out.csv")));
+  io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  const std::vector<std::string> duplex = t_column(slurp(dir.file("out.csv")));
+  REQUIRE(duplex.size() > 100);
+  // Duplex starts once the voter has an output; from there on both stamp the same samples.
+  const auto first = std::find(single.begin(), single.end(), duplex.front());
+  REQUIRE(first != single.end());
+  CHECK(std::vector<std::string>(first, first + static_cast<std::ptrdiff_t>(duplex.size())) ==
+        duplex);
+  CHECK(io::format_seconds(0) == "0.000000");
+  CHECK(io::format_seconds(2'005'000'000) == "2.005000");
+  CHECK(io::format_seconds(1'000'000'001) == "1.000000001");
+  CHECK(io::format_seconds(-1'500'000) == "-0.001500");
 }

@@ -300,6 +300,17 @@ void CsvWriter::commit() {
   }
 }
 
+std::string format_seconds(std::int64_t t_ns) {
+  const std::uint64_t mag = t_ns < 0 ? 0 - static_cast<std::uint64_t>(t_ns)  // INT64_MIN too
+                                     : static_cast<std::uint64_t>(t_ns);
+  char buf[32];
+  int len = std::snprintf(buf, sizeof buf, "%s%llu.%09llu", t_ns < 0 ? "-" : "",
+                          static_cast<unsigned long long>(mag / 1000000000u),
+                          static_cast<unsigned long long>(mag % 1000000000u));
+  for (int k = 0; k < 3 && buf[len - 1] == '0'; ++k) --len;  // keep the microseconds
+  return std::string(buf, static_cast<std::size_t>(len));
+}
+
 ImuLogWriter::ImuLogWriter(const std::string& path)
     : csv_(path, {"t", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"}) {}
 

@@ -43,12 +43,10 @@ ReplaySummary replay_single(const ReplayOptions& o) {
   ImuSample s;
   double t = 0.0;
   double row[19];
-  char tbuf[32];
   while (reader.next(s, t)) {
     ++summary.rows_in;
     const AttitudeEstimate& e = filter.step(s);
     if (!e.initialized) continue;
-    row[0] = t;
     row[1] = e.q.w(), row[2] = e.q.x(), row[3] = e.q.y(), row[4] = e.q.z();
     const Vec3 euler = e.euler();
     row[5] = euler.x(), row[6] = euler.y(), row[7] = euler.z();
@@ -57,9 +55,8 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     row[12] = e.bias.x(), row[13] = e.bias.y(), row[14] = e.bias.z();
     row[15] = e.accel_nis, row[16] = e.heading_nis, row[17] = static_cast<double>(e.mag_use);
     row[18] = e.attitude_sigma;
-    // t as in the input (microsecond resolution), the rest to 9 significant digits.
-    std::snprintf(tbuf, sizeof tbuf, "%.6f", t);
-    std::string line = tbuf;
+    // t as every mode writes it (format_seconds), the rest to 9 significant digits.
+    std::string line = format_seconds(s.t_ns);
     char buf[40];
     for (int i = 1; i < 19; ++i) {
       std::snprintf(buf, sizeof buf, i == 11 || i == 17 ? ",%.0f" : ",%.9g", row[i]);
@@ -109,17 +106,9 @@ const char* state_name(MonitorState s) {
   }
 }
 
-// Seconds with microsecond resolution, trailing zeros trimmed ("12.345").
-std::string format_time(std::int64_t t_ns) {
-  char buf[40];
-  int len = std::snprintf(buf, sizeof buf, "%.6f", ns_to_seconds(t_ns));
-  while (len > 2 && buf[len - 1] == '0' && buf[len - 2] != '.') buf[--len] = '\0';
-  return std::string(buf, static_cast<std::size_t>(len));
-}
-
 std::string event_json(const MonitorEvent& e) {
   char buf[160];
-  const std::string t = format_time(e.t_ns);
+  const std::string t = format_seconds(e.t_ns);
   int len =
       std::snprintf(buf, sizeof buf,
                     "{\"t\": %s, \"sensor\": \"%s\", \"from\": \"%s\", \"to\": \"%s\", \"imu\": %d",
@@ -181,7 +170,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
         for (const MonitorEvent& e : voter.events()) events->line(event_json(e));
       started = started || v.status != OutputStatus::kNoValidOutput;
       if (!started) continue;
-      std::string line = format_time(v.t_ns);
+      std::string line = format_seconds(v.t_ns);
       const double vals[] = {v.q.w(),     v.q.x(),     v.q.y(),    v.q.z(),    v.euler.x(),
                              v.euler.y(), v.euler.z(), v.rate.x(), v.rate.y(), v.rate.z()};
       for (double x : vals) {

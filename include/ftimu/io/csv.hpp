@@ -125,6 +125,14 @@ class CsvWriter {
   std::string scratch_;
 };
 
+// A time in seconds as the replay writes it, in every mode and in --events:
+// exactly from the integer nanoseconds (no rounding through a double), with at
+// least six decimals, so it reads like the logs' `%.6f` t and a microsecond
+// input comes back as it went in, and with the nanoseconds where there are any,
+// so no time the pipeline carries is lost. 0 -> "0.000000", 2.005 s ->
+// "2.005000", 1 s + 1 ns -> "1.000000001".
+std::string format_seconds(std::int64_t t_ns);
+
 // Writes an IMU log in the conventions' format (NaN magnetometer when !mag_valid).
 class ImuLogWriter {
  public:
