@@ -253,3 +253,32 @@ TEST_CASE("attitude files keep their further columns: numbers where they hold on
   CHECK(std::isnan(rows[0].extra[1]));
   CHECK(std::isnan(rows[1].extra[0]));
 }
+
+TEST_CASE("replay says a comment line is one, naming the line", "[replay][errors]") {
+  test::TempDir dir;
+  std::string text = good_log(2);
+  text += "# IMU re-seated here\n";  // line 4
+  text += "0.010000,0,0,-9.8,0,0,0,0.2,0,0.4\n";
+  const std::string imu = dir.write("imu1.csv", text);
+  CHECK_THAT(replay_error(dir, imu), Catch::Contains("imu1.csv:4: a comment line"));
+}
+
+TEST_CASE("replay names the magnetometer column that is infinite or alone in being nan",
+          "[replay][errors]") {
+  test::TempDir dir;
+  const std::string inf =
+      dir.write("inf.csv", good_log(2) + "0.010000,0,0,-9.8,0,0,0,0.2,inf,0.4\n");  // line 4
+  CHECK_THAT(replay_error(dir, inf), Catch::Contains("inf.csv:4: column 'my' is infinite"));
+  const std::string partly =
+      dir.write("partly.csv", good_log(2) + "0.010000,0,0,-9.8,0,0,0,0.2,0,nan\n");
+  CHECK_THAT(replay_error(dir, partly),
+             Catch::Contains("partly.csv:4: column 'mz' is nan but 'mx' is not"));
+}
+
+TEST_CASE("replay names the mode whose number of logs does not match", "[replay][errors]") {
+  test::TempDir dir;
+  auto o = options_for(dir, dir.write("imu1.csv", good_log(3)));
+  o.mode = io::ReplayMode::kDuplex;
+  CHECK_THROWS_WITH(io::run_replay(o), "mode duplex needs 2 --imu files, got 1");
+  CHECK(std::string(io::replay_mode_name(io::ReplayMode::kTriplexUkf)) == "triplex-ukf");
+}

@@ -111,7 +111,11 @@ void CsvReader::require_prefix(const std::vector<std::string>& names) {
 bool CsvReader::next(std::vector<double>& fields) {
   const std::size_t required = required_ > 0 ? required_ : header_.size();
   while (read_line(buffer_)) {
-    if (buffer_.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::size_t first = buffer_.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    // Named for what it is: split into fields, it read as "truncated line: 1 fields".
+    if (buffer_[first] == '#')
+      fail("a comment line: the CSV files of CONVENTIONS.md have a header row and data rows only");
     const std::vector<std::string> parts = split(buffer_);
     if (parts.size() < required)
       fail("truncated line: " + std::to_string(parts.size()) + " fields, at least " +
@@ -139,6 +143,24 @@ ImuLogReader::ImuLogReader(const std::string& path) : csv_(path) {
   csv_.require_prefix({"t", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"});
 }
 
+// A non-finite magnetometer value is allowed only as "no sample": nan in all three.
+void ImuLogReader::check_no_mag_sample(const Vec3& m) const {
+  static const char* const kMag[] = {"mx", "my", "mz"};
+  const char* finite = nullptr;
+  for (int i = 0; i < 3; ++i) {
+    if (std::isinf(m[i]))
+      csv_.fail(std::string("column '") + kMag[i] +
+                "' is infinite: a magnetometer value is a finite number, or nan in mx, my and "
+                "mz for no sample");
+    if (std::isfinite(m[i]) && finite == nullptr) finite = kMag[i];
+  }
+  if (finite == nullptr) return;
+  for (int i = 0; i < 3; ++i)
+    if (std::isnan(m[i]))
+      csv_.fail(std::string("column '") + kMag[i] + "' is nan but '" + finite +
+                "' is not: no magnetometer sample is nan in mx, my and mz");
+}
+
 bool ImuLogReader::next(ImuSample& sample, double& t_seconds) {
   if (!csv_.next(row_)) return false;
   static const char* const kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
@@ -155,8 +177,7 @@ bool ImuLogReader::next(ImuSample& sample, double& t_seconds) {
   sample.gyro = Vec3(row_[4], row_[5], row_[6]);
   const Vec3 m(row_[7], row_[8], row_[9]);
   sample.mag_valid = m.allFinite();
-  if (!sample.mag_valid && !(std::isnan(m.x()) && std::isnan(m.y()) && std::isnan(m.z())))
-    csv_.fail("magnetometer row is partly nan or infinite: use nan in all three columns");
+  if (!sample.mag_valid) check_no_mag_sample(m);
   sample.mag = sample.mag_valid ? m : Vec3::Zero();
   return true;
 }

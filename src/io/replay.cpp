@@ -11,12 +11,29 @@
 
 namespace ftimu::io {
 
+namespace {
+
+struct ModeName {
+  ReplayMode mode;
+  const char* name;
+};
+constexpr ModeName kModeNames[] = {{ReplayMode::kSingle, "single"},
+                                   {ReplayMode::kDuplex, "duplex"},
+                                   {ReplayMode::kTriplex, "triplex"},
+                                   {ReplayMode::kTriplexUkf, "triplex-ukf"}};
+
+}  // namespace
+
 ReplayMode parse_replay_mode(const std::string& text) {
-  if (text == "single") return ReplayMode::kSingle;
-  if (text == "duplex") return ReplayMode::kDuplex;
-  if (text == "triplex") return ReplayMode::kTriplex;
-  if (text == "triplex-ukf") return ReplayMode::kTriplexUkf;
+  for (const ModeName& m : kModeNames)
+    if (text == m.name) return m.mode;
   throw std::invalid_argument("unknown mode '" + text + "' (single, duplex, triplex, triplex-ukf)");
+}
+
+const char* replay_mode_name(ReplayMode mode) {
+  for (const ModeName& m : kModeNames)
+    if (mode == m.mode) return m.name;
+  return "?";
 }
 
 ReplayMode default_replay_mode(std::size_t imu_count) {
@@ -231,8 +248,9 @@ ReplaySummary run_replay(const ReplayOptions& o) {
                            : o.mode == ReplayMode::kDuplex ? 2
                                                            : 3;
   if (o.imu_paths.size() != need)
-    throw std::invalid_argument("mode needs " + std::to_string(need) + " --imu file(s), got " +
-                                std::to_string(o.imu_paths.size()));
+    throw std::invalid_argument(std::string("mode ") + replay_mode_name(o.mode) + " needs " +
+                                std::to_string(need) + " --imu file" + (need > 1 ? "s" : "") +
+                                ", got " + std::to_string(o.imu_paths.size()));
   if (o.mode != ReplayMode::kSingle) return replay_voted(o);
   return replay_single(o);
 }

@@ -71,6 +71,7 @@ class ImuLogReader {
   const std::string& path() const { return csv_.path(); }
 
  private:
+  void check_no_mag_sample(const Vec3& m) const;
   CsvReader csv_;
   std::vector<double> row_;
   std::optional<double> last_t_;

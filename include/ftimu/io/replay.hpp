@@ -27,6 +27,8 @@ struct ReplaySummary {
 
 // Parses "single|duplex|triplex|triplex-ukf"; throws std::invalid_argument.
 ReplayMode parse_replay_mode(const std::string& text);
+// The name parse_replay_mode reads ("triplex-ukf").
+const char* replay_mode_name(ReplayMode mode);
 // The default of CONVENTIONS.md: 1 log single, 2 duplex, 3 triplex-ukf.
 ReplayMode default_replay_mode(std::size_t imu_count);
 
