@@ -2,8 +2,15 @@
 // (exit status, the one line on stderr, what is left on disk).
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "process.hpp"
@@ -71,4 +78,39 @@ TEST_CASE("ftimu-replay names the path and the real cause when --out is a direct
   CHECK_THAT(r.err, Catch::Contains(dir.file("out") + ": ") && Catch::Contains("Is a directory"));
   CHECK_THAT(r.err, !Catch::Contains("disk full"));
   CHECK(dir.entries() == 2);  // the input and the directory, no temporary file
+}
+
+TEST_CASE("ftimu-replay removes its temporary files when SIGTERM or SIGINT ends it",
+          "[replay_tool]") {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    TempDir dir, logs;
+    // The log is a FIFO the test writes: the replay waits mid-log, its outputs open,
+    // for as long as the test wants (no race with a replay that finishes first).
+    const std::string imu = dir.file("imu1.csv");
+    REQUIRE(::mkfifo(imu.c_str(), 0600) == 0);
+    const pid_t pid =
+        ftimu::test::spawn(ftimu::test::tool_path("ftimu-replay"),
+                           {"--config", kConfig, "--imu", imu, "--out", dir.file("out.csv"),
+                            "--events", dir.file("events.jsonl")},
+                           logs.file("stdout"));
+    const int fd = ::open(imu.c_str(), O_WRONLY);  // waits for the replay to open it
+    REQUIRE(fd >= 0);
+    // More than zlib's input buffer, which it fills before it parses the header.
+    const std::string rows = ftimu::test::static_imu_log(2000);
+    REQUIRE(::write(fd, rows.data(), rows.size()) == static_cast<ssize_t>(rows.size()));
+    auto temporaries = [&] {
+      int n = 0;
+      for (const auto& e : std::filesystem::directory_iterator(dir.file("")))
+        n += e.path().filename().string().find(".tmp.") != std::string::npos;
+      return n;
+    };
+    for (int i = 0; i < 1000 && temporaries() < 2; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    REQUIRE(temporaries() == 2);
+    REQUIRE(::kill(pid, sig) == 0);
+    CHECK(ftimu::test::wait_exit(pid) == 128 + sig);
+    ::close(fd);
+    CHECK(temporaries() == 0);
+    CHECK(dir.entries() == 1);  // the FIFO: no output either
+  }
 }

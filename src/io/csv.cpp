@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "ftimu/io/output_target.hpp"
+#include "ftimu/io/tmp_cleanup.hpp"
 
 namespace ftimu::io {
 namespace {
@@ -237,7 +238,10 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     : path_(path), gzip_(ends_with(path, ".gz")) {
   const OutputTarget target = resolve_output(path);
   // The temporary file next to the file it replaces: rename() works within one file system.
-  if (target.replace) tmp_path_ = target.path + ".tmp." + std::to_string(::getpid());
+  if (target.replace) {
+    tmp_path_ = target.path + ".tmp." + std::to_string(::getpid());
+    cleanup_slot_ = tmp_cleanup::add(tmp_path_);  // before it exists: no window to leak it
+  }
   target_path_ = target.path;
   // In place, appending: a FIFO or a terminal does not care, and `--out /dev/stdout
   // >> log` must not truncate what the log already holds.
@@ -246,8 +250,11 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     gz_ = gzopen(open_path.c_str(), target.replace ? "wb6" : "ab6");
   else
     file_ = std::fopen(open_path.c_str(), target.replace ? "wb" : "ab");
-  if (gz_ == nullptr && file_ == nullptr)
-    throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
+  if (gz_ == nullptr && file_ == nullptr) {
+    const int error = errno;
+    tmp_cleanup::remove(cleanup_slot_);  // no destructor runs after a throwing constructor
+    throw InputError(path, 0, std::string("cannot write: ") + std::strerror(error));
+  }
   std::string h;
   for (const auto& name : header) h += (h.empty() ? "" : ",") + name;
   if (!header.empty()) line(h);  // no header: JSON Lines and other plain text
@@ -259,6 +266,7 @@ CsvWriter::~CsvWriter() {
   if (file_ != nullptr) std::fclose(file_);
   // Written in place (a FIFO, a terminal): what was written has been read already.
   if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
+  tmp_cleanup::remove(cleanup_slot_);
 }
 
 void CsvWriter::write(const char* data, std::size_t size) {
@@ -314,6 +322,7 @@ void CsvWriter::commit() {
   }
   if (failed == nullptr && !tmp_path_.empty())
     check(std::rename(tmp_path_.c_str(), target_path_.c_str()) == 0, "rename");
+  tmp_cleanup::remove(cleanup_slot_);  // renamed, or removed just below
   if (failed != nullptr) {
     if (!tmp_path_.empty()) std::remove(tmp_path_.c_str());
     throw InputError(

@@ -8,6 +8,7 @@
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/replay.hpp"
+#include "ftimu/io/tmp_cleanup.hpp"
 
 namespace {
 
@@ -50,6 +51,8 @@ int run(ftimu::cli::Args& args) {
                                   inputs);
   options.mode = mode_text.empty() ? ftimu::io::default_replay_mode(options.imu_paths.size())
                                    : ftimu::io::parse_replay_mode(mode_text);
+  // Killed mid-run, the outputs' temporary files go too (their destructors do not run).
+  ftimu::io::tmp_cleanup::install_signal_handlers();
   ftimu::io::run_replay(options);
   return 0;
 }

@@ -119,6 +119,7 @@ class CsvWriter {
   std::string path_;         // as the user gave it, for messages
   std::string target_path_;  // with its symlinks followed
   std::string tmp_path_;     // empty: written in place
+  int cleanup_slot_ = -1;    // tmp_path_ in tmp_cleanup, removed on SIGTERM/SIGINT
   bool gzip_ = false;
   void* gz_ = nullptr;  // gzFile when gzip_
   std::FILE* file_ = nullptr;
