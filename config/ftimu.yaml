@@ -78,7 +78,8 @@ pairing:
 # fault_* = delta_Z3/k_Z3 (Alert -> Fault on IMU i, eqs. 32/34), recover_threshold =
 # delta_Z4 (<= fault_threshold; the other IMU must stay below it to vouch),
 # probation = k_Z4 (Fault -> Normal once the IMU agrees again, eqs. 31/33/35),
-# stuck_window = an axis repeating bit for bit this long is frozen or zero (0: off).
+# stuck_window = an axis repeating bit for bit this long is frozen or zero (0: off;
+# a part with noise below one LSB needs the longer run it learned by chance).
 fdir:
   accel:
     alert_threshold: 0.6     # m/s^2, > 0: IMUs differ by more (after their learned offset).

@@ -53,7 +53,9 @@ struct SensorFdirConfig {
   double recover_threshold = 0.0;  // δ_Z4 ≤ δ_Z3: "the other IMU looks healthy" bound
   double probation = 0.0;          // s
   // A reading that repeats exactly (bit for bit, every axis checked alone) for
-  // stuck_window is frozen or zero: a live MEMS output always carries noise.
+  // stuck_window is frozen or zero: a live MEMS output carries noise. An axis whose
+  // live runs are longer by chance (noise below one LSB) needs the longer run it
+  // learned (stuck_detector.hpp).
   double stuck_window = 0.0;  // s; 0 disables
   // Part tolerance of eqs. 24-29 (dimensionless): δ_Z1 and δ_Z2 of a pair of IMUs
   // each grow by relative_threshold · ‖z − z̄‖, z̄ the reading at which their static
