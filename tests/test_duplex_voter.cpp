@@ -148,3 +148,39 @@ TEST_CASE("duplex: step allocates nothing", "[duplex][alloc]") {
   CHECK(ftimu::test::allocation_count() == before);
   CHECK(events > 0);
 }
+
+// Both links stalled for 2 s (the voter gets no set), both filters re-initialised
+// meanwhile on a vehicle that turned by 3.84°. The offset from the held attitude is
+// not a switch between two current sources and must not be carried (nor vanish in
+// one 2 s decay step): the output steps once, counted, with q_after = Δq ⊗ q_before.
+TEST_CASE("duplex: after both IMUs were lost, the re-initialised output is a counted reset",
+          "[duplex]") {
+  const bool initialising = GENERATE(false, true);  // the filters' first frames uninitialised
+  CAPTURE(initialising);
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  VotedAttitude prev = h.step();
+  for (int k = 0; k < 400; ++k) h.prepare();  // 2 s without a set
+  const Quat turned = quat_exp(Vec3(0.0, 0.0, 3.84 * 3.14159265358979 / 180.0));
+  int resets = 0;
+  for (int k = 0; k < 200; ++k) {
+    h.prepare();
+    for (int i = 0; i < 2; ++i) {
+      h.frame(i).filter_resets = 1;
+      h.frame(i).estimate.q = turned;
+      h.frame(i).estimate.initialized = !initialising || k >= 10;
+    }
+    const VotedAttitude v = h.step();
+    if (v.reset_counter != prev.reset_counter) {
+      ++resets;
+      CHECK(angle_between(v.q, (v.delta_q_reset * prev.q).normalized()) < 1e-9);
+    } else {
+      // The filters do not move: without a reset only the bumpless decay may.
+      CHECK(angle_between(v.q, prev.q) < 0.01);
+    }
+    prev = v;
+  }
+  CHECK(resets == 1);
+  CHECK(angle_between(prev.q, turned) < 1e-6);
+  CHECK(prev.status == OutputStatus::kOk);
+}

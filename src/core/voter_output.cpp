@@ -13,7 +13,8 @@
 // the offset target⁻¹ ⊗ published, which then decays with blend_time_constant, so
 // the published attitude has no step; an offset beyond max_step is not carried
 // (a wrong attitude for long) but stepped, and the step is published as PX4 does
-// (reset_counter, delta_q_reset with q_new = delta ⊗ q_old).
+// (reset_counter, delta_q_reset with q_new = delta ⊗ q_old). So is the first output
+// after nothing was healthy for link.timeout (the held attitude is stale).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -192,17 +193,25 @@ void FaultTolerantVoter::publish() {
   detail::OutputState& s = out_state_;
   const double dt = s.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - s.last_t_ns)) : 0.0;
   s.last_t_ns = t_ns_;
+  // Nothing healthy for link.timeout (what makes a link lost): the held attitude is
+  // stale, and the offset from it is whatever the vehicle and the filters did in the
+  // meantime, not the difference of two current sources that a bumpless switch
+  // blends. Carried, it would also vanish at once in the decay over that long dt:
+  // both IMUs lost for 2 s and re-initialised stepped the output 3.84° uncounted.
+  // Stepped and counted instead, so a client sees the jump and its delta.
+  const bool stale = s.valid && t_ns_ - s.last_valid_ns >= seconds_to_ns(config_.link.timeout);
+  s.last_valid_ns = t_ns_;
   if (!s.valid) {
     s.valid = true;
     s.offset = Quat::Identity();
     s.published = target;
   } else {
-    bool changed = restarted;
+    bool changed = restarted || stale;
     for (int i = 0; i < imu_count_; ++i)
       changed = changed || w[static_cast<std::size_t>(i)] != s.weight[static_cast<std::size_t>(i)];
     if (changed) {
       const Quat offset = (target.conjugate() * s.published).normalized();
-      if (angle_between(offset, Quat::Identity()) > config_.output.max_step) {
+      if (stale || angle_between(offset, Quat::Identity()) > config_.output.max_step) {
         const Quat before = s.published;
         s.offset = Quat::Identity();
         o.delta_q_reset = (target * before.conjugate()).normalized();

@@ -116,6 +116,7 @@ struct OutputState {
   std::array<double, kMaxImus> weight{};
   std::array<std::uint32_t, kMaxImus> resets{};
   std::int64_t last_t_ns = -1;
+  std::int64_t last_valid_ns = -1;  // the last set published from a healthy IMU
 };
 
 // Per-step event buffer: at most a few transitions per automaton per step.
