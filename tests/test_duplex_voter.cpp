@@ -184,3 +184,45 @@ TEST_CASE("duplex: after both IMUs were lost, the re-initialised output is a cou
   CHECK(angle_between(prev.q, turned) < 1e-6);
   CHECK(prev.status == OutputStatus::kOk);
 }
+
+// The pairer refused the healthy IMU's frame (late after a host stall), so its set
+// holds only the isolated IMU's, or no frame at all: a missed sample is a link Alert
+// (docs/FDIR.md), not a lost IMU. Until link.timeout the output goes on from the
+// healthy IMU's last estimate; past it, "no valid output".
+TEST_CASE("duplex: a set without the healthy IMU's frame holds the output until link.timeout",
+          "[duplex]") {
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  auto imu2_faulty = [](VoterHarness& x) { x.frame(1).sample.accel.x() += 2.0; };
+  const VotedAttitude& isolated = h.run(2.0, imu2_faulty);
+  REQUIRE(isolated.faulty_mask == 2);
+  REQUIRE(isolated.source == OutputSource::kImu1);
+  const bool empty = GENERATE(false, true);  // IMU 2's frame in the set, or none at all
+  CAPTURE(empty);
+  const Quat before = isolated.q;
+  const std::uint32_t resets = isolated.reset_counter;
+  // 45 ms without IMU 1: below the default link.timeout of 50 ms.
+  for (int k = 0; k < 9; ++k) {
+    h.prepare();
+    imu2_faulty(h);
+    h.drop(0);
+    if (empty) h.drop(1);
+    const VotedAttitude& v = h.step();
+    INFO("set " << k);
+    CHECK(v.status == OutputStatus::kDegraded);
+    CHECK(v.source == OutputSource::kImu1);
+    CHECK(v.states[3] == MonitorState::kAlert);
+    CHECK(angle_between(v.q, before) < 1e-9);
+    CHECK(v.reset_counter == resets);
+  }
+  const VotedAttitude& back = h.run(0.1, imu2_faulty);
+  CHECK(back.status == OutputStatus::kDegraded);
+  CHECK(back.source == OutputSource::kImu1);
+  // A link silent for link.timeout is lost: then nothing healthy is left.
+  const VotedAttitude& lost = h.run(0.06, [&](VoterHarness& x) {
+    imu2_faulty(x);
+    x.drop(0);
+  });
+  CHECK(lost.status == OutputStatus::kNoValidOutput);
+  CHECK(lost.source == OutputSource::kNone);
+}

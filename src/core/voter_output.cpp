@@ -117,7 +117,20 @@ void FaultTolerantVoter::update_suspects(Sensor s) {
 
 void FaultTolerantVoter::publish() {
   const std::uint8_t u = usable_mask();
-  const std::uint8_t h = healthy_mask() & u;
+  std::uint8_t h = healthy_mask() & u;
+  // A missed sample is a link Alert, not a lost IMU (docs/FDIR.md): a set without
+  // any healthy IMU's frame (the pairer refused a late one after a host stall) goes
+  // on from the last estimate of each healthy IMU whose filter is still usable, its
+  // last frame younger than link.timeout (update_channel), instead of "no valid
+  // output" between two good sets. With a healthy IMU in the set the missing one is
+  // left out, as always.
+  if (h == 0) {
+    for (int i = 0; i < imu_count_; ++i) {
+      const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      if (!c.present && c.usable) h |= static_cast<std::uint8_t>(1u << i);
+    }
+    h &= healthy_mask();
+  }
   const int nh = std::popcount(h);
   std::array<double, kMaxImus> w{};
   for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
