@@ -170,3 +170,14 @@ TEST_CASE("decode rejects out-of-range enumerations and flags", "[datagram]") {
     CHECK(error_of(b) == DatagramError::bad_field);
   }
 }
+
+TEST_CASE("decode rejects an IMU count of 0", "[datagram]") {
+  // Section 1.1: 1-3 IMUs are configured; a producer that says 0 disagrees with it.
+  Buffer b = encoded(sample_datagram());
+  b[15] = 0;
+  refresh_crc(b);
+  CHECK(error_of(b) == DatagramError::bad_field);
+  b[15] = 1;
+  refresh_crc(b);
+  CHECK(decode_datagram(b));
+}

@@ -148,7 +148,7 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
   // producer that disagrees with this version of the protocol: refuse it
   // rather than hand the controller a value it cannot switch on.
   auto state_ok = [](std::uint8_t v) { return v <= 5; };
-  if (p[12] > 2 || p[13] > 4 || p[15] > Datagram::kMaxImus || (p[14] & 0xF8) != 0 ||
+  if (p[12] > 2 || p[13] > 4 || p[15] < 1 || p[15] > Datagram::kMaxImus || (p[14] & 0xF8) != 0 ||
       !state_ok(p[136]) || !state_ok(p[137]) || !state_ok(p[138]) || !state_ok(p[139])) {
     return fail(DatagramError::bad_field);
   }
