@@ -125,3 +125,12 @@ TEST_CASE("daemon config: no daemon section is the defaults", "[daemon_config]")
   REQUIRE(c.daemon.outputs.size() == 1);
   CHECK(c.daemon.outputs[0].port == 14660);
 }
+
+TEST_CASE("daemon config: two outputs to one address and port are both named", "[daemon_config]") {
+  // Every datagram would reach that receiver twice (its client counts them stale).
+  CHECK(error_text("daemon:\n  outputs:\n    - address: 127.0.0.1\n      port: 14660\n"
+                   "    - address: 127.0.0.2\n      port: 14660\n"
+                   "    - address: 127.0.0.1\n      port: 14660\n") ==
+        "d.yaml:4:13: daemon.outputs[0].port: 127.0.0.1:14660 is also outputs[2]\n"
+        "d.yaml:8:13: daemon.outputs[2].port: 127.0.0.1:14660 is also outputs[0]");
+}

@@ -138,6 +138,12 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
           "must be an IPv4 address, got '" + e.multicast_interface + "'");
     if (e.multicast_ttl < 0 || e.multicast_ttl > 255)
       bad(p + "multicast_ttl", "must be in [0, 255], got " + std::to_string(e.multicast_ttl));
+    // Every datagram would reach that receiver twice. Both entries are named, each at
+    // its own place, so the file:line:col of either leads to the other.
+    for (std::size_t j = 0; j < c.outputs.size(); ++j)
+      if (j != i && c.outputs[j].port == e.port && c.outputs[j].address == e.address)
+        bad(p + "port", e.address + ":" + std::to_string(e.port) + " is also outputs[" +
+                            std::to_string(j) + "]");
   }
   const MavlinkOutputConfig& m = c.mavlink;
   if (!is_ipv4(m.address))
