@@ -134,3 +134,27 @@ TEST_CASE("daemon config: two outputs to one address and port are both named", "
         "d.yaml:4:13: daemon.outputs[0].port: 127.0.0.1:14660 is also outputs[2]\n"
         "d.yaml:8:13: daemon.outputs[2].port: 127.0.0.1:14660 is also outputs[0]");
 }
+
+TEST_CASE("daemon config: missing devices are reported with every other error", "[daemon_config]") {
+  auto errors = [](const std::string& text) {
+    try {
+      load_config_text(text, "d.yaml", DeviceRequirement::kRequired);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  // Found with the range error, not only once it is fixed; at `daemon.devices` when
+  // present, else at the nearest enclosing key, else at the file's start.
+  CHECK(errors("daemon:\n  sample_rate: 0\n  devices: []\n") ==
+        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0\n"
+        "d.yaml:3:12: daemon.devices: no IMU devices configured (only --simulate runs without)");
+  CHECK(errors("filter:\n  gravity: 9.81\ndaemon:\n  mode: duplex\n") ==
+        "d.yaml:3:1: daemon.devices: no IMU devices configured (only --simulate runs without) "
+        "(key absent: built-in default)");
+  CHECK(errors("filter:\n  gravity: 0\n")
+            .find("d.yaml:1:1: daemon.devices: no IMU devices configured") != std::string::npos);
+  CHECK(errors("filter:\n  gravity: 0\n").find("filter.gravity") != std::string::npos);
+  // Without the requirement (--simulate, the other tools) no devices is fine.
+  CHECK(error_text("daemon:\n  devices: []\n") == "(no error)");
+}

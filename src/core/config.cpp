@@ -2,7 +2,7 @@
 
 namespace ftimu {
 
-std::vector<ConfigIssue> validate(const Config& config) {
+std::vector<ConfigIssue> validate(const Config& config, DeviceRequirement devices) {
   std::vector<ConfigIssue> issues;
   // One append per section; the prefix is the section's key in the YAML file.
   auto append = [&issues](std::vector<ConfigIssue> more) {
@@ -11,7 +11,7 @@ std::vector<ConfigIssue> validate(const Config& config) {
   append(validate(config.filter, "filter"));
   append(validate(config.pairing, "pairing"));
   append(validate(config.fdir, "fdir"));
-  append(validate(config.daemon, "daemon"));
+  append(validate(config.daemon, "daemon", devices));
   return issues;
 }
 

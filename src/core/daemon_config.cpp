@@ -64,7 +64,8 @@ std::vector<std::string> restart_only_changes(const DaemonConfig& a, const Daemo
   return out;
 }
 
-std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& prefix) {
+std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& prefix,
+                                  DeviceRequirement devices) {
   std::vector<ConfigIssue> out;
   auto bad = [&](const std::string& key, const std::string& msg) {
     out.push_back({prefix + "." + key, msg});
@@ -104,6 +105,9 @@ std::vector<ConfigIssue> validate(const DaemonConfig& c, const std::string& pref
         "must be one of trace, debug, info, warn, error, off; got '" + c.log_level + "'");
 
   const std::size_t need = static_cast<std::size_t>(imu_count(c.mode));
+  // Collected with the rest, so --check-config reports it beside every other error.
+  if (c.devices.empty() && devices == DeviceRequirement::kRequired)
+    bad("devices", "no IMU devices configured (only --simulate runs without)");
   // No devices at all is allowed (--simulate supplies its own); a partial list is not.
   if (!c.devices.empty() && c.devices.size() != need)
     bad("devices", "the mode needs " + std::to_string(need) + " devices, got " +

@@ -164,18 +164,19 @@ void bind(MapBinder& root, Config& c) {
   root.section("daemon", [&](MapBinder& s) { bind(s, c.daemon); });
 }
 
-Config load_config(const YamlDocument& doc) {
+Config load_config(const YamlDocument& doc, DeviceRequirement devices) {
   return bind_document<Config>(
       doc, [](MapBinder& root, Config& c) { bind(root, c); },
-      [](const Config& c) { return validate(c); });
+      [devices](const Config& c) { return validate(c, devices); });
 }
 
-Config load_config(const std::string& path) {
-  return load_config(YamlDocument::from_file(path));
+Config load_config(const std::string& path, DeviceRequirement devices) {
+  return load_config(YamlDocument::from_file(path), devices);
 }
 
-Config load_config_text(const std::string& text, const std::string& name) {
-  return load_config(YamlDocument::from_string(text, name));
+Config load_config_text(const std::string& text, const std::string& name,
+                        DeviceRequirement devices) {
+  return load_config(YamlDocument::from_string(text, name), devices);
 }
 
 }  // namespace ftimu::io

@@ -90,11 +90,9 @@ int run(ftimu::cli::Args& args) {
   if (config_path.empty()) throw ftimu::cli::UsageError("--config FILE is required");
   if (!faults.empty() && !simulate) throw ftimu::cli::UsageError("--fault needs --simulate");
 
-  ftimu::Config config = ftimu::io::load_config(config_path);
-  if (config.daemon.devices.empty() && !simulate) {
-    throw ftimu::io::ConfigError({{config_path, 0, 0, "daemon.devices",
-                                   "no IMU devices configured (only --simulate runs without)"}});
-  }
+  ftimu::Config config =
+      ftimu::io::load_config(config_path, simulate ? ftimu::DeviceRequirement::kOptional
+                                                   : ftimu::DeviceRequirement::kRequired);
   if (check) {
     std::printf("%s: ok\n", config_path.c_str());
     return 0;

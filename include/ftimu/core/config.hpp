@@ -26,6 +26,8 @@ struct Config {
 
 // Every range and cross-field problem of every section; key paths are rooted at
 // the top of the file (e.g. "filter.unscented.alpha").
-std::vector<ConfigIssue> validate(const Config& config);
+// `devices`: see DaemonConfig's validate().
+std::vector<ConfigIssue> validate(const Config& config,
+                                  DeviceRequirement devices = DeviceRequirement::kOptional);
 
 }  // namespace ftimu

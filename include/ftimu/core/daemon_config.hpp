@@ -96,6 +96,11 @@ struct DaemonConfig {
 std::vector<std::string> restart_only_changes(const DaemonConfig& running, const DaemonConfig& next,
                                               const std::string& prefix = "daemon");
 
-std::vector<ConfigIssue> validate(const DaemonConfig& config, const std::string& prefix = "daemon");
+// Whether `devices` may be empty: ftimud opens them unless --simulate supplies its
+// own; ftimu-replay and the other tools read only the other sections.
+enum class DeviceRequirement : std::uint8_t { kOptional, kRequired };
+
+std::vector<ConfigIssue> validate(const DaemonConfig& config, const std::string& prefix = "daemon",
+                                  DeviceRequirement devices = DeviceRequirement::kOptional);
 
 }  // namespace ftimu

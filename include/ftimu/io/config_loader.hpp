@@ -15,10 +15,14 @@
 
 namespace ftimu::io {
 
-Config load_config(const std::string& path);
+// `devices`: kRequired for ftimud without --simulate (no devices is then one more error).
+Config load_config(const std::string& path,
+                   DeviceRequirement devices = DeviceRequirement::kOptional);
 // `name` stands in for the file name in diagnostics.
-Config load_config_text(const std::string& text, const std::string& name);
-Config load_config(const YamlDocument& doc);
+Config load_config_text(const std::string& text, const std::string& name,
+                        DeviceRequirement devices = DeviceRequirement::kOptional);
+Config load_config(const YamlDocument& doc,
+                   DeviceRequirement devices = DeviceRequirement::kOptional);
 
 // The bindings, one per section struct: the keys of a section are the field names.
 // Exposed so that a tool can bind a section on its own, and tests can inspect
