@@ -309,6 +309,20 @@ TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate 
   CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the IMU's rate") != std::string::npos);
 }
 
+TEST_CASE("daemon e2e: a stall with the link open is not taken for a wrong stream rate",
+          "[daemon_e2e]") {
+  // Both boards silent for 2 s in the first 5 s rate window, their ptys open: the
+  // window holds 3 s of frames at the right rate, read before as "120 Hz".
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
+  h.run(1.0, [](io::EmuStep& step) {
+    if (step.k >= 300 && step.k < 700) step.len = {};
+  });
+  const std::string log = h.log_text();
+  INFO(log);
+  REQUIRE(log.find("imu 1 silent") != std::string::npos);
+  CHECK(log.find("streams at") == std::string::npos);
+}
+
 TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at their own times",
           "[daemon_e2e]") {
   // IMU 1's frames reach the daemon in pairs (a USB adapter that batches, a reader

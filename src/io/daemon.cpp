@@ -366,6 +366,7 @@ void Daemon::check_stream_rates(std::int64_t now) {
     rate_frames_.assign(n, 0);
     rate_losses_.assign(n, 0);
     rate_opens_.assign(n, 0);
+    rate_silences_.assign(n, 0);
     rate_off_.assign(n, false);
     rate_window_ns_ = 0;
   }
@@ -375,10 +376,14 @@ void Daemon::check_stream_rates(std::int64_t now) {
   for (std::size_t i = 0; i < n; ++i) {
     const ImuLinkStatus& l = link(static_cast<int>(i));
     const std::uint64_t frames = l.frames.load(r), losses = l.losses.load(r),
-                        opens = l.opens.load(r);
-    // Open for the whole window: no loss, no (re)open in it, and frames came.
+                        opens = l.opens.load(r), silences = l.silences.load(r);
+    // Streaming for the whole window: no loss, no (re)open and no stall in it (a
+    // 2 s stall with the pty open read as "120 Hz, set daemon.sample_rate"), and
+    // frames came. A stall under way at the window's end has cost it less than
+    // link_timeout of frames, and keeps the next window from being judged.
     const bool judged = rate_window_ns_ != 0 && losses == rate_losses_[i] &&
-                        opens == rate_opens_[i] && frames > rate_frames_[i];
+                        opens == rate_opens_[i] && silences == rate_silences_[i] &&
+                        frames > rate_frames_[i];
     if (judged) {
       const double hz = static_cast<double>(frames - rate_frames_[i]) / seconds;
       const bool off = hz < 0.8 * nominal || hz > 1.25 * nominal;
@@ -394,6 +399,7 @@ void Daemon::check_stream_rates(std::int64_t now) {
     rate_frames_[i] = frames;
     rate_losses_[i] = losses;
     rate_opens_[i] = opens;
+    rate_silences_[i] = silences;
   }
   rate_window_ns_ = now;
 }

@@ -206,6 +206,7 @@ void ImuReader::run() {
     const std::int64_t since = now - std::max(last, opened_ns_);
     if (!silent_ && since > timeout) {
       silent_ = true;
+      status_.silences.fetch_add(1, std::memory_order_relaxed);
       log_.post(RtLogCode::kLinkSilent, RtLogLevel::kWarn, frame_.imu, since / 1'000'000);
     }
   }

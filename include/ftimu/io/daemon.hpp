@@ -106,9 +106,10 @@ class Daemon {
   std::vector<std::uint64_t> status_frames_;
   std::string last_status_;
   bool watchdog_starved_ = false;
-  // check_stream_rates(): each IMU's frames and losses at the window's start.
+  // check_stream_rates(): each IMU's frames, losses, opens and silences at the
+  // window's start.
   std::int64_t rate_window_ns_ = 0;
-  std::vector<std::uint64_t> rate_frames_, rate_losses_, rate_opens_;
+  std::vector<std::uint64_t> rate_frames_, rate_losses_, rate_opens_, rate_silences_;
   std::vector<bool> rate_off_;  // warned, not yet back in range
   int wake_fd_ = -1;            // readers → voter
   int stop_fd_ = -1;            // main → everyone

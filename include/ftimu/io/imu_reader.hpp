@@ -41,6 +41,7 @@ struct ImuLinkStatus {
   std::atomic<std::uint64_t> bytes{0};
   std::atomic<std::uint64_t> opens{0};
   std::atomic<std::uint64_t> losses{0};
+  std::atomic<std::uint64_t> silences{0};   // open, but no frame for link_timeout ("silent")
   std::atomic<std::uint64_t> ring_full{0};  // frames the voter could not take
   std::atomic<std::uint64_t> stamps_clamped{0};
   std::atomic<std::uint64_t> filter_resets{0};
