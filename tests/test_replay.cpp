@@ -32,6 +32,15 @@ io::ReplayOptions options_for(const test::TempDir& dir, const std::string& imu) 
   return o;
 }
 
+// Data rows of the replay's output in `dir`.
+int output_rows(const test::TempDir& dir) {
+  io::CsvReader out(dir.file("out.csv"));
+  std::vector<double> row;
+  int rows = 0;
+  while (out.next(row)) ++rows;
+  return rows;
+}
+
 // Runs a replay expected to fail; returns the message and checks nothing was left behind.
 std::string replay_error(const test::TempDir& dir, const std::string& imu) {
   const std::size_t before = dir.entries();
@@ -126,11 +135,7 @@ TEST_CASE("replay accepts nan magnetometer rows and extra columns", "[replay]") 
                                     "0.005,0,0,-9.8,0,0,0,nan,nan,nan,25\n"
                                     "0.010,0,0,-9.8,0,0,0,0.2,0,0.4,25\n");
   io::run_replay(options_for(dir, imu));
-  io::CsvReader out(dir.file("out.csv"));
-  std::vector<double> row;
-  int rows = 0;
-  while (out.next(row)) ++rows;
-  CHECK(rows == 3);
+  CHECK(output_rows(dir) == 3);
 }
 
 // Regression (fuzz_csv, fuzz/corpus/csv/regression-empty-file-leak): the reader's
@@ -224,11 +229,7 @@ TEST_CASE("replay ignores the columns after mz, whatever they hold", "[replay]")
                                     "0.010,0,0,-9.8,0,0,0,0.2,0,0.4\n"  // the ten only
                                     "0.015,0,0,-9.8,0,0,0,0.2,0,0.4,25,ok,x,beyond the header\n");
   io::run_replay(options_for(dir, imu));
-  io::CsvReader out(dir.file("out.csv"));
-  std::vector<double> row;
-  int rows = 0;
-  while (out.next(row)) ++rows;
-  CHECK(rows == 4);
+  CHECK(output_rows(dir) == 4);
   const std::string short_row = dir.write("short.csv",
                                           "t,ax,ay,az,gx,gy,gz,mx,my,mz,temp\n"
                                           "0.000,0,0,-9.8,0,0,0,0.2,0,0.4,25\n"
