@@ -23,7 +23,9 @@ target_link_libraries(ftimu_fuzz_config PUBLIC yaml-cpp)
 ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim_scenario.cpp ${src}/sim/scenario.cpp
                ${src}/sim/fault.cpp ${src}/sim/profile.cpp)
 target_link_libraries(ftimu_fuzz_scenario PUBLIC yaml-cpp)
-ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/csv.cpp)
+# csv.cpp writes through output_target (where an output goes) and tmp_cleanup.
+ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/csv.cpp ${src}/io/output_target.cpp
+               ${src}/io/tmp_cleanup.cpp)
 target_link_libraries(ftimu_fuzz_csv PUBLIC ZLIB::ZLIB)
 
 # fuzz_<name>.cpp → executable fuzz_<name>, corpus fuzz/corpus/<name>/.
