@@ -161,7 +161,7 @@ TEST_CASE("duplex: after both IMUs were lost, the re-initialised output is a cou
   h.run(3.0);
   VotedAttitude prev = h.step();
   for (int k = 0; k < 400; ++k) h.prepare();  // 2 s without a set
-  const Quat turned = quat_exp(Vec3(0.0, 0.0, 3.84 * 3.14159265358979 / 180.0));
+  const Quat turned = quat_exp(Vec3(0.0, 0.0, 3.84 * kPi / 180.0));
   int resets = 0;
   for (int k = 0; k < 200; ++k) {
     h.prepare();
