@@ -140,7 +140,8 @@ bool CsvReader::next(std::vector<double>& fields) {
   return false;
 }
 
-ImuLogReader::ImuLogReader(const std::string& path) : csv_(path) {
+ImuLogReader::ImuLogReader(const std::string& path, RepeatedTime repeated)
+    : csv_(path), repeated_(repeated) {
   csv_.require_prefix({"t", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"});
 }
 
@@ -163,10 +164,15 @@ void ImuLogReader::check_no_mag_sample(const Vec3& m) const {
 }
 
 bool ImuLogReader::next(ImuSample& sample, double& t_seconds) {
-  if (!csv_.next(row_)) return false;
   static const char* const kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
-  for (int i = 0; i < 7; ++i)
-    if (!std::isfinite(row_[i])) csv_.fail(std::string("column '") + kNames[i] + "' is not finite");
+  for (;;) {
+    if (!csv_.next(row_)) return false;
+    for (int i = 0; i < 7; ++i)
+      if (!std::isfinite(row_[i]))
+        csv_.fail(std::string("column '") + kNames[i] + "' is not finite");
+    if (repeated_ != RepeatedTime::kDrop || !last_t_ || row_[0] != *last_t_) break;
+    ++dropped_repeats_;
+  }
   const double t = row_[0];
   if (last_t_ && t <= *last_t_)
     csv_.fail("time does not increase: t=" + std::to_string(t) +

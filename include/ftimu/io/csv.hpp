@@ -65,7 +65,13 @@ class CsvReader {
 // conventions demand: finite t strictly increasing, no NaN accelerometer or gyro.
 class ImuLogReader {
  public:
-  explicit ImuLogReader(const std::string& path);
+  // What a row whose t equals the previous row's does: an error (the contract), or,
+  // for recordings known to carry that device artefact (two Xsens DOT rows stamped
+  // alike, ../shared/data/ansfl-mimu), dropped and counted. A t that goes back is an
+  // error either way.
+  enum class RepeatedTime { kError, kDrop };
+  explicit ImuLogReader(const std::string& path, RepeatedTime repeated = RepeatedTime::kError);
+  std::size_t dropped_repeats() const { return dropped_repeats_; }
   // Next sample; false at end of file. Throws InputError on a bad row.
   bool next(ImuSample& sample, double& t_seconds);
   const std::string& path() const { return csv_.path(); }
@@ -73,6 +79,8 @@ class ImuLogReader {
  private:
   void check_no_mag_sample(const Vec3& m) const;
   CsvReader csv_;
+  RepeatedTime repeated_;
+  std::size_t dropped_repeats_ = 0;
   std::vector<double> row_;
   std::optional<double> last_t_;
 };

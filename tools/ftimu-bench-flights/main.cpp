@@ -1,0 +1,429 @@
+// ftimu-bench-flights: the fault monitor on real multi-IMU flights (docs/FDIR.md,
+// "Real flights"). Every flight folder under --data that holds imu1..imuN.csv.gz
+// (N ≥ 2, one clock, rows paired by time) is replayed through the same core as
+// ftimu-replay and ftimud (one AttitudeFilter per IMU, FramePairer,
+// FaultTolerantVoter): every duplex pair and every triplex-ukf set of its IMUs,
+// healthy, and with one fault injected into one IMU's copy at mid-flight (each
+// fault class of issue 18 on each axis, on each member of the set in turn).
+//
+//   ftimu-bench-flights [--data DIR] [--config config/ftimu.yaml] [--report FILE]
+//                       [--threads 2] [--fault-at 0.5] [--limit 1.0]
+//
+// Healthy runs count automaton transitions to Fault and to Undecidable and the
+// samples published as "no valid output" (after the first valid one). Faulted runs
+// count the fault isolated on the right IMU within --limit seconds, its mean time,
+// and any healthy IMU declared faulty (before or after the fault).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/voter.hpp"
+#include "ftimu/io/cli.hpp"
+#include "ftimu/io/config_loader.hpp"
+#include "ftimu/io/csv.hpp"
+#include "ftimu/io/evaluation.hpp"
+#include "ftimu/sim/fault.hpp"
+
+using namespace ftimu;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ftimu-bench-flights [--data DIR] [--config FILE] [--report FILE]\n"
+    "                           [--threads N] [--fault-at FRACTION] [--limit S]\n"
+    "                           [--trace FLIGHT:SET[:FAULT:MEMBER:AXIS]]\n"
+    "Replays every duplex pair and triplex-ukf set of the multi-IMU flights under DIR\n"
+    "(default: the data folder's ansfl-mimu/), healthy and with one fault injected into\n"
+    "one IMU's copy, and prints (or writes) the markdown tables of docs/FDIR.md.\n";
+
+struct Flight {
+  std::string name;
+  std::vector<std::vector<ImuSample>> imus;  // one log per IMU
+  double rate_hz = 0.0;
+  double t0 = 0.0, t1 = 0.0;        // s, span of the first log
+  std::size_t dropped_repeats = 0;  // rows dropped for a repeated time stamp
+};
+
+// One fault class of issue 18 (magnitudes in the units of CONVENTIONS.md: accel g,
+// gyro rad/s).
+struct FaultClass {
+  const char* label;
+  sim::FaultSensor sensor;
+  sim::FaultType type;
+  double value;
+};
+const FaultClass kFaults[] = {
+    {"gyro bias 0.5 rad/s", sim::FaultSensor::gyro, sim::FaultType::bias, 0.5},
+    {"accel bias 2 m/s²", sim::FaultSensor::accel, sim::FaultType::bias, 2.0 / 9.80665},
+    {"gyro axis frozen", sim::FaultSensor::gyro, sim::FaultType::frozen, 0.0},
+    {"accel axis zero", sim::FaultSensor::accel, sim::FaultType::zero, 0.0},
+    {"gyro bias 0.1 rad/s", sim::FaultSensor::gyro, sim::FaultType::bias, 0.1},
+    {"accel bias 0.5 m/s²", sim::FaultSensor::accel, sim::FaultType::bias, 0.5 / 9.80665},
+};
+constexpr int kFaultClasses = static_cast<int>(std::size(kFaults));
+
+struct Job {
+  int flight = 0;
+  std::vector<int> members;  // 0-based IMUs of the flight in this set
+  int fault = -1;            // index into kFaults, -1 healthy
+  int faulty_member = -1;    // index into members
+  int axis = 0;
+};
+
+struct Outcome {
+  int faults = 0;       // transitions into Fault (any automaton) naming a healthy IMU
+  int undecidable = 0;  // transitions into Undecidable
+  long no_output = 0;   // samples of "no valid output" after the first valid one
+  long samples = 0;
+  bool wrong = false;        // a healthy IMU declared faulty
+  double t_alert = -1.0;     // s after the fault until an automaton leaves Normal
+  double t_isolated = -1.0;  // s after the fault until the faulty IMU is declared
+};
+
+Flight load_flight(const fs::path& dir) {
+  Flight f;
+  f.name = fs::relative(dir, dir.parent_path().parent_path()).string();
+  for (int i = 1;; ++i) {
+    const fs::path p = dir / ("imu" + std::to_string(i) + ".csv.gz");
+    if (!fs::exists(p)) break;
+    io::ImuLogReader reader(p.string(), io::ImuLogReader::RepeatedTime::kDrop);
+    std::vector<ImuSample> v;
+    ImuSample s;
+    double t = 0.0;
+    while (reader.next(s, t)) v.push_back(s);
+    f.imus.push_back(std::move(v));
+    f.dropped_repeats += reader.dropped_repeats();
+  }
+  const auto& first = f.imus.front();
+  f.t0 = ns_to_seconds(first.front().t_ns);
+  f.t1 = ns_to_seconds(first.back().t_ns);
+  f.rate_hz = static_cast<double>(first.size() - 1) / (f.t1 - f.t0);
+  return f;
+}
+
+// A flight whose logs break the CSV contract is left out, and named in the report.
+std::vector<Flight> load_flights(const std::string& root, std::vector<std::string>& skipped) {
+  if (!fs::is_directory(root)) throw std::runtime_error(root + ": not a directory");
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_directory() && fs::exists(e.path() / "imu1.csv.gz") &&
+        fs::exists(e.path() / "imu2.csv.gz"))
+      dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  if (dirs.empty()) throw std::runtime_error(root + ": no flight folder with imu1..imuN.csv.gz");
+  std::vector<Flight> flights;
+  for (const auto& d : dirs) {
+    try {
+      flights.push_back(load_flight(d));
+    } catch (const io::InputError& e) {
+      skipped.push_back(e.what());
+    }
+  }
+  return flights;
+}
+
+// One set of IMUs of one flight through the pipeline of ftimu-replay.
+Outcome run(const Flight& fl, const Job& job, const Config& config, double fault_at,
+            bool trace = false) {
+  const int n = static_cast<int>(job.members.size());
+  const double t_f = fl.t0 + fault_at * (fl.t1 - fl.t0);
+  std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
+  FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
+  FaultTolerantVoter voter(n, n == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf, config.fdir);
+  std::vector<sim::FaultInjector> injectors;
+  for (int m = 0; m < n; ++m) {
+    std::vector<sim::FaultSpec> faults;
+    if (job.fault >= 0 && m == job.faulty_member) {
+      sim::FaultSpec spec;
+      spec.imu = m + 1;
+      spec.sensor = kFaults[job.fault].sensor;
+      spec.type = kFaults[job.fault].type;
+      spec.axis = static_cast<sim::FaultAxis>(job.axis);
+      spec.value = kFaults[job.fault].value;
+      spec.t_start = t_f;
+      faults.push_back(spec);
+    }
+    injectors.emplace_back(faults, m, 7 + static_cast<std::uint64_t>(m), 9.80665, 1.0, fl.rate_hz,
+                           0.0, 0.0, 0.0);
+  }
+  const std::uint8_t faulty_bit =
+      job.fault >= 0 ? static_cast<std::uint8_t>(1u << job.faulty_member) : 0;
+  Outcome o;
+  bool started = false;
+  auto drain = [&](std::int64_t now) {
+    AlignedFrames set;
+    while (pairer.pop(now, set)) {
+      const VotedAttitude& v = voter.step(set);
+      const double t = ns_to_seconds(v.t_ns);
+      if (trace) {
+        static double last_print = -1e9;
+        const bool print =
+            !voter.events().empty() || (t > t_f - 0.3 && t < t_f + 2.0 && t - last_print >= 0.05);
+        if (print) {
+          last_print = t;
+          std::fprintf(stderr, "t %7.3f st %d%d%d%d mask %d |", t - t_f,
+                       static_cast<int>(v.states[0]), static_cast<int>(v.states[1]),
+                       static_cast<int>(v.states[2]), static_cast<int>(v.states[3]), v.faulty_mask);
+          for (Sensor z : {Sensor::kAccel, Sensor::kGyro})
+            std::fprintf(stderr, " %c d=%.3f st=%.3f,%.3f,%.3f", z == Sensor::kAccel ? 'A' : 'G',
+                         voter.disagreement(z), voter.isolation_statistic(z, 0),
+                         voter.isolation_statistic(z, 1), voter.isolation_statistic(z, 2));
+          for (int m = 0; m < n; ++m)
+            if (set.frame[static_cast<std::size_t>(m)])
+              std::fprintf(stderr, " rp%d=%.3f,%.3f", m + 1,
+                           set.frame[static_cast<std::size_t>(m)]->estimate.euler().x(),
+                           set.frame[static_cast<std::size_t>(m)]->estimate.euler().y());
+          for (const MonitorEvent& e : voter.events())
+            std::fprintf(stderr, " [ev s%d %d->%d imu %d]", static_cast<int>(e.sensor),
+                         static_cast<int>(e.from), static_cast<int>(e.to), e.imu);
+          std::fprintf(stderr, "\n");
+        }
+      }
+      for (const MonitorEvent& e : voter.events()) {
+        if (e.to == MonitorState::kUndecidable) ++o.undecidable;
+        if (faulty_bit && o.t_alert < 0.0 && t >= t_f && e.from == MonitorState::kNormal &&
+            e.sensor != Sensor::kLink)
+          o.t_alert = t - t_f;
+        const bool to_fault = e.to == MonitorState::kFaultImu1 ||
+                              e.to == MonitorState::kFaultImu2 || e.to == MonitorState::kFaultImu3;
+        if (to_fault && e.imu > 0 && !(faulty_bit >> (e.imu - 1) & 1)) ++o.faults;
+      }
+      started = started || v.status != OutputStatus::kNoValidOutput;
+      if (!started) continue;
+      ++o.samples;
+      if (v.status == OutputStatus::kNoValidOutput) ++o.no_output;
+      if (v.faulty_mask & ~faulty_bit) o.wrong = true;
+      if (faulty_bit && o.t_isolated < 0.0 && t >= t_f && (v.faulty_mask & faulty_bit))
+        o.t_isolated = t - t_f;
+    }
+  };
+  // The logs share their rows' times: step each IMU's row, then pair (as the replay).
+  std::vector<std::size_t> k(static_cast<std::size_t>(n), 0);
+  for (;;) {
+    std::int64_t t = INT64_MAX;
+    for (int m = 0; m < n; ++m) {
+      const auto& log = fl.imus[static_cast<std::size_t>(job.members[static_cast<std::size_t>(m)])];
+      if (k[static_cast<std::size_t>(m)] < log.size())
+        t = std::min(t, log[k[static_cast<std::size_t>(m)]].t_ns);
+    }
+    if (t == INT64_MAX) break;
+    for (int m = 0; m < n; ++m) {
+      const auto km = static_cast<std::size_t>(m);
+      const auto& log = fl.imus[static_cast<std::size_t>(job.members[km])];
+      if (k[km] >= log.size() || log[k[km]].t_ns != t) continue;
+      ImuSample s = log[k[km]++];
+      if (!injectors[km].apply(s)) continue;
+      ImuFrame f;
+      f.imu = static_cast<std::uint8_t>(m);
+      step_frame(filters[km], s, f);
+      pairer.push(f);
+    }
+    drain(t);
+  }
+  drain(INT64_MAX / 2);
+  return o;
+}
+
+std::vector<std::vector<int>> subsets(int imus, int size) {
+  std::vector<std::vector<int>> out;
+  for (int mask = 0; mask < 1 << imus; ++mask) {
+    if (__builtin_popcount(static_cast<unsigned>(mask)) != size) continue;
+    std::vector<int> s;
+    for (int i = 0; i < imus; ++i)
+      if (mask >> i & 1) s.push_back(i);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string set_name(const std::vector<int>& members) {
+  std::string s;
+  for (int m : members) s += std::to_string(m + 1);
+  return s;
+}
+
+int body(cli::Args& args) {
+  std::string data = io::default_data_dir() + "/ansfl-mimu";
+  std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
+  std::string report;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double fault_at = 0.5, limit = 1.0;
+  std::string trace;  // FLIGHT:SET:FAULT:MEMBER:AXIS, e.g. horizontal/path_1:12:0:1:0
+  while (args.next()) {
+    if (args.is("--data"))
+      data = args.value();
+    else if (args.is("--config"))
+      config_path = args.value();
+    else if (args.is("--report"))
+      report = args.value();
+    else if (args.is("--threads"))
+      threads = static_cast<int>(args.integer(1, 64));
+    else if (args.is("--fault-at"))
+      fault_at = args.number(0.1, 0.9);
+    else if (args.is("--limit"))
+      limit = args.number(0.01, 60.0);
+    else if (args.is("--trace"))
+      trace = args.value();
+    else
+      args.unknown();
+  }
+  const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
+  std::vector<std::string> skipped;
+  const std::vector<Flight> flights = load_flights(data, skipped);
+
+  if (!trace.empty()) {
+    // One run, its transitions and (around the fault) its statistics on stderr.
+    char name[256];
+    char set[8];
+    int fault = -1, member = 0, axis = 0;
+    if (std::sscanf(trace.c_str(), "%255[^:]:%7[0-9]:%d:%d:%d", name, set, &fault, &member, &axis) <
+        2)
+      throw cli::UsageError("--trace takes FLIGHT:SET[:FAULT:MEMBER:AXIS]");
+    for (int fi = 0; fi < static_cast<int>(flights.size()); ++fi) {
+      if (flights[static_cast<std::size_t>(fi)].name != name) continue;
+      Job j{fi, {}, fault, member, axis};
+      for (const char* c = set; *c; ++c) j.members.push_back(*c - '1');
+      const Outcome o = run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, true);
+      std::printf("faults %d undecidable %d no_output %ld t_alert %.3f t_isolated %.3f wrong %d\n",
+                  o.faults, o.undecidable, o.no_output, o.t_alert, o.t_isolated, o.wrong);
+      return 0;
+    }
+    throw cli::UsageError(std::string("--trace: no flight ") + name);
+  }
+  std::vector<Job> jobs;
+  for (int fi = 0; fi < static_cast<int>(flights.size()); ++fi) {
+    const int imus = static_cast<int>(flights[static_cast<std::size_t>(fi)].imus.size());
+    for (int size : {2, 3}) {
+      if (size > imus) continue;
+      for (const auto& members : subsets(imus, size)) {
+        jobs.push_back({fi, members, -1, -1, 0});
+        for (int c = 0; c < kFaultClasses; ++c)
+          for (int fm = 0; fm < size; ++fm)
+            for (int axis = 0; axis < 3; ++axis) jobs.push_back({fi, members, c, fm, axis});
+      }
+    }
+  }
+  std::vector<Outcome> outcomes(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();)
+        outcomes[j] =
+            run(flights[static_cast<std::size_t>(jobs[j].flight)], jobs[j], config, fault_at);
+    });
+  for (auto& t : pool) t.join();
+
+  std::string md;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Flights: %zu under `%s`; fault injected at %.0f %% of each flight; "
+                "isolation limit %.2f s; config `%s`.\n\n",
+                flights.size(), data.c_str(), fault_at * 100.0, limit,
+                config_path.empty() ? "built-in defaults" : config_path.c_str());
+  md += buf;
+  for (const Flight& fl : flights)
+    if (fl.dropped_repeats) {
+      std::snprintf(buf, sizeof buf, "`%s`: %zu row(s) dropped for a repeated time stamp.\n\n",
+                    fl.name.c_str(), fl.dropped_repeats);
+      md += buf;
+    }
+  for (const std::string& why : skipped)
+    md += "Left out (the log breaks the CSV contract): `" + why + "`.\n\n";
+  // Healthy runs, per flight and kind of set.
+  md +=
+      "### Healthy\n\n| flight | s | set | runs | false faults | Undecidable | no valid "
+      "output (samples) | sets with a false fault |\n|---|---|---|---|---|---|---|---|\n";
+  std::array<int, 2> tot_runs{}, tot_faults{}, tot_undec{}, tot_bad_sets{};
+  std::array<long, 2> tot_nvo{};
+  for (int fi = 0; fi < static_cast<int>(flights.size()); ++fi) {
+    for (int size : {2, 3}) {
+      int runs = 0, faults = 0, undec = 0, bad = 0;
+      long nvo = 0;
+      std::string bad_sets;
+      for (std::size_t j = 0; j < jobs.size(); ++j) {
+        const Job& jb = jobs[j];
+        if (jb.flight != fi || jb.fault >= 0 || static_cast<int>(jb.members.size()) != size)
+          continue;
+        const Outcome& o = outcomes[j];
+        ++runs, faults += o.faults, undec += o.undecidable, nvo += o.no_output;
+        if (o.faults || o.undecidable || o.no_output) {
+          ++bad;
+          if (!bad_sets.empty()) bad_sets += ' ';
+          bad_sets += set_name(jb.members);
+        }
+      }
+      if (!runs) continue;
+      const auto z = static_cast<std::size_t>(size - 2);
+      tot_runs[z] += runs, tot_faults[z] += faults, tot_undec[z] += undec, tot_nvo[z] += nvo,
+          tot_bad_sets[z] += bad;
+      const Flight& fl = flights[static_cast<std::size_t>(fi)];
+      std::snprintf(buf, sizeof buf, "| %s | %.0f | %s | %d | %d | %d | %ld | %s |\n",
+                    fl.name.c_str(), fl.t1 - fl.t0, size == 2 ? "duplex" : "triplex-ukf", runs,
+                    faults, undec, nvo, bad_sets.empty() ? "–" : bad_sets.c_str());
+      md += buf;
+    }
+  }
+  for (int z = 0; z < 2; ++z) {
+    std::snprintf(buf, sizeof buf, "| **all** | | %s | %d | %d | %d | %ld | %d sets |\n",
+                  z == 0 ? "duplex" : "triplex-ukf", tot_runs[z], tot_faults[z], tot_undec[z],
+                  tot_nvo[z], tot_bad_sets[z]);
+    md += buf;
+  }
+  // Faulted runs, per fault class and kind of set.
+  md +=
+      "\n### One fault injected into one IMU's copy\n\n| fault | set | runs | isolated ≤ "
+      "limit | isolated at all | mean t_d [s] | max t_d [s] | healthy IMU declared faulty "
+      "|\n|---|---|---|---|---|---|---|---|\n";
+  for (int c = 0; c < kFaultClasses; ++c) {
+    for (int size : {2, 3}) {
+      int runs = 0, in_time = 0, at_all = 0, wrong = 0, alerted = 0, undecided = 0;
+      double sum = 0.0, worst = 0.0;
+      for (std::size_t j = 0; j < jobs.size(); ++j) {
+        const Job& jb = jobs[j];
+        if (jb.fault != c || static_cast<int>(jb.members.size()) != size) continue;
+        const Outcome& o = outcomes[j];
+        ++runs;
+        if (o.wrong) ++wrong;
+        if (o.t_alert >= 0.0 && o.t_alert <= limit) ++alerted;
+        if (o.undecidable) ++undecided;
+        if (o.t_isolated >= 0.0) {
+          ++at_all, sum += o.t_isolated, worst = std::max(worst, o.t_isolated);
+          if (o.t_isolated <= limit) ++in_time;
+        }
+      }
+      if (!runs) continue;
+      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
+                    kFaults[c].label, size == 2 ? "duplex" : "triplex-ukf", runs, in_time, at_all,
+                    at_all ? std::to_string(sum / at_all).substr(0, 5).c_str() : "–",
+                    at_all ? std::to_string(worst).substr(0, 5).c_str() : "–", wrong, alerted,
+                    undecided);
+      md += buf;
+    }
+  }
+  if (report.empty()) {
+    std::fputs(md.c_str(), stdout);
+  } else {
+    std::FILE* f = std::fopen(report.c_str(), "w");
+    if (!f) throw std::runtime_error(report + ": cannot write");
+    std::fputs(md.c_str(), f);
+    std::fclose(f);
+    std::fprintf(stderr, "ftimu-bench-flights: %zu runs of %zu flights, report in %s\n",
+                 jobs.size(), flights.size(), report.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::run_tool("ftimu-bench-flights", kUsage, argc, argv, body);
+}
