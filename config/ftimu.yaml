@@ -131,6 +131,14 @@ fdir:
   offset_time_constant: 20.0   # s, > 0: learning of the healthy IMUs' static difference.
   bias_time_constant: 1.0      # s, > 0: the gyro isolation's bias follows the filter's while
                                # the gyros agree (frozen while they disagree).
+  spread:                  # thresholds from the vehicle's own data (docs/FDIR.md, "Real flights")
+    factor: 5.0            # 1, [0, 50]: every threshold above is at least this many healthy
+                           # sigma of the difference it bounds, learned per axis in flight
+                           # while the IMUs agree (0: the thresholds above, fixed).
+    time_constant: 20.0    # s, > 0: memory of that learned spread.
+    slow_time_constant: 0.25 # s, > 0: eqs. 24-35 also judge the differences and residuals
+                           # low-passed with this time constant (a bias hidden in vibration
+                           # shows in its mean).
   link:
     timeout: 0.05          # s, > 0: no sample this long: fault of that IMU (stalled stream).
     missed_fraction: 0.2   # 1, (0, 1]: average share of missed samples beyond it: fault.

@@ -384,6 +384,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.fdir.residual_time_constant == d.residual_time_constant);
   CHECK(c.fdir.offset_time_constant == d.offset_time_constant);
   CHECK(c.fdir.bias_time_constant == d.bias_time_constant);
+  CHECK(c.fdir.spread == d.spread);
   CHECK(c.fdir.link.timeout == d.link.timeout);
   CHECK(c.fdir.link.missed_fraction == d.link.missed_fraction);
   CHECK(c.fdir.link.window == d.link.window);
@@ -399,7 +400,7 @@ TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton
   CHECK(c.pairing.tolerance_periods == PairingConfig{}.tolerance_periods);
   CHECK(c.pairing.max_wait_periods == PairingConfig{}.max_wait_periods);
   // Trip-wire: a new field changes the size; bind, document, validate and check it.
-  CHECK(sizeof(FdirConfig) == 51 * sizeof(double));
+  CHECK(sizeof(FdirConfig) == 54 * sizeof(double));
   CHECK(validate(d).empty());
 }
 

@@ -65,6 +65,10 @@ std::vector<ConfigIssue> validate(const FdirConfig& f, const std::string& prefix
   c.positive("offset_time_constant", f.offset_time_constant);
   c.positive("bias_time_constant", f.bias_time_constant);
 
+  c.closed("spread.factor", f.spread.factor, 0.0, 50.0, "[0, 50]");
+  c.positive("spread.time_constant", f.spread.time_constant);
+  c.positive("spread.slow_time_constant", f.spread.slow_time_constant);
+
   c.positive("link.timeout", f.link.timeout);
   if (!(f.link.missed_fraction > 0.0 && f.link.missed_fraction <= 1.0))
     c.fail("link.missed_fraction", "must be in (0, 1]", f.link.missed_fraction);

@@ -52,13 +52,22 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     c.bias_ref = e.bias;
     c.bias_ref_valid = true;
   }
-  const double a_res = lp_gain(c.dt, config_.residual_time_constant);
+  const std::array<double, detail::kPaths> gain = {
+      lp_gain(c.dt, config_.residual_time_constant),
+      lp_gain(c.dt, config_.spread.slow_time_constant)};
   // Accelerometer: raw measurement against the a-priori prediction C_BE(q⁻)g — not
   // the filter's prefiltered, de-weighted input (eq. 34).
   const Vec3 ra = s.accel - e.accel_predicted;
-  c.accel_res = c.res_valid ? Vec3(c.accel_res + a_res * (ra - c.accel_res)) : ra;
-  c.accel_raw = c.res_valid ? Vec3(c.accel_raw + a_res * (s.accel - c.accel_raw)) : s.accel;
-  if (!c.res_valid) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
+  for (int p = 0; p < detail::kPaths; ++p) {
+    detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+    const double g = gain[static_cast<std::size_t>(p)];
+    r.accel = c.res_valid ? Vec3(r.accel + g * (ra - r.accel)) : ra;
+    r.raw = c.res_valid ? Vec3(r.raw + g * (s.accel - r.raw)) : s.accel;
+    if (!c.res_valid) {
+      r.accel_base = r.accel_lag = r.gyro_accel_base = r.accel;
+      r.raw_base = r.raw;
+    }
+  }
   c.res_valid = true;
 
   // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
@@ -71,20 +80,26 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     c.mag_norm_dev = std::abs(m.norm() - 1.0);
     c.mag_norm_ok = c.mag_norm_dev <= M.norm_recover_threshold;
     const Vec3 rm = m - e.mag_predicted / c.field_norm;
-    c.mag_res = c.mag_res_valid ? Vec3(c.mag_res + a_res * (rm - c.mag_res)) : rm;
-    if (!c.mag_res_valid) c.mag_base = c.mag_res;
+    for (int p = 0; p < detail::kPaths; ++p) {
+      detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+      r.mag = c.mag_res_valid ? Vec3(r.mag + gain[static_cast<std::size_t>(p)] * (rm - r.mag)) : rm;
+      if (!c.mag_res_valid) r.mag_base = r.mag_lag = r.mag;
+    }
     c.mag_res_valid = true;
     if (!c.gyro_pred_valid) {
       c.gyro_mag_pred = m;
-      c.gyro_res.setZero();
+      for (auto& r : c.res) r.gyro.setZero();
       c.gyro_pred_valid = true;
     }
     // While the gyros agree the prediction is closed on the measurement (a
     // complementary filter with the residual time constant); while they disagree it
     // runs open loop, so a faulty gyro turns it away from the measured field.
     if (automata_[static_cast<int>(Sensor::kGyro)].agreeing)
-      c.gyro_mag_pred += a_res * (m - c.gyro_mag_pred);
-    c.gyro_res += a_res * ((m - c.gyro_mag_pred) - c.gyro_res);
+      c.gyro_mag_pred += gain[0] * (m - c.gyro_mag_pred);
+    for (int p = 0; p < detail::kPaths; ++p) {
+      detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+      r.gyro += gain[static_cast<std::size_t>(p)] * ((m - c.gyro_mag_pred) - r.gyro);
+    }
   }
   c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
 }
@@ -196,8 +211,109 @@ double FaultTolerantVoter::relative_threshold(Sensor s) const {
   return s == Sensor::kLink ? 0.0 : detail::sensor_config(config_, s).relative_threshold;
 }
 
+// The pairwise differences of `s` (eqs. 24-29) and their low-pass, for every pair of
+// usable IMUs (a recovering one included: its re-admission is judged on them too).
+// The magnetometer's only when both IMUs have a new sample.
+void FaultTolerantVoter::update_pairs(Sensor s, std::uint8_t usable) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const double tau = config_.spread.slow_time_constant;
+  for (int i = 0; i < imu_count_; ++i) {
+    for (int j = i + 1; j < imu_count_; ++j) {
+      if (!(usable >> i & 1) || !(usable >> j & 1)) continue;
+      if (s == Sensor::kMag && !(ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid &&
+                                 ch_[static_cast<std::size_t>(j)].frame.sample.mag_valid))
+        continue;
+      detail::PairState& p = a.pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
+      p.difference = sensor_reading(s, i) - sensor_reading(s, j);
+      p.dt = p.last_ns < 0 ? 0.0 : std::clamp(ns_to_seconds(t_ns_ - p.last_ns), 0.0, 1.0);
+      p.low_passed = p.last_ns < 0
+                         ? p.difference
+                         : Vec3(p.low_passed + lp_gain(p.dt, tau) * (p.difference - p.low_passed));
+      p.last_ns = t_ns_;
+    }
+  }
+}
+
+// The healthy spread of each compared pair is learned at start-up and while the
+// automaton is Normal and that pair within its alert threshold: never from a
+// difference that is being judged as a fault.
+void FaultTolerantVoter::learn_pair_spreads(Sensor s, std::uint8_t active) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
+  const bool startup = in_startup();
+  if (!startup && a.state != MonitorState::kNormal) return;
+  for (int i = 0; i < imu_count_; ++i) {
+    for (int j = i + 1; j < imu_count_; ++j) {
+      if (!(active >> i & 1) || !(active >> j & 1)) continue;
+      detail::PairState& p = a.pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
+      if (p.last_ns != t_ns_) continue;  // no new difference in this step
+      if (!startup && pair_disagreement(s, i, j) > cfg.alert_threshold) continue;
+      p.raw.learn(p.difference, p.dt, config_.spread.time_constant);
+      p.slow.learn(p.low_passed, p.dt, config_.spread.time_constant);
+    }
+  }
+}
+
+// The isolation residuals' healthy spread over a test window (undecidable_retry), at
+// both time scales, while automaton `s` agrees (the same moments its baselines follow).
+void FaultTolerantVoter::learn_residual_spreads(Sensor s, std::uint8_t imus) {
+  const double tau = config_.spread.time_constant;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(imus >> i & 1)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    const double g = lp_gain(c.dt, config_.undecidable_retry);
+    for (detail::ResidualPath& r : c.res) {
+      detail::HealthySpread& spread = r.spread[static_cast<std::size_t>(s)];
+      if (s == Sensor::kAccel && c.res_valid) {
+        r.accel_lag += g * (r.accel - r.accel_lag);
+        spread.learn(r.accel - r.accel_lag, c.dt, tau);
+      } else if (s == Sensor::kMag && c.mag_res_valid && c.frame.sample.mag_valid) {
+        r.mag_lag += g * (r.mag - r.mag_lag);
+        spread.learn(r.mag - r.mag_lag, c.dt, tau);
+      } else if (s == Sensor::kGyro && c.gyro_pred_valid && c.frame.sample.mag_valid) {
+        spread.learn(r.gyro, c.dt, tau);  // closed on the measurement: a departure already
+      }
+    }
+  }
+}
+
+// Per-axis weights of IMU i's isolation residual of `s` (healthy_spread.hpp): an axis
+// counts against the isolation thresholds only beyond spread.factor of its own healthy σ.
+Vec3 FaultTolerantVoter::isolation_weights(Sensor s, int i, int path) const {
+  if (config_.spread.factor <= 0.0) return Vec3::Ones();
+  const detail::ResidualPath& r =
+      ch_[static_cast<std::size_t>(i)].res[static_cast<std::size_t>(path)];
+  return detail::spread_weights(r.spread[static_cast<std::size_t>(s)],
+                                detail::sensor_config(config_, s).fault_threshold,
+                                config_.spread.factor);
+}
+
+// The same for the gyro's accelerometer witness: the accelerometer residual's spread
+// (m/s²) against the gyro's threshold (|M_E|, ≈ rad of attitude error) times g.
+Vec3 FaultTolerantVoter::tilt_weights(int i, int path) const {
+  if (config_.spread.factor <= 0.0) return Vec3::Ones();
+  const detail::ResidualPath& r =
+      ch_[static_cast<std::size_t>(i)].res[static_cast<std::size_t>(path)];
+  return detail::spread_weights(r.spread[static_cast<std::size_t>(Sensor::kAccel)],
+                                config_.gyro.fault_threshold * kStandardGravity,
+                                config_.spread.factor);
+}
+
 double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {
-  const double d = (sensor_reading(s, i) - sensor_reading(s, j)).norm();
+  const Vec3 diff = sensor_reading(s, i) - sensor_reading(s, j);
+  double d = diff.norm();
+  const double factor = config_.spread.factor;
+  if (factor > 0.0) {
+    // Each axis weighed by its learned healthy spread (healthy_spread.hpp), the raw
+    // difference and its low-pass alike; the larger of the two is judged.
+    const detail::PairState& p = automata_[static_cast<std::size_t>(s)]
+                                     .pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
+    const double floor = detail::sensor_config(config_, s).alert_threshold;
+    d = diff.cwiseProduct(detail::spread_weights(p.raw, floor, factor)).norm();
+    if (p.last_ns >= 0)
+      d = std::max(d,
+                   p.low_passed.cwiseProduct(detail::spread_weights(p.slow, floor, factor)).norm());
+  }
   const double rel = relative_threshold(s);
   if (rel <= 0.0) return d;
   // The smaller departure: a faulty reading (a bias, a drift) cannot widen the

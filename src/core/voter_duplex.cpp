@@ -38,29 +38,104 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
   return st;
 }
 
-// The residual baselines of `s` (accelerometer, magnetometer) move to the current
-// residuals of `imus`.
+// The residual baselines of `s` move to the current residuals of `imus`, at both time
+// scales (the gyro's: its accelerometer witness).
 void FaultTolerantVoter::follow_baselines(Sensor s, std::uint8_t imus) {
   for (int i = 0; i < imu_count_; ++i) {
     if (!(imus >> i & 1)) continue;
-    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    if (s == Sensor::kAccel) c.accel_base = c.accel_res, c.accel_raw_base = c.accel_raw;
-    if (s == Sensor::kMag) c.mag_base = c.mag_res;
+    for (detail::ResidualPath& r : ch_[static_cast<std::size_t>(i)].res) {
+      if (s == Sensor::kAccel) r.accel_base = r.accel, r.raw_base = r.raw;
+      if (s == Sensor::kMag) r.mag_base = r.mag;
+      if (s == Sensor::kGyro) r.gyro_accel_base = r.accel;
+    }
   }
 }
 
 // The isolation test of `s` starts afresh for `imus` from their current readings: the
 // baselines follow them, and the gyro's open-loop magnetometer prediction starts from
-// the measured field (low-passed, as the residual is).
+// the measured field (low-passed, as the fast residual is).
 void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
   follow_baselines(s, imus);
   if (s != Sensor::kGyro) return;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(imus >> i & 1)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    c.gyro_mag_pred += c.gyro_res;
-    c.gyro_res.setZero();
+    c.gyro_mag_pred += c.res[0].gyro;
+    for (detail::ResidualPath& r : c.res) r.gyro.setZero();
   }
+}
+
+// Isolation statistic (eqs. 32-35): the change of each IMU's residual since the IMUs
+// last agreed; with two candidates, its component along the direction in which their
+// residuals part, so a change common to both (linear acceleration, a common magnetic
+// disturbance) counts against neither. Each in units of the IMU's own healthy spread
+// (healthy_spread.hpp): it counts against the thresholds only beyond spread.factor
+// healthy σ of that residual over a test window, so vibration never isolates a unit.
+int FaultTolerantVoter::path_statistics(Sensor s, std::uint8_t active, int path,
+                                        ModelStatistics& by_model) const {
+  const auto p = static_cast<std::size_t>(path);
+  auto residual = [&](int i) -> const detail::ResidualPath& {
+    return ch_[static_cast<std::size_t>(i)].res[p];
+  };
+  std::array<Vec3, kMaxImus> w;  // per-axis weights of each IMU's residual
+  for (int i = 0; i < imu_count_; ++i)
+    w[static_cast<std::size_t>(i)] = isolation_weights(s, i, path);
+  std::array<Vec3, kMaxImus> delta;
+  delta.fill(Vec3::Zero());
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ResidualPath& r = residual(i);
+    const Vec3 d = s == Sensor::kAccel ? Vec3(r.accel - r.accel_base)
+                   : s == Sensor::kMag ? Vec3(r.mag - r.mag_base)
+                                       : r.gyro;
+    delta[static_cast<std::size_t>(i)] = d.cwiseProduct(w[static_cast<std::size_t>(i)]);
+  }
+  int models = 1;
+  by_model[0] = isolation_statistics(delta, active);
+  if (s == Sensor::kAccel) {
+    // 0, eq. 4's model, gravity alone, fails in a multirotor's manoeuvre: banked, its
+    // accelerometer still reads along the thrust axis, so a healthy IMU's residual
+    // changes by g·Δφ (≈ 6 m/s² per s in the paper's roll doublet) and none vouches.
+    // 1, the rigid body's own model, a specific force that keeps its body direction
+    // (the raw reading, same low-pass and baseline), fails the other way (a vehicle
+    // turned by hand).
+    // 2, unaccelerated flight, gravity without the baseline: the baseline removes the
+    // linear acceleration of the moment the IMUs parted, so an alert that starts in a
+    // manoeuvre keeps that acceleration in models 0-1 after the manoeuvre, when the
+    // plain residual of a healthy IMU is back to ≈ 0 (the specific force is gravity's
+    // reaction again). Without it a drift that started in a pitch doublet stayed
+    // Undecidable.
+    std::array<Vec3, kMaxImus> raw, plain;
+    raw.fill(Vec3::Zero());
+    plain.fill(Vec3::Zero());
+    for (int i = 0; i < imu_count_; ++i) {
+      const Vec3& wi = w[static_cast<std::size_t>(i)];
+      raw[static_cast<std::size_t>(i)] = (residual(i).raw - residual(i).raw_base).cwiseProduct(wi);
+      plain[static_cast<std::size_t>(i)] = residual(i).accel.cwiseProduct(wi);
+    }
+    by_model[1] = isolation_statistics(raw, active);
+    by_model[2] = isolation_statistics(plain, active);
+    models = 3;
+  }
+  if (s == Sensor::kGyro) {
+    // Two witnesses of a gyro's attitude error, each in ≈ rad: the magnetometer (its
+    // gyro-only prediction) and the accelerometer (its filter's gravity residual since
+    // the gyros agreed, parting as the two filters' tilts part). A healthy gyro is
+    // explained by both; a faulty one shows in either (the accelerometer alone without a
+    // magnetometer, the magnetometer alone for a yaw-rate fault in level flight).
+    std::array<Vec3, kMaxImus> tilt;
+    tilt.fill(Vec3::Zero());
+    for (int i = 0; i < imu_count_; ++i)
+      if (ch_[static_cast<std::size_t>(i)].res_valid)
+        tilt[static_cast<std::size_t>(i)] =
+            (residual(i).accel - residual(i).gyro_accel_base).cwiseProduct(tilt_weights(i, path)) /
+            kStandardGravity;
+    const std::array<double, kMaxImus> by_tilt = isolation_statistics(tilt, active);
+    for (int i = 0; i < imu_count_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      by_model[0][k] = std::max(by_model[0][k], by_tilt[k]);
+    }
+  }
+  return models;
 }
 
 void FaultTolerantVoter::step_duplex_like(Sensor s) {
@@ -95,6 +170,7 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
 
   // Eqs. 24-29: the largest pairwise distance of the offset-free readings, less the
   // part tolerance that grows with the reading (pair_disagreement).
+  update_pairs(s, usable);
   double d = 0.0;
   if (fresh) {
     for (int i = 0; i < imu_count_; ++i)
@@ -105,48 +181,21 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   const bool exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;
   const bool within = n_active < 2 || a.disagreement <= cfg.clear_threshold;
 
-  // Isolation statistic (eqs. 32-35): the change of each IMU's residual since the
-  // IMUs last agreed; with two candidates, its component along the direction in
-  // which their residuals part, so a change common to both (linear acceleration,
-  // a common magnetic disturbance) counts against neither.
-  std::array<Vec3, kMaxImus> delta;
-  delta.fill(Vec3::Zero());
-  for (int i = 0; i < imu_count_; ++i) {
-    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    delta[static_cast<std::size_t>(i)] = s == Sensor::kAccel ? Vec3(c.accel_res - c.accel_base)
-                                         : s == Sensor::kMag ? Vec3(c.mag_res - c.mag_base)
-                                                             : c.gyro_res;
-  }
-  // Each IMU's statistic under each model of the sensor: one for gyro and magnetometer,
-  // three for the accelerometer (below). a.statistic: the smallest over the models, so an
-  // IMU counts against itself only as far as no model explains its reading.
-  std::array<std::array<double, kMaxImus>, 3> by_model{};
-  int models = 1;
-  by_model[0] = isolation_statistics(delta, active);
-  if (s == Sensor::kAccel) {
-    // 0, eq. 4's model, gravity alone, fails in a multirotor's manoeuvre: banked, its
-    // accelerometer still reads along the thrust axis, so a healthy IMU's residual
-    // changes by g·Δφ (≈ 6 m/s² per s in the paper's roll doublet) and none vouches.
-    // 1, the rigid body's own model, a specific force that keeps its body direction
-    // (the raw reading, same low-pass and baseline), fails the other way (a vehicle
-    // turned by hand).
-    // 2, unaccelerated flight, gravity without the baseline: the baseline removes the
-    // linear acceleration of the moment the IMUs parted, so an alert that starts in a
-    // manoeuvre keeps that acceleration in models 0-1 after the manoeuvre, when the
-    // plain residual of a healthy IMU is back to ≈ 0 (the specific force is gravity's
-    // reaction again). Without it a drift that started in a pitch doublet stayed
-    // Undecidable.
-    std::array<Vec3, kMaxImus> raw, plain;
-    raw.fill(Vec3::Zero());
-    plain.fill(Vec3::Zero());
-    for (int i = 0; i < imu_count_; ++i) {
-      const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      raw[static_cast<std::size_t>(i)] = c.accel_raw - c.accel_raw_base;
-      plain[static_cast<std::size_t>(i)] = c.accel_res;
-    }
-    by_model[1] = isolation_statistics(raw, active);
-    by_model[2] = isolation_statistics(plain, active);
-    models = 3;
+  // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
+  // and magnetometer, three for the accelerometer. At both time scales when the
+  // thresholds follow the healthy spread, the larger of the two counting: a fault shows
+  // in either, a healthy IMU is quiet in both. a.statistic: the smallest over the
+  // models, so an IMU counts against itself only as far as no model explains its reading.
+  ModelStatistics by_model{};
+  const int models = path_statistics(s, active, 0, by_model);
+  if (config_.spread.factor > 0.0) {
+    ModelStatistics slow{};
+    path_statistics(s, active, 1, slow);
+    for (int m = 0; m < models; ++m)
+      for (int i = 0; i < imu_count_; ++i) {
+        double& x = by_model[static_cast<std::size_t>(m)][static_cast<std::size_t>(i)];
+        x = std::max(x, slow[static_cast<std::size_t>(m)][static_cast<std::size_t>(i)]);
+      }
   }
   for (int i = 0; i < imu_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -158,7 +207,11 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   // Baselines follow while the IMUs agree; they freeze the moment they part.
   a.agreeing =
       in_startup() || (within && (a.state == MonitorState::kNormal || (a.faulty && !exceed)));
-  if (a.agreeing) follow_baselines(s, active);
+  if (a.agreeing) {
+    follow_baselines(s, active);
+    learn_residual_spreads(s, active);
+  }
+  learn_pair_spreads(s, active);
 
   if (in_startup()) {
     // Learning only: offsets, references and baselines settle before any verdict.

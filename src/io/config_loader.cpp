@@ -136,6 +136,11 @@ void bind(MapBinder& m, FdirConfig& c) {
   m.field("residual_time_constant", c.residual_time_constant);
   m.field("offset_time_constant", c.offset_time_constant);
   m.field("bias_time_constant", c.bias_time_constant);
+  m.section("spread", [&](MapBinder& s) {
+    s.field("factor", c.spread.factor);
+    s.field("time_constant", c.spread.time_constant);
+    s.field("slow_time_constant", c.spread.slow_time_constant);
+  });
   m.section("link", [&](MapBinder& s) {
     s.field("timeout", c.link.timeout);
     s.field("missed_fraction", c.link.missed_fraction);

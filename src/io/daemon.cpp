@@ -216,12 +216,11 @@ ReloadReport Daemon::reload(const Config& next, std::int64_t ack_timeout_ns) {
   if (!(next.pairing == config_.pairing)) r.changed.push_back("pairing");
   const FdirConfig& a = config_.fdir;
   const FdirConfig& b = next.fdir;
-  const std::pair<bool, const char*> fdir[] = {{a.accel == b.accel, "fdir.accel"},
-                                               {a.gyro == b.gyro, "fdir.gyro"},
-                                               {a.mag == b.mag, "fdir.mag"},
-                                               {a.link == b.link, "fdir.link"},
-                                               {a.triplex == b.triplex, "fdir.triplex"},
-                                               {a.output == b.output, "fdir.output"}};
+  const std::pair<bool, const char*> fdir[] = {
+      {a.accel == b.accel, "fdir.accel"},   {a.gyro == b.gyro, "fdir.gyro"},
+      {a.mag == b.mag, "fdir.mag"},         {a.spread == b.spread, "fdir.spread"},
+      {a.link == b.link, "fdir.link"},      {a.triplex == b.triplex, "fdir.triplex"},
+      {a.output == b.output, "fdir.output"}};
   for (const auto& [same, key] : fdir)
     if (!same) r.changed.push_back(key);
   if (a.startup_time != b.startup_time || a.undecidable_after != b.undecidable_after ||

@@ -107,6 +107,21 @@ struct VoterOutputConfig {
   bool operator==(const VoterOutputConfig&) const = default;
 };
 
+// Thresholds from the vehicle's own data (healthy_spread.hpp): every threshold of
+// eqs. 24-35 above is the floor of one that grows with the healthy spread of the
+// difference it bounds, learned in flight while the IMUs agree.
+struct SpreadConfig {
+  // 1, [0, 50]: a difference counts against its threshold only beyond this many of
+  // its own healthy σ (per axis). 0: fixed thresholds, as configured above.
+  double factor = 5.0;
+  double time_constant = 20.0;  // s, > 0: memory of the learned spread
+  // s, > 0: eqs. 24-35 also judge the pairwise difference and the isolation residuals
+  // low-passed with this time constant, each against the spread of that low-pass: a
+  // bias that vibration hides sample by sample shows in its mean.
+  double slow_time_constant = 0.25;
+  bool operator==(const SpreadConfig&) const = default;
+};
+
 struct FdirConfig {
   SensorFdirConfig accel{0.6, 0.02, 0.3, 0.5, 0.45, 0.03, 0.25, 2.0, 0.1, 0.05};
   SensorFdirConfig gyro{0.08, 0.02, 0.04, 0.5, 0.03, 0.03, 0.015, 2.0, 0.1, 0.05};
@@ -132,6 +147,7 @@ struct FdirConfig {
   // with this time constant while the gyros agree (frozen otherwise), so a fault
   // the faulty filter starts absorbing never hides in it.
   double bias_time_constant = 1.0;
+  SpreadConfig spread;
   LinkFdirConfig link;
   TriplexFdirConfig triplex;
   VoterOutputConfig output;

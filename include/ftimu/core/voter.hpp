@@ -111,6 +111,17 @@ class FaultTolerantVoter {
   void restart_offsets_on_motion();
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
+  void update_pairs(Sensor s, std::uint8_t usable);        // pairwise differences, low-passed
+  void learn_pair_spreads(Sensor s, std::uint8_t active);  // their healthy spread
+  void learn_residual_spreads(Sensor s, std::uint8_t imus);
+  // Per-axis weights (≤ 1) that bring IMU i's isolation residual of `s` to the footing
+  // of the thresholds, from its healthy spread.
+  Vec3 isolation_weights(Sensor s, int i, int path) const;
+  Vec3 tilt_weights(int i, int path) const;  // the same for the gyro's accelerometer witness
+  using ModelStatistics = std::array<std::array<double, kMaxImus>, 3>;
+  // Each IMU's isolation statistic of `s` under each model at one time scale, in units
+  // of its healthy spread; returns the number of models.
+  int path_statistics(Sensor s, std::uint8_t active, int path, ModelStatistics& by_model) const;
   void follow_baselines(Sensor s, std::uint8_t imus);   // residual baselines := residuals
   void restart_isolation(Sensor s, std::uint8_t imus);  // a fresh test window (Undecidable)
   std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,

@@ -7,6 +7,7 @@
 
 #include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/healthy_spread.hpp"
 #include "ftimu/core/stuck_detector.hpp"
 
 namespace ftimu::detail {
@@ -26,6 +27,35 @@ struct Persistence {
   void reset() { since_ns = -1; }
   bool holding() const { return since_ns >= 0; }
 };
+
+// The isolation residuals of one IMU (eqs. 32-35) low-passed at one time scale, and
+// their baselines from the last moment the IMUs agreed. Two scales: the fast one
+// (residual_time_constant) sees a step at once on a quiet airframe; the slow one
+// (spread.slow_time_constant) sees a bias that a vibrating airframe hides sample by
+// sample. Each has its own learned healthy spread.
+struct ResidualPath {
+  Vec3 accel = Vec3::Zero();  // m/s²: measured − C_BE(q⁻)g
+  Vec3 accel_base = Vec3::Zero();
+  // The raw specific force, same low-pass and baseline: the rigid-body model of a
+  // multirotor, whose specific force stays along its thrust axis whatever its tilt.
+  Vec3 raw = Vec3::Zero();
+  Vec3 raw_base = Vec3::Zero();
+  Vec3 mag = Vec3::Zero();  // |M_E|: measured − C_BE(q⁻)M_E
+  Vec3 mag_base = Vec3::Zero();
+  Vec3 gyro = Vec3::Zero();  // |M_E|: measured field − the gyro-only prediction
+  // Gyro isolation without a magnetometer (or beside it): the change of the
+  // accelerometer residual since the gyros last agreed. With healthy accelerometers
+  // the two IMUs' residuals part by C_BE(q_j)g − C_BE(q_i)g, their filters' tilt
+  // difference, which a faulty gyro drives.
+  Vec3 gyro_accel_base = Vec3::Zero();
+  // Healthy spread of each residual (accel, gyro, mag) over a test window: its
+  // departure from a low-pass of length undecidable_retry, learned while the
+  // automaton agrees (healthy_spread.hpp).
+  std::array<HealthySpread, 3> spread{};
+  Vec3 accel_lag = Vec3::Zero();
+  Vec3 mag_lag = Vec3::Zero();
+};
+inline constexpr int kPaths = 2;  // fast, slow
 
 // What the voter derives from one IMU's frames over time.
 struct ImuChannel {
@@ -54,22 +84,14 @@ struct ImuChannel {
   Vec3 mag_op = Vec3::Zero();
   Vec3 gyro_op = Vec3::Zero();
 
-  // Isolation residuals (eqs. 32-35), low-passed, and their baselines from the
-  // last moment the IMUs agreed.
-  Vec3 accel_res = Vec3::Zero();
-  Vec3 accel_base = Vec3::Zero();
-  // The raw specific force, same low-pass and baseline: the rigid-body model of a
-  // multirotor, whose specific force stays along its thrust axis whatever its tilt.
-  Vec3 accel_raw = Vec3::Zero();
-  Vec3 accel_raw_base = Vec3::Zero();
-  Vec3 mag_res = Vec3::Zero();  // fraction of |M_E|
-  Vec3 mag_base = Vec3::Zero();
+  // Isolation residuals (eqs. 32-35) at two time scales (ResidualPath), valid once
+  // the filter has produced one.
+  std::array<ResidualPath, kPaths> res{};
   bool res_valid = false;
   bool mag_res_valid = false;
   // Gyro isolation: the magnetometer predicted by this IMU's own gyro alone (the
   // UKF's process model, eq. 3), closed on the measurement while the gyros agree.
   Vec3 gyro_mag_pred = Vec3::Zero();  // fraction of |M_E|, body frame
-  Vec3 gyro_res = Vec3::Zero();       // low-passed measured − predicted
   bool gyro_pred_valid = false;
 
   StuckDetector stuck_accel, stuck_gyro, stuck_mag;
@@ -82,6 +104,21 @@ struct ImuChannel {
   Quat align = Quat::Identity();
   bool align_valid = false;
 };
+
+// One pair of IMUs as one automaton compares them (eqs. 24-29): the difference of
+// their offset-free readings low-passed, and the healthy spread of the raw and of the
+// low-passed difference (healthy_spread.hpp).
+struct PairState {
+  Vec3 difference = Vec3::Zero();  // z_i − z_j of the last update
+  Vec3 low_passed = Vec3::Zero();  // its low-pass (spread.slow_time_constant)
+  std::int64_t last_ns = -1;       // time of the last update (-1: none yet)
+  double dt = 0.0;                 // s covered by the last update
+  HealthySpread raw, slow;         // learned spread of `difference` and `low_passed`
+};
+inline constexpr int kPairs = 3;  // (1,2), (1,3), (2,3)
+inline int pair_index(int i, int j) {
+  return i + j - 1;  // i < j
+}
 
 // One of the automata A, G, M (paper Fig. 1) for up to three IMUs.
 struct SensorAutomaton {
@@ -98,6 +135,7 @@ struct SensorAutomaton {
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
   // IMUs the output leaves out until this automaton decides (update_suspects).
   std::uint8_t suspects = 0;
+  std::array<PairState, kPairs> pairs{};
 };
 
 // The link automaton of one IMU.

@@ -1,0 +1,30 @@
+#include "ftimu/core/healthy_spread.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftimu::detail {
+
+void HealthySpread::learn(const Vec3& x, double dt, double time_constant) {
+  if (!(dt > 0.0) || !x.allFinite()) return;
+  age += dt;
+  // A running mean until the memory is full, so the first seconds count as much as
+  // the later ones (a start in the air has only the startup time to learn from).
+  const double g = std::min(1.0, dt / std::min(age, time_constant));
+  mean_square += g * (x.cwiseAbs2() - mean_square);
+}
+
+Vec3 spread_weights(const HealthySpread& s, double floor, double factor) {
+  Vec3 w = Vec3::Ones();
+  for (int a = 0; a < 3; ++a) {
+    const double band = factor * std::sqrt(s.mean_square[a]);
+    if (band > floor) w[a] = floor / band;
+  }
+  return w;
+}
+
+double spread_scale(const HealthySpread& s, double floor, double factor) {
+  return std::max(1.0, factor * s.sigma_norm() / floor);
+}
+
+}  // namespace ftimu::detail
