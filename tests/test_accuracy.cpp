@@ -13,7 +13,7 @@ using namespace ftimu;
 TEST_CASE("on the BROAD trials the shipped defaults stay within the accuracy target",
           "[accuracy][data]") {
   const std::string broad = io::default_data_dir() + "/broad";
-  INFO("data folder: " << broad << " (set FTIMU_DATA_DIR to the shared data folder)");
+  INFO("data folder: " << broad << " (tests/data of the repository, or $FTIMU_DATA_DIR)");
   REQUIRE(std::filesystem::exists(broad));
   const Config config = io::load_config(std::string(FTIMU_SOURCE_DIR) + "/config/ftimu.yaml");
   double sum = 0.0;

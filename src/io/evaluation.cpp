@@ -13,9 +13,9 @@ namespace fs = std::filesystem;
 std::string default_data_dir() {
   if (const char* env = std::getenv("FTIMU_DATA_DIR"); env && *env) return env;
 #ifdef FTIMU_SOURCE_DIR
-  return (fs::path(FTIMU_SOURCE_DIR) / ".." / "shared" / "data").lexically_normal().string();
+  return (fs::path(FTIMU_SOURCE_DIR) / "tests" / "data").lexically_normal().string();
 #else
-  return "../shared/data";
+  return "tests/data";
 #endif
 }
 

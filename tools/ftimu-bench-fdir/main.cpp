@@ -4,11 +4,11 @@
 // of the paper's Tables I and II, 20 flights each with the fault time spread over
 // the flight (manoeuvres included) and the faulty IMU alternating; double faults
 // (IMUs 1 and 2 at once, the same fault) for the triplex voters; fault-free flights
-// of every profile; the real recordings of ../shared/data (single and a duplex
+// of every profile; the real recordings of tests/data (single and a duplex
 // against a simulated second unit). Writes a markdown report and figure data.
 //
 //   ftimu-bench-fdir [--report docs/fdir_results.md] [--figures DIR] [--flights 20]
-//                    [--clean 100] [--double 10] [--seed 1000] [--data ../shared/data]
+//                    [--clean 100] [--double 10] [--seed 1000] [--data tests/data]
 //                    [--threads 2] [--config config/ftimu.yaml]
 #include <unistd.h>
 
@@ -28,6 +28,7 @@
 #include "ftimu/io/cli.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
+#include "ftimu/io/evaluation.hpp"
 #include "ftimu/sim/recorded_unit.hpp"
 #include "pipeline.hpp"
 
@@ -297,7 +298,8 @@ constexpr const char* kUsage =
     "  --clean N      fault-free flights per profile (default 100)\n"
     "  --double N     double-fault flights per row (default 10)\n"
     "  --seed N       first seed (default 1000)\n"
-    "  --data DIR     the real recordings (default ../shared/data)\n"
+    "  --data DIR     the real recordings (default: the repository's tests/data, or\n"
+    "                 $FTIMU_DATA_DIR when set)\n"
     "  --threads N    worker threads (default 2)\n"
     "  --config FILE  an ftimu.yaml whose filter, pairing and fdir are used (default built-in)\n";
 
@@ -309,7 +311,8 @@ std::string fmt(const char* f, double v) {
 }
 
 int run(ftimu::cli::Args& args) {
-  std::string report = "docs/fdir_results.md", figures, data = "../shared/data", config_path;
+  std::string report = "docs/fdir_results.md", figures, data = ftimu::io::default_data_dir(),
+              config_path;
   int flights = 20, clean = 100, doubles = 10, threads = 2;
   std::uint64_t seed0 = 1000;
   while (args.next()) {
@@ -598,7 +601,7 @@ int run(ftimu::cli::Args& args) {
   std::snprintf(line, sizeof line,
                 "\nFalse alarms over all fault-free flights and modes: **%d**.\n\n", total_fa);
   add(line);
-  add("### Real recordings (../shared/data)\n\n"
+  add("### Real recordings (tests/data)\n\n"
       "single: the per-IMU checks (exact repeats, link) on the recording; duplex: the recording "
       "against a "
       "second unit made from it by the simulator's sensor-error model (ftimu::sim::RecordedUnit, "

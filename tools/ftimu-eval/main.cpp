@@ -20,7 +20,9 @@ namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 constexpr const char* kUsage =
-    "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME] [--sim N]\n";
+    "usage: ftimu-eval [--data DIR] [--config FILE] [--error-csv FILE --trial NAME] [--sim N]\n"
+    "  --data DIR  the recordings, broad/ and px4-auav-x21/ (default: the repository's\n"
+    "              tests/data, or $FTIMU_DATA_DIR when set)\n";
 
 // Simulated flights: seeds 9001.., kept apart from the FDIR benchmark's (1000..).
 constexpr int kSimSeed0 = 9000;

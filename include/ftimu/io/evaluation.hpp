@@ -12,7 +12,8 @@
 
 namespace ftimu::io {
 
-// $FTIMU_DATA_DIR if set, else the `shared/data` folder beside the source tree.
+// $FTIMU_DATA_DIR if set, else the repository's `tests/data` (the source tree's path,
+// fixed at compile time; tests/data/README.md lists the recordings and their licences).
 std::string default_data_dir();
 
 struct TrialResult {
