@@ -1,4 +1,4 @@
-// The CSV readers (IMU log and attitude log of CONVENTIONS.md; zlib reads the
+// The CSV readers (IMU log and attitude log of docs/CONVENTIONS.md; zlib reads the
 // file, so gzip input is fuzzed too). The readers take a path, so the input goes
 // into a memfd opened by its /proc/self/fd name: no file system, no cleanup.
 // Bad input must come out as io::InputError naming the file; what the readers

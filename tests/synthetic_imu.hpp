@@ -32,7 +32,7 @@ struct StaticImu {
   }
 };
 
-// A StaticImu's first `rows` samples as an IMU log (CONVENTIONS.md), t to microseconds.
+// A StaticImu's first `rows` samples as an IMU log (docs/CONVENTIONS.md), t to microseconds.
 inline std::string static_imu_log(int rows) {
   StaticImu imu;
   std::string text = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";

@@ -116,7 +116,7 @@ bool CsvReader::next(std::vector<double>& fields) {
     if (first == std::string::npos) continue;
     // Named for what it is: split into fields, it read as "truncated line: 1 fields".
     if (buffer_[first] == '#')
-      fail("a comment line: the CSV files of CONVENTIONS.md have a header row and data rows only");
+      fail("a comment line: CSV logs (docs/CONVENTIONS.md) have a header row and data rows only");
     const std::vector<std::string> parts = split(buffer_);
     if (parts.size() < required)
       fail("truncated line: " + std::to_string(parts.size()) + " fields, at least " +

@@ -47,7 +47,7 @@ struct Row {
   const char* paper_angle;
 };
 
-// Tables I and II of the paper, with the magnitudes of READING.md (accel in g,
+// Tables I and II of the paper, with the magnitudes of docs/PAPER-NOTES.md (accel in g,
 // gyro rad/s, mag in |M_E|; slopes per second). The paper's M_y and M_z "fast"
 // drifts read 0.2/s (sic); we inject 1.0/s as for the other sensors.
 const std::vector<Row> kRows = [] {

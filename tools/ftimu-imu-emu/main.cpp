@@ -24,7 +24,7 @@ constexpr const char* kUsage =
     "   source:\n"
     "  --sim             a simulated flight; with --scenario FILE, --profile P, --imus N,\n"
     "                    --rate HZ, --duration S, --seed N, --fault SPEC (as ftimu-sim)\n"
-    "  --log FILE        an IMU log (CONVENTIONS.md), one per IMU, in IMU order\n"
+    "  --log FILE        an IMU log (docs/CONVENTIONS.md), one per IMU, in IMU order\n"
     "   destination (one per IMU):\n"
     "  --pty             create a pseudo-terminal pair per IMU; prints 'imuN PATH' per line\n"
     "  --link PATH       with --pty: also make PATH a symlink to IMU N's terminal\n"

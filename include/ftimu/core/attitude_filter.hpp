@@ -2,7 +2,7 @@
 // quaternion q (body to NED) and gyro bias b; gyro as the process input;
 // accelerometer C_BE(q)·g and magnetometer C_BE(q)·M_E as outputs.
 //
-// Choices the paper leaves open (READING.md), and why:
+// Choices the paper leaves open (docs/PAPER-NOTES.md), and why:
 // - Error-state on the manifold: P is the covariance of [δθ, δb], δθ a body-frame
 //   rotation (q_true = q̂ ⊗ δq(δθ), see AttitudeManifold); the quaternion is never
 //   averaged or corrected additively, so it stays unit at every step.

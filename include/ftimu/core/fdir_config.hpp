@@ -10,7 +10,7 @@
 //
 // The defaults were tuned on simulated flights of the `paper` profile with seeds
 // 1-10 and verified on other seeds and on the `aggressive` and `hover` profiles
-// and on the real recordings of ../shared/data (docs/FDIR.md).
+// and on the real recordings of tests/data (docs/FDIR.md).
 #pragma once
 
 #include <string>

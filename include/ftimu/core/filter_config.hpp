@@ -9,7 +9,7 @@
 
 namespace ftimu {
 
-// Scaled unscented transform (paper eqs. 7-12; READING.md: use a weight set that
+// Scaled unscented transform (paper eqs. 7-12; docs/PAPER-NOTES.md: use a weight set that
 // sums to one, not eq. 16). λ = α²(n+κ) − n.
 struct UnscentedConfig {
   double alpha = 1.0;  // spread of the sigma points, (0, 1]. 1 with κ=0 puts them at ±√n σ.

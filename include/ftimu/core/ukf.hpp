@@ -3,7 +3,7 @@
 // The state lives on a manifold (here: unit quaternion × R³); its uncertainty is
 // an N-dimensional Gaussian in the tangent space at the estimate, and the
 // manifold supplies ⊞ (retract) and ⊟ (local difference). This keeps the
-// quaternion a rotation at every step (READING.md: no averaging of four free
+// quaternion a rotation at every step (docs/PAPER-NOTES.md: no averaging of four free
 // numbers, no additive Kalman correction of a quaternion).
 //
 // Sigma points and weights: the scaled unscented transform of the paper's

@@ -2,7 +2,7 @@
 // frames. Pure core: the replay and the daemon's voter thread call exactly these.
 // Contract shared by ftimu-replay and ftimud; implementation: src/core/voter*.cpp.
 //
-// Decisions the paper leaves open (READING.md), in short (docs/FDIR.md in full):
+// Decisions the paper leaves open (docs/PAPER-NOTES.md), in short (docs/FDIR.md in full):
 // - Detection (eqs. 24-29) compares the IMUs' raw readings after removing their
 //   learned static difference (scale, bias, mounting of two healthy parts); gyros
 //   after their initial bias estimate b̂_0i (followed slowly while Normal).

@@ -1,4 +1,4 @@
-// The daemon's one clock (CONVENTIONS.md: int64 ns of CLOCK_MONOTONIC).
+// The daemon's one clock (docs/CONVENTIONS.md: int64 ns of CLOCK_MONOTONIC).
 #pragma once
 
 #include <time.h>

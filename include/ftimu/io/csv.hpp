@@ -1,4 +1,4 @@
-// CSV files of CONVENTIONS.md: IMU logs, truth/reference attitude, replay output.
+// CSV files of docs/CONVENTIONS.md: IMU logs, truth/reference attitude, replay output.
 // Reading accepts plain `.csv` and gzip `.csv.gz` (zlib reads both). Writing a
 // regular file goes to a temporary file that is renamed into place by commit(),
 // so a failed or interrupted run never leaves a half-written file that looks
@@ -40,7 +40,7 @@ class CsvReader {
   // Index of a header column, or throws InputError naming the file.
   std::size_t column(const std::string& name) const;
   // Requires the header to begin with exactly these names, and from then on only
-  // these columns in each row (CONVENTIONS.md: further columns are allowed and ignored).
+  // these columns in each row (docs/CONVENTIONS.md: further columns are allowed and ignored).
   void require_prefix(const std::vector<std::string>& names);
   // Next data row as numbers (`nan` allowed), at least one per header column; false
   // at end of file. Empty lines are skipped. The required columns (all of the

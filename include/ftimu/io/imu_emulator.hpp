@@ -66,7 +66,7 @@ class SampleSource {
 
 // A simulated flight; `loop`: start again when it ends (time keeps going).
 std::unique_ptr<SampleSource> make_flight_source(const sim::Scenario& scenario, bool loop);
-// IMU logs of CONVENTIONS.md, one per IMU, rows merged by time (within half a
+// IMU logs of docs/CONVENTIONS.md, one per IMU, rows merged by time (within half a
 // sample period). Throws InputError.
 std::unique_ptr<SampleSource> make_log_source(const std::vector<std::string>& paths);
 

@@ -23,7 +23,7 @@ struct ImuFrameEncoderOptions {
   std::uint8_t mavlink_version = 2;  // 1 or 2
   std::uint8_t imu_id = 0;           // HIGHRES_IMU.id
   // Multiplies the sample's magnetometer to get gauss on the wire. The
-  // simulator and the IMU logs of CONVENTIONS.md speak µT: 0.01.
+  // simulator and the IMU logs of docs/CONVENTIONS.md speak µT: 0.01.
   double mag_to_gauss = 0.01;
 };
 

@@ -5,7 +5,7 @@
 // RNG (stream kStreamFault + index), so a fault changes only the samples and axes
 // it names: the same seed without the fault gives the same numbers everywhere else.
 //
-// Units (CONVENTIONS.md): accelerometer in g, gyroscope in rad/s, magnetometer in
+// Units (docs/CONVENTIONS.md): accelerometer in g, gyroscope in rad/s, magnetometer in
 // units of |M_E|; drift slopes per second. Active for t_start ≤ t < t_end.
 #pragma once
 
