@@ -1,12 +1,16 @@
 // ftimu-replay --mode duplex|triplex|triplex-ukf: the columns and the --events
-// JSON Lines of CONVENTIONS.md, missing rows as missed samples, determinism.
+// JSON Lines of docs/CONVENTIONS.md, missing rows as missed samples, determinism.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <regex>
 #include <sstream>
 
+#include "flight_logs.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/replay.hpp"
 #include "ftimu/sim/flight.hpp"
@@ -15,34 +19,9 @@
 using namespace ftimu;
 using ftimu::test::slurp;
 using ftimu::test::TempDir;
+using ftimu::test::write_flight;
 
 namespace {
-
-// A short simulated flight written as logs, one per IMU.
-std::vector<std::string> write_flight(const TempDir& dir, int imus,
-                                      const std::vector<sim::FaultSpec>& faults,
-                                      double duration = 8.0) {
-  sim::Scenario s;
-  s.seed = 77;
-  s.imus = imus;
-  s.duration = duration;
-  s.profile.kind = sim::ProfileKind::hover;
-  s.faults = faults;
-  sim::Flight flight(s);
-  std::vector<std::unique_ptr<io::ImuLogWriter>> w;
-  std::vector<std::string> paths;
-  for (int i = 0; i < imus; ++i) {
-    paths.push_back(dir.file("imu" + std::to_string(i + 1) + ".csv"));
-    w.push_back(std::make_unique<io::ImuLogWriter>(paths.back()));
-  }
-  sim::FlightStep step;
-  while (flight.next(step))
-    for (int i = 0; i < imus; ++i)
-      if (step.imu[static_cast<std::size_t>(i)])
-        w[static_cast<std::size_t>(i)]->write(*step.imu[static_cast<std::size_t>(i)]);
-  for (auto& x : w) x->commit();
-  return paths;
-}
 
 io::ReplayOptions options(const std::vector<std::string>& imus, const TempDir& dir,
                           io::ReplayMode mode) {
@@ -157,4 +136,83 @@ TEST_CASE("replay: single and duplex write the same timestamp identically", "[re
   CHECK(io::format_seconds(2'005'000'000) == "2.005000");
   CHECK(io::format_seconds(1'000'000'001) == "1.000000001");
   CHECK(io::format_seconds(-1'500'000) == "-0.001500");
+}
+
+namespace {
+
+// A CSV file's data rows split into fields (header dropped).
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(slurp(path));
+  std::string line;
+  std::getline(lines, line);  // header
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    rows.push_back(cols);
+  }
+  return rows;
+}
+
+std::int64_t ns_of(const std::string& seconds) {
+  return std::llround(std::stod(seconds) * 1e9);
+}
+
+}  // namespace
+
+TEST_CASE("replay summary: what it read, wrote and isolated, and the time in each status",
+          "[replay_modes]") {
+  TempDir dir;
+  const auto imus =
+      write_flight(dir, 2, {sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=4,value=1.0")});
+  const io::ReplaySummary s = io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  CHECK(s.mode == io::ReplayMode::kDuplex);
+  CHECK(s.logs == 2);
+
+  // Read: every row of both logs, over the logs' time range.
+  std::size_t rows_in = 0;
+  std::int64_t first = INT64_MAX, last = INT64_MIN;
+  for (const std::string& imu : imus) {
+    const auto rows = csv_rows(imu);
+    REQUIRE(!rows.empty());
+    rows_in += rows.size();
+    first = std::min(first, ns_of(rows.front()[0]));
+    last = std::max(last, ns_of(rows.back()[0]));
+  }
+  CHECK(s.rows_in == rows_in);
+  CHECK(std::abs(s.first_t_ns - first) <= 1000);
+  CHECK(std::abs(s.last_t_ns - last) <= 1000);
+
+  // Isolated: IMU 2's gyro after the fault began, one entry per fault event of --events.
+  REQUIRE(!s.isolations.empty());
+  CHECK(s.isolations.front().sensor == Sensor::kGyro);
+  CHECK(s.isolations.front().imu == 2);
+  CHECK(s.isolations.front().t_ns >= 4'000'000'000);
+  const std::string ev = slurp(dir.file("events.jsonl"));
+  std::size_t fault_events = 0;
+  for (std::size_t at = ev.find("\"to\": \"fault\""); at != std::string::npos;
+       at = ev.find("\"to\": \"fault\"", at + 1))
+    ++fault_events;
+  CHECK(s.isolations.size() == fault_events);
+
+  // The time in each status from the rows written (status: column 13), each row's
+  // status holding until the next row; the summary also counts the start, before
+  // the first row, as without valid output.
+  const auto out = csv_rows(dir.file("out.csv"));
+  REQUIRE(out.size() > 100);
+  CHECK(s.rows_out == out.size());
+  std::int64_t degraded = 0, no_output = 0;
+  for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+    const std::int64_t dt = ns_of(out[i + 1][0]) - ns_of(out[i][0]);
+    if (out[i][12] == "1") degraded += dt;
+    if (out[i][12] == "2") no_output += dt;
+  }
+  CHECK(degraded > 0);  // after the isolation, one IMU is left
+  CHECK(std::abs(s.degraded_ns - degraded) <= 1000);
+  CHECK(std::abs(s.no_output_ns - s.start_ns - no_output) <= 1000);
+  const std::int64_t first_voted = ns_of(out.front()[0]) - s.start_ns;
+  CHECK(first_voted >= s.first_t_ns);
+  CHECK(first_voted - s.first_t_ns <= 10'000'000);  // within two sample periods of the start
+  CHECK(std::abs(s.span_ns - (ns_of(out.back()[0]) - first_voted)) <= 1000);
 }

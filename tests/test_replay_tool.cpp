@@ -1,5 +1,6 @@
 // The ftimu-replay executable: how its command line and its output paths behave
-// (exit status, the one line on stderr, what is left on disk).
+// (exit status, the one line on stderr, what is left on disk), and the summary it
+// ends with on stderr unless --quiet.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -7,12 +8,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "flight_logs.hpp"
 #include "process.hpp"
 #include "synthetic_imu.hpp"
 #include "temp_dir.hpp"
@@ -27,6 +31,7 @@ const std::string kConfig = std::string(FTIMU_SOURCE_DIR) + "/config/ftimu.yaml"
 struct Run {
   int status;
   std::string err;
+  std::string out;  // stdout
 };
 
 // ftimu-replay with `args` after --config; stdout and stderr go to a directory of
@@ -37,7 +42,7 @@ Run replay(std::vector<std::string> args) {
   const std::string out = logs.file("stdout");
   const int status =
       ftimu::test::wait_exit(ftimu::test::spawn(ftimu::test::tool_path("ftimu-replay"), args, out));
-  return {status, slurp(out + ".err")};
+  return {status, slurp(out + ".err"), slurp(out)};
 }
 
 }  // namespace
@@ -113,4 +118,82 @@ TEST_CASE("ftimu-replay removes its temporary files when SIGTERM or SIGINT ends 
     CHECK(temporaries() == 0);
     CHECK(dir.entries() == 1);  // the FIFO: no output either
   }
+}
+
+namespace {
+
+std::size_t data_rows(const std::string& path) {
+  const std::string text = slurp(path);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) - 1;  // header
+}
+
+}  // namespace
+
+TEST_CASE("ftimu-replay ends with a summary on stderr: samples, rows, duration, isolations",
+          "[replay_tool]") {
+  TempDir dir;
+  const std::vector<std::string> imus = ftimu::test::write_flight(
+      dir, 2, {ftimu::sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=4,value=1.0")});
+  const std::string out = dir.file("voted.csv");
+  const Run r = replay({"--imu", imus[0], "--imu", imus[1], "--out", out});
+  REQUIRE(r.status == 0);
+  CHECK(r.out.empty());  // stdout stays free for the user
+  INFO(r.err);
+  // One paragraph: a single line.
+  REQUIRE(!r.err.empty());
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.back() == '\n');
+  const std::size_t in = data_rows(imus[0]) + data_rows(imus[1]);
+  CHECK_THAT(r.err, Catch::StartsWith("ftimu-replay: duplex, " + std::to_string(in) +
+                                      " samples in from 2 logs, " + std::to_string(data_rows(out)) +
+                                      " rows out to " + out));
+  // The hover of write_flight lasts 8 s.
+  CHECK(std::regex_search(
+      r.err, std::regex(R"(; 7\.99[0-9] s of flight \(t 0\.[0-9]{3} to 7\.99[0-9] s\))")));
+  CHECK(std::regex_search(r.err,
+                          std::regex(R"( [0-9]+ isolations?: gyro on IMU 2 at 4\.[0-9]{3} s)")));
+  CHECK(std::regex_search(
+      r.err,
+      std::regex(R"(Degraded [1-9][0-9]?\.[0-9] % of the time, no valid output [0-9.]+ %)")));
+
+  // Without a fault: nothing isolated.
+  TempDir clean;
+  const std::vector<std::string> healthy = ftimu::test::write_flight(clean, 2, {}, 3.0);
+  const Run c = replay({"--imu", healthy[0], "--imu", healthy[1], "--out", clean.file("v.csv")});
+  REQUIRE(c.status == 0);
+  CHECK_THAT(c.err, Catch::Contains(" No fault isolated. Degraded 0.0 % of the time"));
+
+  // One IMU: the filter's own output, nothing to isolate.
+  const std::string one = dir.write("static.csv", ftimu::test::static_imu_log(400));
+  const Run s = replay({"--imu", one, "--out", dir.file("single.csv")});
+  REQUIRE(s.status == 0);
+  CHECK_THAT(s.err, Catch::StartsWith("ftimu-replay: single, 400 samples in from 1 log, ") &&
+                        Catch::Contains("; 1.995 s of flight (t 0.000 to 1.995 s).") &&
+                        Catch::Contains("Single IMU: no automata, nothing to isolate."));
+}
+
+TEST_CASE("ftimu-replay --quiet: nothing on stderr, the same outputs byte for byte",
+          "[replay_tool]") {
+  TempDir dir;
+  const std::vector<std::string> imus = ftimu::test::write_flight(
+      dir, 2, {ftimu::sim::parse_fault("imu=1,sensor=accel,axis=y,type=bias,t=3,value=0.3")}, 5.0);
+  auto args = [&](const std::string& tag) {
+    return std::vector<std::string>{"--imu",    imus[0],
+                                    "--imu",    imus[1],
+                                    "--out",    dir.file(tag + ".csv"),
+                                    "--events", dir.file(tag + ".jsonl")};
+  };
+  const Run talking = replay(args("talking"));
+  std::vector<std::string> quiet_args = args("quiet");
+  quiet_args.push_back("--quiet");
+  const Run quiet = replay(quiet_args);
+  REQUIRE(talking.status == 0);
+  REQUIRE(quiet.status == 0);
+  CHECK_THAT(talking.err, Catch::Contains("accel on IMU 1 at 3."));
+  CHECK(quiet.err.empty());
+  CHECK(quiet.out.empty());
+  const std::string csv = slurp(dir.file("talking.csv"));
+  CHECK(csv.size() > 1000);
+  CHECK(csv == slurp(dir.file("quiet.csv")));
+  CHECK(slurp(dir.file("talking.jsonl")) == slurp(dir.file("quiet.jsonl")));
 }

@@ -44,6 +44,46 @@ ReplayMode default_replay_mode(std::size_t imu_count) {
 
 namespace {
 
+// The summary's timeline, fed with each voted sample as the replay computes it: a
+// sample's status holds until the next sample's time.
+class StatusTimeline {
+ public:
+  explicit StatusTimeline(ReplaySummary& summary) : s_(summary) {}
+
+  void add(std::int64_t t_ns, OutputStatus status) {
+    if (s_.voted == 0) {
+      first_ns_ = t_ns;
+    } else {
+      const std::int64_t dt = t_ns - last_ns_;
+      if (last_ == OutputStatus::kDegraded) s_.degraded_ns += dt;
+      if (last_ == OutputStatus::kNoValidOutput) s_.no_output_ns += dt;
+    }
+    if (!valid_seen_ && status != OutputStatus::kNoValidOutput) {
+      valid_seen_ = true;
+      s_.start_ns = t_ns - first_ns_;
+    }
+    ++s_.voted;
+    last_ns_ = t_ns;
+    last_ = status;
+    s_.span_ns = t_ns - first_ns_;
+    if (!valid_seen_) s_.start_ns = s_.span_ns;
+  }
+
+  // The time range of the samples read, whichever log they come from.
+  void read(std::int64_t t_ns) {
+    if (s_.rows_in == 0 || t_ns < s_.first_t_ns) s_.first_t_ns = t_ns;
+    if (s_.rows_in == 0 || t_ns > s_.last_t_ns) s_.last_t_ns = t_ns;
+    ++s_.rows_in;
+  }
+
+ private:
+  ReplaySummary& s_;
+  std::int64_t first_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  OutputStatus last_ = OutputStatus::kNoValidOutput;
+  bool valid_seen_ = false;
+};
+
 const std::vector<std::string> kOutputColumns = {
     "t", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r", "faulty",
     // beyond the contract: the filter's own view
@@ -57,12 +97,15 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   AttitudeFilter filter(o.config.filter);
   ReplaySummary summary;
+  StatusTimeline timeline(summary);
   ImuSample s;
   double t = 0.0;
   double row[19];
   while (reader.next(s, t)) {
-    ++summary.rows_in;
+    timeline.read(s.t_ns);
     const AttitudeEstimate& e = filter.step(s);
+    // One IMU: its filter's output is the output, valid once it has initialised.
+    timeline.add(s.t_ns, e.initialized ? OutputStatus::kOk : OutputStatus::kNoValidOutput);
     if (!e.initialized) continue;
     row[1] = e.q.w(), row[2] = e.q.x(), row[3] = e.q.y(), row[4] = e.q.z();
     const Vec3 euler = e.euler();
@@ -164,11 +207,12 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(o.config.filter));
-  // The pairing tolerance is in sample periods: the logs' own (CONVENTIONS.md).
+  // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
   const double period = median_sample_period(o.imu_paths.front());
   FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
   FaultTolerantVoter voter(n, vote_mode(o.mode), o.config.fdir);
   ReplaySummary summary;
+  StatusTimeline timeline(summary);
 
   std::array<ImuSample, kMaxImus> head{};
   std::array<bool, kMaxImus> have{};
@@ -183,8 +227,14 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
     AlignedFrames set;
     while (pairer.pop(now, set)) {
       const VotedAttitude& v = voter.step(set);
-      if (events)
-        for (const MonitorEvent& e : voter.events()) events->line(event_json(e));
+      for (const MonitorEvent& e : voter.events()) {
+        if (events) events->line(event_json(e));
+        if (e.to == MonitorState::kUndecidable)
+          ++summary.undecidable;
+        else if (e.imu != 0 && e.to == fault_on(e.imu - 1))
+          summary.isolations.push_back(e);
+      }
+      timeline.add(v.t_ns, v.status);
       started = started || v.status != OutputStatus::kNoValidOutput;
       if (!started) continue;
       std::string line = format_seconds(v.t_ns);
@@ -227,7 +277,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       f.imu = static_cast<std::uint8_t>(i);
       step_frame(filters[k], head[k], f);
       pairer.push(f);
-      ++summary.rows_in;
+      timeline.read(t);
       double ts = 0.0;
       have[k] = readers[k]->next(head[k], ts);
     }
@@ -251,8 +301,60 @@ ReplaySummary run_replay(const ReplayOptions& o) {
     throw std::invalid_argument(std::string("mode ") + replay_mode_name(o.mode) + " needs " +
                                 std::to_string(need) + " --imu file" + (need > 1 ? "s" : "") +
                                 ", got " + std::to_string(o.imu_paths.size()));
-  if (o.mode != ReplayMode::kSingle) return replay_voted(o);
-  return replay_single(o);
+  ReplaySummary summary = o.mode != ReplayMode::kSingle ? replay_voted(o) : replay_single(o);
+  summary.mode = o.mode;
+  summary.logs = o.imu_paths.size();
+  return summary;
+}
+
+std::string replay_summary_text(const ReplaySummary& s, const std::string& out_path) {
+  char buf[256];
+  auto seconds = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-9; };
+  std::snprintf(buf, sizeof buf,
+                "ftimu-replay: %s, %zu samples in from %zu log%s, %zu rows out to ",
+                replay_mode_name(s.mode), s.rows_in, s.logs, s.logs == 1 ? "" : "s", s.rows_out);
+  std::string text = buf + out_path;
+  if (s.rows_in == 0) return text + "; the logs hold no sample.";
+  std::snprintf(buf, sizeof buf, "; %.3f s of flight (t %.3f to %.3f s).",
+                seconds(s.last_t_ns - s.first_t_ns), seconds(s.first_t_ns), seconds(s.last_t_ns));
+  text += buf;
+  if (s.mode == ReplayMode::kSingle) {
+    text += " Single IMU: no automata, nothing to isolate.";
+  } else if (s.isolations.empty()) {
+    text += " No fault isolated.";
+  } else {
+    constexpr std::size_t kListed = 8;
+    std::snprintf(buf, sizeof buf, " %zu isolation%s:", s.isolations.size(),
+                  s.isolations.size() == 1 ? "" : "s");
+    text += buf;
+    for (std::size_t i = 0; i < s.isolations.size() && i < kListed; ++i) {
+      const MonitorEvent& e = s.isolations[i];
+      std::snprintf(buf, sizeof buf, "%s %s on IMU %d at %.3f s", i == 0 ? "" : ",",
+                    sensor_name(e.sensor), e.imu, seconds(e.t_ns));
+      text += buf;
+    }
+    if (s.isolations.size() > kListed) {
+      std::snprintf(buf, sizeof buf, " and %zu more (the --events file lists them)",
+                    s.isolations.size() - kListed);
+      text += buf;
+    }
+    text += ".";
+  }
+  if (s.undecidable > 0) {
+    std::snprintf(buf, sizeof buf, " %zu transition%s to undecidable (a fault, its IMU unknown).",
+                  s.undecidable, s.undecidable == 1 ? "" : "s");
+    text += buf;
+  }
+  if (s.voted == 0) return text + " No sample voted.";
+  if (s.span_ns <= 0) return text + " One voted sample: no share of time to give.";
+  const double span = static_cast<double>(s.span_ns);
+  std::snprintf(
+      buf, sizeof buf,
+      " Degraded %.1f %% of the time, no valid output %.1f %% (%.3f s of it at the start, "
+      "before the first valid output).",
+      100.0 * static_cast<double>(s.degraded_ns) / span,
+      100.0 * static_cast<double>(s.no_output_ns) / span, seconds(s.start_ns));
+  return text + buf;
 }
 
 }  // namespace ftimu::io

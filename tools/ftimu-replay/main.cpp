@@ -1,4 +1,4 @@
-// ftimu-replay: the offline pipeline (CONVENTIONS.md). Same core as the daemon.
+// ftimu-replay: the offline pipeline (docs/CONVENTIONS.md). Same core as the daemon.
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -14,13 +14,16 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: ftimu-replay --config FILE --imu FILE [--imu FILE [--imu FILE]] --out FILE\n"
-    "                    [--events FILE] [--mode single|duplex|triplex|triplex-ukf]\n"
-    "       ftimu-replay --check-config FILE\n";
+    "                    [--events FILE] [--mode single|duplex|triplex|triplex-ukf] [--quiet]\n"
+    "       ftimu-replay --check-config FILE\n"
+    "  Formats, frames and units: docs/CONVENTIONS.md. At the end a paragraph on stderr:\n"
+    "  samples in, rows out, the flight's duration, each isolation (time, sensor, IMU),\n"
+    "  the shares of time degraded and with no valid output; --quiet leaves it out.\n";
 
 int run(ftimu::cli::Args& args) {
   ftimu::io::ReplayOptions options;
   std::string config_path, mode_text;
-  bool check_only = false;
+  bool check_only = false, quiet = false;
   while (args.next()) {
     if (args.is("--config"))
       config_path = args.value();
@@ -34,6 +37,8 @@ int run(ftimu::cli::Args& args) {
       options.events_path = args.value();
     else if (args.is("--mode"))
       mode_text = args.value();
+    else if (args.is("--quiet"))
+      quiet = true;
     else
       args.unknown();
   }
@@ -53,7 +58,9 @@ int run(ftimu::cli::Args& args) {
                                    : ftimu::io::parse_replay_mode(mode_text);
   // Killed mid-run, the outputs' temporary files go too (their destructors do not run).
   ftimu::io::tmp_cleanup::install_signal_handlers();
-  ftimu::io::run_replay(options);
+  const ftimu::io::ReplaySummary summary = ftimu::io::run_replay(options);
+  if (!quiet)
+    std::fprintf(stderr, "%s\n", ftimu::io::replay_summary_text(summary, options.out_path).c_str());
   return 0;
 }
 

@@ -1,5 +1,5 @@
 // ftimu-sim: simulated quadrotor flight with 1–3 faulty-able IMUs, written as the
-// IMU logs of CONVENTIONS.md plus a truth file and the resolved scenario.
+// IMU logs of docs/CONVENTIONS.md plus a truth file and the resolved scenario.
 #include <unistd.h>
 
 #include <cstdio>
@@ -29,7 +29,8 @@ constexpr const char* kUsage =
     "Options given on the command line override the scenario file; --fault adds a fault.\n"
     "Fault keys: imu, sensor (accel|gyro|mag|link), axis (x|y|z|all), type (bias|drift|\n"
     "sawtooth|zero|frozen|noise|spikes|dropout|stall), t, t_end, value, period, rate,\n"
-    "probability, duration. Units: accel g, gyro rad/s, mag |M_E|; slopes per second.\n";
+    "probability, duration. Units: accel g, gyro rad/s, mag |M_E|; slopes per second.\n"
+    "Log formats: docs/CONVENTIONS.md. When done, one line on stderr names what it wrote.\n";
 
 using ftimu::cli::UsageError;
 
@@ -138,17 +139,34 @@ int run(ftimu::cli::Args& args) {
 
   Progress progress(flight->sample_count());
   ftimu::sim::FlightStep step;
+  std::vector<std::size_t> rows(writers.size(), 0);  // an IMU's dropouts write no row
+  std::size_t truth_rows = 0;
   while (flight->next(step)) {
     write_truth(truth, step.truth);
+    ++truth_rows;
     for (int u = 0; u < flight->imu_count(); ++u) {
-      if (step.imu[static_cast<std::size_t>(u)])
-        writers[static_cast<std::size_t>(u)]->write(*step.imu[static_cast<std::size_t>(u)]);
+      const auto k = static_cast<std::size_t>(u);
+      if (step.imu[k]) {
+        writers[k]->write(*step.imu[k]);
+        ++rows[k];
+      }
     }
     progress.update(flight->index());
   }
   for (auto& w : writers) w->commit();
   truth.commit();
   echo.commit();
+  const ftimu::sim::Scenario& done = flight->scenario();
+  std::string files = out_dir.back() == '/' ? out_dir : out_dir + "/";
+  files += ": ";
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    files += "imu" + std::to_string(k + 1) + ext + " (" + std::to_string(rows[k]) + " rows), ";
+  std::fprintf(stderr,
+               "ftimu-sim: wrote %struth%s (%zu rows), scenario.yaml; %s profile, %.3f s at "
+               "%g Hz, seed %llu, %zu fault%s\n",
+               files.c_str(), ext.c_str(), truth_rows, ftimu::sim::to_string(done.profile.kind),
+               done.duration, done.rate, static_cast<unsigned long long>(done.seed),
+               done.faults.size(), done.faults.size() == 1 ? "" : "s");
   return 0;
 }
 

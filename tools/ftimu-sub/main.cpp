@@ -18,12 +18,19 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: ftimu-sub [--port N] [--bind ADDR] [--group MCAST] [--csv] [--duration S]\n"
-    "  --port N       UDP port (default 14660)\n"
+    "  --port N       UDP port (default 14660; 0: any free port, printed at start)\n"
     "  --bind ADDR    local address to bind (default 0.0.0.0)\n"
     "  --group MCAST  join this IPv4 multicast group\n"
     "  --csv          one CSV row per datagram on stdout instead of the display\n"
     "                 (without --csv and not on a terminal: one summary line per second)\n"
-    "  --duration S   exit after S seconds (default: until Ctrl-C)\n";
+    "  --duration S   exit after S seconds (default: until Ctrl-C)\n"
+    "On stderr: the address and port it listens on, at start, and a warning when no\n"
+    "datagram has come for 2 s (once per silence; the datagram format: docs/PROTOCOL.md).\n";
+
+// A silence this long gets one warning on stderr: a running ftimud sends at the IMU
+// rate, and every daemon.idle_output_period (0.1 s by default) when every IMU is
+// silent, so 2 s without a datagram means none reaches this socket.
+constexpr auto kSilenceWarning = std::chrono::seconds(2);
 
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) {
@@ -150,7 +157,7 @@ int run(ftimu::cli::Args& args) {
   double duration = -1.0;
   while (args.next()) {
     if (args.is("--port"))
-      opt.port = static_cast<std::uint16_t>(args.integer(1, 65535));
+      opt.port = static_cast<std::uint16_t>(args.integer(0, 65535));
     else if (args.is("--bind"))
       opt.bind_address = args.value();
     else if (args.is("--group"))
@@ -166,8 +173,13 @@ int run(ftimu::cli::Args& args) {
   std::signal(SIGTERM, on_signal);
   boost::asio::io_context io;
   ftimu::client::Subscriber sub(io, opt);
+  std::string where = opt.bind_address + ":" + std::to_string(sub.local_port());
+  if (!opt.multicast_group.empty()) where += " (multicast group " + opt.multicast_group + ")";
+  std::fprintf(stderr, "ftimu-sub: listening for ftimud datagrams on UDP %s\n", where.c_str());
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  auto last_heard = start;  // the start, or the last valid datagram
+  bool warned = false;
   auto last_draw = start - std::chrono::seconds(1);
   ftimu::Datagram last{};
   bool have = false;
@@ -189,6 +201,14 @@ int run(ftimu::cli::Args& args) {
       last = r->datagram;
       have = true;
       ++window_count;
+      last_heard = clock::now();
+      warned = false;
+    } else if (!warned && clock::now() - last_heard >= kSilenceWarning) {
+      std::fprintf(stderr,
+                   "ftimu-sub: no datagram for %lld s on UDP %s: is ftimud running, with an "
+                   "output (daemon.outputs) to this address and port?\n",
+                   static_cast<long long>(kSilenceWarning.count()), where.c_str());
+      warned = true;
     }
     if (!csv && !tty && have && clock::now() - last_draw >= std::chrono::seconds(1)) {
       // Not a terminal (a pipe, a log): one plain line per second, no escape codes.
