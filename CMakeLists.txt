@@ -150,13 +150,14 @@ if(FTIMU_BUILD_TESTS)
     EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
   # The MAVLink output checked by an independent decoder, the npm package
-  # node-mavlink (installed by the script into the build tree on first run). It runs
-  # ftimud in real time, so serially like the end-to-end tests.
+  # node-mavlink, vendored in tests/node_mavlink/vendor (no npm, no network; its
+  # README). Without Node.js the script exits 77: skipped. It runs ftimud in real
+  # time, so serially like the end-to-end tests.
   add_test(NAME "mavlink output decoded by node-mavlink"
     COMMAND ${CMAKE_SOURCE_DIR}/tests/node_mavlink/run.sh $<TARGET_FILE:ftimud>
             ${CMAKE_BINARY_DIR}/node_mavlink)
   set_tests_properties("mavlink output decoded by node-mavlink" PROPERTIES
-    RUN_SERIAL TRUE TIMEOUT 300 LABELS "e2e;node")
+    RUN_SERIAL TRUE TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "e2e;node")
 endif()
 
 if(FTIMU_FUZZ)

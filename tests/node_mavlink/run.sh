@@ -3,16 +3,22 @@
 # daemon.mavlink enabled, its output decoded by the npm package node-mavlink
 # (an independent MAVLink implementation), then checked by check.mjs.
 #   run.sh FTIMUD WORK_DIR
-# npm installs the pinned package into WORK_DIR once (kept, so later runs are
-# offline). Needs node and npm; fails, saying so, without them.
+# node-mavlink and its runtime dependencies are vendored in vendor/node_modules
+# (README.md: versions, licences, how to refresh them): no npm, no network. Needs
+# Node.js; without it the test is skipped (exit 77, ctest's SKIP_RETURN_CODE) with
+# a message naming what is missing.
 set -u
 fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v node >/dev/null 2>&1 || fail "node is not installed (Debian: apt-get install nodejs npm)"
-command -v npm >/dev/null 2>&1 || fail "npm is not installed (Debian: apt-get install npm)"
+skip() { echo "SKIP: $*" >&2; exit 77; }
 [ $# -eq 2 ] || fail "usage: run.sh FTIMUD WORK_DIR"
 ftimud=$1
 work=$2
 src=$(cd "$(dirname "$0")" && pwd)
+vendor=$src/vendor/node_modules
+# CI sets FTIMU_REQUIRE_NODE_MAVLINK=1: there a missing node fails instead of skipping.
+missing() { [ -n "${FTIMU_REQUIRE_NODE_MAVLINK:-}" ] && fail "$*"; skip "$*"; }
+command -v node >/dev/null 2>&1 ||
+  missing "node (Node.js) is not installed (Debian 12: apt-get install nodejs, or tools/bootstrap test)"
 rate=60          # Hz: not a divisor of the 200 Hz samples, so the schedule is tested
 heartbeat_rate=2
 sysid=42
@@ -20,14 +26,20 @@ compid=1
 
 [ -x "$ftimud" ] || fail "no ftimud executable at $ftimud"
 
-mkdir -p "$work" || fail "cannot create $work"
-cp "$src/package.json" "$src/package-lock.json" "$src"/*.mjs "$work/" || fail "cannot copy to $work"
 want=$(node -p "require('$src/package.json').dependencies['node-mavlink']")
-have=$(node -p "try { require('$work/node_modules/node-mavlink/package.json').version } catch { '' }")
-if [ "$have" != "$want" ]; then
-  echo "installing node-mavlink $want into $work"
-  (cd "$work" && npm install --no-audit --no-fund) || fail "npm install failed (no network or registry?)"
-fi
+have=$(node -p "try { require('$vendor/node-mavlink/package.json').version } catch { '' }")
+[ -n "$have" ] || fail "the vendored node-mavlink is missing: no $vendor/node-mavlink/package.json (tests/node_mavlink/README.md says how to restore it)"
+[ "$have" = "$want" ] || fail "the vendored node-mavlink is $have, package.json pins $want"
+
+# The scripts run from WORK_DIR, where node finds the vendored packages through
+# a link (a node_modules left there by an older npm install is replaced).
+mkdir -p "$work" || fail "cannot create $work"
+cp "$src"/*.mjs "$work/" || fail "cannot copy to $work"
+[ -L "$work/node_modules" ] || rm -rf "$work/node_modules" "$work/package.json" "$work/package-lock.json"
+ln -sfn "$vendor" "$work/node_modules" || fail "cannot link $work/node_modules to $vendor"
+(cd "$work" && node --input-type=module -e "import 'node-mavlink'") ||
+  fail "node $(node --version) cannot load the vendored node-mavlink from $vendor"
+echo "node-mavlink $have (vendored, $vendor), node $(node --version)"
 
 tmp=$(mktemp -d)
 decoder=
