@@ -147,14 +147,14 @@ TEST_CASE("ftimu-replay ends with a summary on stderr: samples, rows, duration, 
   CHECK_THAT(r.err, Catch::StartsWith("ftimu-replay: duplex, " + std::to_string(in) +
                                       " samples in from 2 logs, " + std::to_string(data_rows(out)) +
                                       " rows out to " + out));
-  // The hover of write_flight lasts 8 s.
-  CHECK(std::regex_search(
-      r.err, std::regex(R"(; 7\.99[0-9] s of flight \(t 0\.[0-9]{3} to 7\.99[0-9] s\))")));
+  // The hover of write_flight: 8 s at 200 Hz, t = 0 to 8 s.
+  CHECK_THAT(r.err, Catch::Contains("; 8.000 s of flight (t 0.000 to 8.000 s)."));
   CHECK(std::regex_search(r.err,
                           std::regex(R"( [0-9]+ isolations?: gyro on IMU 2 at 4\.[0-9]{3} s)")));
   CHECK(std::regex_search(
       r.err,
-      std::regex(R"(Degraded [1-9][0-9]?\.[0-9] % of the time, no valid output [0-9.]+ %)")));
+      std::regex(
+          R"(Degraded [1-9][0-9]?\.[0-9] % of the time, no valid output [0-9.]+ %.*\.\n$)")));
 
   // Without a fault: nothing isolated.
   TempDir clean;

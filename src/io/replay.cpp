@@ -348,13 +348,16 @@ std::string replay_summary_text(const ReplaySummary& s, const std::string& out_p
   if (s.voted == 0) return text + " No sample voted.";
   if (s.span_ns <= 0) return text + " One voted sample: no share of time to give.";
   const double span = static_cast<double>(s.span_ns);
-  std::snprintf(
-      buf, sizeof buf,
-      " Degraded %.1f %% of the time, no valid output %.1f %% (%.3f s of it at the start, "
-      "before the first valid output).",
-      100.0 * static_cast<double>(s.degraded_ns) / span,
-      100.0 * static_cast<double>(s.no_output_ns) / span, seconds(s.start_ns));
-  return text + buf;
+  std::snprintf(buf, sizeof buf, " Degraded %.1f %% of the time, no valid output %.1f %%",
+                100.0 * static_cast<double>(s.degraded_ns) / span,
+                100.0 * static_cast<double>(s.no_output_ns) / span);
+  text += buf;
+  if (s.start_ns > 0) {
+    std::snprintf(buf, sizeof buf, " (%.3f s of it at the start, before the first valid output)",
+                  seconds(s.start_ns));
+    text += buf;
+  }
+  return text + ".";
 }
 
 }  // namespace ftimu::io
