@@ -13,7 +13,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FTIMU_SANITIZE_ADDRESS "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FTIMU_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
-option(FTIMU_BUILD_TESTS "Build the Catch2 test suite" ON)
+# The test suite: ON (Catch2 required), OFF, or AUTO (default: built when Catch2 is
+# installed, so that `tools/demo`, whose bootstrap installs no Catch2, configures).
+set(FTIMU_BUILD_TESTS AUTO CACHE STRING "Build the Catch2 test suite: ON, OFF or AUTO (if Catch2 is found)")
+set_property(CACHE FTIMU_BUILD_TESTS PROPERTY STRINGS ON OFF AUTO)
 option(FTIMU_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; ASan+UBSan; docs/RELIABILITY.md)" OFF)
 option(FTIMU_EIGEN_SIMD "Let Eigen use explicit SIMD (slower for the filter on x86-64; measure on your target)" OFF)
 
@@ -126,9 +129,21 @@ foreach(dir ${FTIMU_TOOL_DIRS})
   endif()
 endforeach()
 
-if(FTIMU_BUILD_TESTS)
-  enable_testing()
+set(FTIMU_TESTS OFF)
+if(FTIMU_BUILD_TESTS STREQUAL "AUTO")
+  find_package(Catch2 2 QUIET)
+  if(Catch2_FOUND)
+    set(FTIMU_TESTS ON)
+  else()
+    message(STATUS "Catch2 not found: the test suite is not built (tools/bootstrap test installs it)")
+  endif()
+elseif(FTIMU_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
+  set(FTIMU_TESTS ON)
+endif()
+
+if(FTIMU_TESTS)
+  enable_testing()
   include(Catch)
   file(GLOB FTIMU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(ftimu_tests ${FTIMU_TEST_SOURCES})
@@ -138,7 +153,7 @@ if(FTIMU_BUILD_TESTS)
     FTIMU_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # The executables the suite spawns (tests/process.hpp tool_path): building the
   # suite alone, as the sanitizer builds of tools/test do, must build them too.
-  add_dependencies(ftimu_tests ftimud ftimu-replay)
+  add_dependencies(ftimu_tests ftimud ftimu-replay ftimu-sim ftimu-sub)
   # The end-to-end tests run the daemon in real time and measure its timing: they
   # run one at a time, with no other test competing for the two cores of CI.
   # `--warn NoTests`: a ctest entry whose name no longer selects its Catch test (a ';'
@@ -150,13 +165,14 @@ if(FTIMU_BUILD_TESTS)
     EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "FTIMU_BINARY_DIR=${CMAKE_BINARY_DIR}" RUN_SERIAL TRUE)
   # The MAVLink output checked by an independent decoder, the npm package
-  # node-mavlink (installed by the script into the build tree on first run). It runs
-  # ftimud in real time, so serially like the end-to-end tests.
+  # node-mavlink, vendored in tests/node_mavlink/vendor (no npm, no network; its
+  # README). Without Node.js the script exits 77: skipped. It runs ftimud in real
+  # time, so serially like the end-to-end tests.
   add_test(NAME "mavlink output decoded by node-mavlink"
     COMMAND ${CMAKE_SOURCE_DIR}/tests/node_mavlink/run.sh $<TARGET_FILE:ftimud>
             ${CMAKE_BINARY_DIR}/node_mavlink)
   set_tests_properties("mavlink output decoded by node-mavlink" PROPERTIES
-    RUN_SERIAL TRUE TIMEOUT 300 LABELS "e2e;node")
+    RUN_SERIAL TRUE TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "e2e;node")
 endif()
 
 if(FTIMU_FUZZ)
