@@ -15,6 +15,11 @@ double lp_gain(double dt, double tau) {
   return dt <= 0.0 ? 1.0 : dt / (tau + dt);
 }
 
+// An IMU's residual of `s` at one time scale (the gyro's: its magnetometer witness).
+Vec3 residual_of(const detail::ResidualPath& r, Sensor s) {
+  return s == Sensor::kAccel ? r.accel : s == Sensor::kMag ? r.mag : r.gyro;
+}
+
 }  // namespace
 
 void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t_ns) {
@@ -64,7 +69,7 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     r.accel = c.res_valid ? Vec3(r.accel + g * (ra - r.accel)) : ra;
     r.raw = c.res_valid ? Vec3(r.raw + g * (s.accel - r.raw)) : s.accel;
     if (!c.res_valid) {
-      r.accel_base = r.accel_lag = r.gyro_accel_base = r.accel;
+      r.accel_base = r.gyro_accel_base = r.accel;
       r.raw_base = r.raw;
     }
   }
@@ -83,7 +88,7 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     for (int p = 0; p < detail::kPaths; ++p) {
       detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
       r.mag = c.mag_res_valid ? Vec3(r.mag + gain[static_cast<std::size_t>(p)] * (rm - r.mag)) : rm;
-      if (!c.mag_res_valid) r.mag_base = r.mag_lag = r.mag;
+      if (!c.mag_res_valid) r.mag_base = r.mag;
     }
     c.mag_res_valid = true;
     if (!c.gyro_pred_valid) {
@@ -254,25 +259,37 @@ void FaultTolerantVoter::learn_pair_spreads(Sensor s, std::uint8_t active) {
   }
 }
 
-// The isolation residuals' healthy spread over a test window (undecidable_retry), at
-// both time scales, while automaton `s` agrees (the same moments its baselines follow).
+// The isolation residuals' healthy spread, at both time scales, while automaton `s`
+// agrees (the same moments its baselines follow): each IMU's residual against the mean
+// of the others', so that the motion all of them share stays out. Its variance holds the
+// others' noise too: scaled by 1/√(1 + 1/(n−1)) to one unit's share (equal noise).
 void FaultTolerantVoter::learn_residual_spreads(Sensor s, std::uint8_t imus) {
-  const double tau = config_.spread.time_constant;
+  const int n = std::popcount(imus);
+  if (n < 2) return;
+  bool fresh = true;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(imus >> i & 1)) continue;
-    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    const double g = lp_gain(c.dt, config_.undecidable_retry);
-    for (detail::ResidualPath& r : c.res) {
-      detail::HealthySpread& spread = r.spread[static_cast<std::size_t>(s)];
-      if (s == Sensor::kAccel && c.res_valid) {
-        r.accel_lag += g * (r.accel - r.accel_lag);
-        spread.learn(r.accel - r.accel_lag, c.dt, tau);
-      } else if (s == Sensor::kMag && c.mag_res_valid && c.frame.sample.mag_valid) {
-        r.mag_lag += g * (r.mag - r.mag_lag);
-        spread.learn(r.mag - r.mag_lag, c.dt, tau);
-      } else if (s == Sensor::kGyro && c.gyro_pred_valid && c.frame.sample.mag_valid) {
-        spread.learn(r.gyro, c.dt, tau);  // closed on the measurement: a departure already
-      }
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    fresh = fresh && c.res_valid;
+    if (s != Sensor::kAccel)
+      fresh = fresh && c.frame.sample.mag_valid && c.mag_res_valid && c.gyro_pred_valid;
+  }
+  if (!fresh) return;
+  const double share = 1.0 / std::sqrt(1.0 + 1.0 / (n - 1));
+  const auto z = static_cast<std::size_t>(s);
+  for (int p = 0; p < detail::kPaths; ++p) {
+    Vec3 sum = Vec3::Zero();
+    for (int i = 0; i < imu_count_; ++i)
+      if (imus >> i & 1)
+        sum += residual_of(ch_[static_cast<std::size_t>(i)].res[static_cast<std::size_t>(p)], s);
+    for (int i = 0; i < imu_count_; ++i) {
+      if (!(imus >> i & 1)) continue;
+      detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+      detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+      const Vec3 own = residual_of(r, s);
+      const Vec3 apart = own - (sum - own) / (n - 1);
+      r.apart_lag[z] += lp_gain(c.dt, config_.undecidable_retry) * (apart - r.apart_lag[z]);
+      r.spread[z].learn(share * (apart - r.apart_lag[z]), c.dt, config_.spread.time_constant);
     }
   }
 }

@@ -29,6 +29,7 @@
 #include "ftimu/io/config_loader.hpp"
 #include "ftimu/io/csv.hpp"
 #include "ftimu/io/evaluation.hpp"
+#include "ftimu/io/recorded_flight.hpp"
 #include "ftimu/sim/fault.hpp"
 
 using namespace ftimu;
@@ -43,14 +44,6 @@ constexpr const char* kUsage =
     "Replays every duplex pair and triplex-ukf set of the multi-IMU flights under DIR\n"
     "(default: the data folder's ansfl-mimu/), healthy and with one fault injected into\n"
     "one IMU's copy, and prints (or writes) the markdown tables of docs/FDIR.md.\n";
-
-struct Flight {
-  std::string name;
-  std::vector<std::vector<ImuSample>> imus;  // one log per IMU
-  double rate_hz = 0.0;
-  double t0 = 0.0, t1 = 0.0;        // s, span of the first log
-  std::size_t dropped_repeats = 0;  // rows dropped for a repeated time stamp
-};
 
 // One fault class of issue 18 (magnitudes in the units of CONVENTIONS.md: accel g,
 // gyro rad/s).
@@ -78,36 +71,8 @@ struct Job {
   int axis = 0;
 };
 
-struct Outcome {
-  int faults = 0;       // transitions into Fault (any automaton) naming a healthy IMU
-  int undecidable = 0;  // transitions into Undecidable
-  long no_output = 0;   // samples of "no valid output" after the first valid one
-  long samples = 0;
-  bool wrong = false;        // a healthy IMU declared faulty
-  double t_alert = -1.0;     // s after the fault until an automaton leaves Normal
-  double t_isolated = -1.0;  // s after the fault until the faulty IMU is declared
-};
-
-Flight load_flight(const fs::path& dir) {
-  Flight f;
-  f.name = fs::relative(dir, dir.parent_path().parent_path()).string();
-  for (int i = 1;; ++i) {
-    const fs::path p = dir / ("imu" + std::to_string(i) + ".csv.gz");
-    if (!fs::exists(p)) break;
-    io::ImuLogReader reader(p.string(), io::ImuLogReader::RepeatedTime::kDrop);
-    std::vector<ImuSample> v;
-    ImuSample s;
-    double t = 0.0;
-    while (reader.next(s, t)) v.push_back(s);
-    f.imus.push_back(std::move(v));
-    f.dropped_repeats += reader.dropped_repeats();
-  }
-  const auto& first = f.imus.front();
-  f.t0 = ns_to_seconds(first.front().t_ns);
-  f.t1 = ns_to_seconds(first.back().t_ns);
-  f.rate_hz = static_cast<double>(first.size() - 1) / (f.t1 - f.t0);
-  return f;
-}
+using Flight = io::RecordedFlight;
+using Outcome = io::SetOutcome;
 
 // A flight whose logs break the CSV contract is left out, and named in the report.
 std::vector<Flight> load_flights(const std::string& root, std::vector<std::string>& skipped) {
@@ -122,7 +87,8 @@ std::vector<Flight> load_flights(const std::string& root, std::vector<std::strin
   std::vector<Flight> flights;
   for (const auto& d : dirs) {
     try {
-      flights.push_back(load_flight(d));
+      flights.push_back(io::load_recorded_flight(
+          d.string(), fs::relative(d, d.parent_path().parent_path()).string()));
     } catch (const io::InputError& e) {
       skipped.push_back(e.what());
     }
@@ -130,106 +96,47 @@ std::vector<Flight> load_flights(const std::string& root, std::vector<std::strin
   return flights;
 }
 
-// One set of IMUs of one flight through the pipeline of ftimu-replay.
+// One set of IMUs of one flight, with the job's fault (if any) from fault_at of the
+// flight on; `trace` prints the transitions and, around the fault, the statistics.
 Outcome run(const Flight& fl, const Job& job, const Config& config, double fault_at,
             bool trace = false) {
-  const int n = static_cast<int>(job.members.size());
-  const double t_f = fl.t0 + fault_at * (fl.t1 - fl.t0);
-  std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
-  FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
-  FaultTolerantVoter voter(n, n == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf, config.fdir);
-  std::vector<sim::FaultInjector> injectors;
-  for (int m = 0; m < n; ++m) {
-    std::vector<sim::FaultSpec> faults;
-    if (job.fault >= 0 && m == job.faulty_member) {
-      sim::FaultSpec spec;
-      spec.imu = m + 1;
-      spec.sensor = kFaults[job.fault].sensor;
-      spec.type = kFaults[job.fault].type;
-      spec.axis = static_cast<sim::FaultAxis>(job.axis);
-      spec.value = kFaults[job.fault].value;
-      spec.t_start = t_f;
-      faults.push_back(spec);
-    }
-    injectors.emplace_back(faults, m, 7 + static_cast<std::uint64_t>(m), 9.80665, 1.0, fl.rate_hz,
-                           0.0, 0.0, 0.0);
+  io::SetRun r;
+  r.members = job.members;
+  r.t_fault = fl.t0 + fault_at * (fl.t1 - fl.t0);
+  if (job.fault >= 0) {
+    sim::FaultSpec spec;
+    spec.imu = job.faulty_member + 1;
+    spec.sensor = kFaults[job.fault].sensor;
+    spec.type = kFaults[job.fault].type;
+    spec.axis = static_cast<sim::FaultAxis>(job.axis);
+    spec.value = kFaults[job.fault].value;
+    spec.t_start = r.t_fault;
+    r.faults.push_back(spec);
   }
-  const std::uint8_t faulty_bit =
-      job.fault >= 0 ? static_cast<std::uint8_t>(1u << job.faulty_member) : 0;
-  Outcome o;
-  bool started = false;
-  auto drain = [&](std::int64_t now) {
-    AlignedFrames set;
-    while (pairer.pop(now, set)) {
-      const VotedAttitude& v = voter.step(set);
-      const double t = ns_to_seconds(v.t_ns);
-      if (trace) {
-        static double last_print = -1e9;
-        const bool print =
-            !voter.events().empty() || (t > t_f - 0.3 && t < t_f + 2.0 && t - last_print >= 0.05);
-        if (print) {
-          last_print = t;
-          std::fprintf(stderr, "t %7.3f st %d%d%d%d mask %d |", t - t_f,
-                       static_cast<int>(v.states[0]), static_cast<int>(v.states[1]),
-                       static_cast<int>(v.states[2]), static_cast<int>(v.states[3]), v.faulty_mask);
-          for (Sensor z : {Sensor::kAccel, Sensor::kGyro})
-            std::fprintf(stderr, " %c d=%.3f st=%.3f,%.3f,%.3f", z == Sensor::kAccel ? 'A' : 'G',
-                         voter.disagreement(z), voter.isolation_statistic(z, 0),
-                         voter.isolation_statistic(z, 1), voter.isolation_statistic(z, 2));
-          for (int m = 0; m < n; ++m)
-            if (set.frame[static_cast<std::size_t>(m)])
-              std::fprintf(stderr, " rp%d=%.3f,%.3f", m + 1,
-                           set.frame[static_cast<std::size_t>(m)]->estimate.euler().x(),
-                           set.frame[static_cast<std::size_t>(m)]->estimate.euler().y());
-          for (const MonitorEvent& e : voter.events())
-            std::fprintf(stderr, " [ev s%d %d->%d imu %d]", static_cast<int>(e.sensor),
-                         static_cast<int>(e.from), static_cast<int>(e.to), e.imu);
-          std::fprintf(stderr, "\n");
-        }
-      }
-      for (const MonitorEvent& e : voter.events()) {
-        if (e.to == MonitorState::kUndecidable) ++o.undecidable;
-        if (faulty_bit && o.t_alert < 0.0 && t >= t_f && e.from == MonitorState::kNormal &&
-            e.sensor != Sensor::kLink)
-          o.t_alert = t - t_f;
-        const bool to_fault = e.to == MonitorState::kFaultImu1 ||
-                              e.to == MonitorState::kFaultImu2 || e.to == MonitorState::kFaultImu3;
-        if (to_fault && e.imu > 0 && !(faulty_bit >> (e.imu - 1) & 1)) ++o.faults;
-      }
-      started = started || v.status != OutputStatus::kNoValidOutput;
-      if (!started) continue;
-      ++o.samples;
-      if (v.status == OutputStatus::kNoValidOutput) ++o.no_output;
-      if (v.faulty_mask & ~faulty_bit) o.wrong = true;
-      if (faulty_bit && o.t_isolated < 0.0 && t >= t_f && (v.faulty_mask & faulty_bit))
-        o.t_isolated = t - t_f;
-    }
-  };
-  // The logs share their rows' times: step each IMU's row, then pair (as the replay).
-  std::vector<std::size_t> k(static_cast<std::size_t>(n), 0);
-  for (;;) {
-    std::int64_t t = INT64_MAX;
-    for (int m = 0; m < n; ++m) {
-      const auto& log = fl.imus[static_cast<std::size_t>(job.members[static_cast<std::size_t>(m)])];
-      if (k[static_cast<std::size_t>(m)] < log.size())
-        t = std::min(t, log[k[static_cast<std::size_t>(m)]].t_ns);
-    }
-    if (t == INT64_MAX) break;
-    for (int m = 0; m < n; ++m) {
-      const auto km = static_cast<std::size_t>(m);
-      const auto& log = fl.imus[static_cast<std::size_t>(job.members[km])];
-      if (k[km] >= log.size() || log[k[km]].t_ns != t) continue;
-      ImuSample s = log[k[km]++];
-      if (!injectors[km].apply(s)) continue;
-      ImuFrame f;
-      f.imu = static_cast<std::uint8_t>(m);
-      step_frame(filters[km], s, f);
-      pairer.push(f);
-    }
-    drain(t);
-  }
-  drain(INT64_MAX / 2);
-  return o;
+  double last_print = -1e9;
+  if (trace)
+    r.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
+                    const FaultTolerantVoter& voter) {
+      const double t = ns_to_seconds(v.t_ns) - r.t_fault;
+      if (voter.events().empty() && !(t > -0.3 && t < 2.0 && t - last_print >= 0.05)) return;
+      last_print = t;
+      std::fprintf(stderr, "t %7.3f states %d%d%d%d faulty %d |", t, static_cast<int>(v.states[0]),
+                   static_cast<int>(v.states[1]), static_cast<int>(v.states[2]),
+                   static_cast<int>(v.states[3]), v.faulty_mask);
+      for (Sensor z : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag})
+        std::fprintf(stderr, " %c d=%.3f st=%.3f,%.3f,%.3f", "AGM"[static_cast<int>(z)],
+                     voter.disagreement(z), voter.isolation_statistic(z, 0),
+                     voter.isolation_statistic(z, 1), voter.isolation_statistic(z, 2));
+      for (std::size_t m = 0; m < r.members.size(); ++m)
+        if (set.frame[m])
+          std::fprintf(stderr, " roll,pitch%zu=%.3f,%.3f", m + 1,
+                       set.frame[m]->estimate.euler().x(), set.frame[m]->estimate.euler().y());
+      for (const MonitorEvent& e : voter.events())
+        std::fprintf(stderr, " [event %c %d->%d imu %d]", "AGML"[static_cast<int>(e.sensor)],
+                     static_cast<int>(e.from), static_cast<int>(e.to), e.imu);
+      std::fprintf(stderr, "\n");
+    };
+  return io::run_recorded_set(fl, r, config);
 }
 
 std::vector<std::vector<int>> subsets(int imus, int size) {
@@ -293,7 +200,7 @@ int body(cli::Args& args) {
       for (const char* c = set; *c; ++c) j.members.push_back(*c - '1');
       const Outcome o = run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, true);
       std::printf("faults %d undecidable %d no_output %ld t_alert %.3f t_isolated %.3f wrong %d\n",
-                  o.faults, o.undecidable, o.no_output, o.t_alert, o.t_isolated, o.wrong);
+                  o.false_faults, o.undecidable, o.no_output, o.t_alert, o.t_isolated, o.wrong);
       return 0;
     }
     throw cli::UsageError(std::string("--trace: no flight ") + name);
@@ -354,8 +261,8 @@ int body(cli::Args& args) {
         if (jb.flight != fi || jb.fault >= 0 || static_cast<int>(jb.members.size()) != size)
           continue;
         const Outcome& o = outcomes[j];
-        ++runs, faults += o.faults, undec += o.undecidable, nvo += o.no_output;
-        if (o.faults || o.undecidable || o.no_output) {
+        ++runs, faults += o.false_faults, undec += o.undecidable, nvo += o.no_output;
+        if (o.false_faults || o.undecidable || o.no_output) {
           ++bad;
           if (!bad_sets.empty()) bad_sets += ' ';
           bad_sets += set_name(jb.members);
@@ -382,7 +289,7 @@ int body(cli::Args& args) {
   md +=
       "\n### One fault injected into one IMU's copy\n\n| fault | set | runs | isolated ≤ "
       "limit | isolated at all | mean t_d [s] | max t_d [s] | healthy IMU declared faulty "
-      "|\n|---|---|---|---|---|---|---|---|\n";
+      "| alerted ≤ limit | Undecidable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
       int runs = 0, in_time = 0, at_all = 0, wrong = 0, alerted = 0, undecided = 0;

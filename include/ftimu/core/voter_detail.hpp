@@ -48,12 +48,13 @@ struct ResidualPath {
   // the two IMUs' residuals part by C_BE(q_j)g − C_BE(q_i)g, their filters' tilt
   // difference, which a faulty gyro drives.
   Vec3 gyro_accel_base = Vec3::Zero();
-  // Healthy spread of each residual (accel, gyro, mag) over a test window: its
-  // departure from a low-pass of length undecidable_retry, learned while the
-  // automaton agrees (healthy_spread.hpp).
+  // Healthy spread of each residual (accel, gyro, mag) against the other IMUs': the
+  // departure of this IMU's residual from their mean, less its low-pass of length
+  // undecidable_retry, learned while the automaton agrees (healthy_spread.hpp). The
+  // vehicle's motion is common to every IMU and leaves it out; each unit's own
+  // vibration, lever arm and clock stay in it.
   std::array<HealthySpread, 3> spread{};
-  Vec3 accel_lag = Vec3::Zero();
-  Vec3 mag_lag = Vec3::Zero();
+  std::array<Vec3, 3> apart_lag{};
 };
 inline constexpr int kPaths = 2;  // fast, slow
 

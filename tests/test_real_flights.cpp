@@ -1,0 +1,81 @@
+// The fault monitor on real multi-IMU flights (four Xsens DOTs on a DJI Phantom 4,
+// Hurwitz and Klein, arXiv:2310.13452, CC BY 4.0; tests/data/README.md), through the
+// same core as ftimu-replay (io::run_recorded_set): healthy units that vibrate, sit
+// at different points of the airframe and differ far more than simulated ones must
+// not be isolated, and a unit whose axis freezes or reads zero must be.
+// The whole dataset is run by ftimu-bench-flights (docs/FDIR.md, "Real flights").
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "ftimu/io/evaluation.hpp"
+#include "ftimu/io/recorded_flight.hpp"
+
+using namespace ftimu;
+
+namespace {
+
+io::RecordedFlight flight(const std::string& name) {
+  return io::load_recorded_flight(io::default_data_dir() + "/ansfl-mimu/" + name, name);
+}
+
+std::vector<std::vector<int>> sets_of(int imus, int size) {
+  std::vector<std::vector<int>> out;
+  for (int mask = 0; mask < 1 << imus; ++mask) {
+    std::vector<int> s;
+    for (int i = 0; i < imus; ++i)
+      if (mask >> i & 1) s.push_back(i);
+    if (static_cast<int>(s.size()) == size) out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("real flight: no healthy DOT of a periodic flight is isolated, in any pair or triple",
+          "[fdir][data][real]") {
+  const io::RecordedFlight f = flight("horizontal/path_1");
+  REQUIRE(f.imus.size() == 4);
+  const Config config;  // the shipped defaults (config/ftimu.yaml holds the same)
+  for (int size : {2, 3}) {
+    for (const auto& members : sets_of(4, size)) {
+      io::SetRun run;
+      run.members = members;
+      const io::SetOutcome o = io::run_recorded_set(f, run, config);
+      INFO("set of " << size << " from IMU " << members.front() + 1);
+      CHECK(o.false_faults == 0);
+      CHECK(o.undecidable == 0);
+      CHECK(o.no_output == 0);
+      CHECK(o.samples > 2000);
+    }
+  }
+}
+
+TEST_CASE("real flight: a frozen gyro axis or a zeroed accelerometer axis is isolated at once",
+          "[fdir][data][real]") {
+  const Config config;
+  for (const char* name : {"horizontal/path_1", "straight-1111"}) {
+    const io::RecordedFlight f = flight(name);
+    const double t_fault = 0.5 * (f.t0 + f.t1);
+    for (sim::FaultType type : {sim::FaultType::frozen, sim::FaultType::zero}) {
+      for (int faulty = 1; faulty <= 2; ++faulty) {
+        io::SetRun run;
+        run.members = {0, 1};
+        sim::FaultSpec spec;
+        spec.imu = faulty;
+        spec.sensor =
+            type == sim::FaultType::frozen ? sim::FaultSensor::gyro : sim::FaultSensor::accel;
+        spec.type = type;
+        spec.axis = sim::FaultAxis::y;
+        spec.t_start = t_fault;
+        run.faults = {spec};
+        run.t_fault = t_fault;
+        const io::SetOutcome o = io::run_recorded_set(f, run, config);
+        INFO(name << ": " << sim::to_string(type) << " on IMU " << faulty);
+        CHECK(o.t_isolated >= 0.0);
+        CHECK(o.t_isolated <= 0.2);
+        CHECK_FALSE(o.wrong);
+      }
+    }
+  }
+}
