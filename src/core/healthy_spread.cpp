@@ -5,13 +5,15 @@
 
 namespace ftimu::detail {
 
-void HealthySpread::learn(const Vec3& x, double dt, double time_constant) {
+void HealthySpread::learn(const Vec3& x, double dt, double time_constant, double clamp) {
   if (!(dt > 0.0) || !x.allFinite()) return;
+  Vec3 sq = x.cwiseAbs2();
+  if (clamp > 0.0 && age > 0.0) sq = sq.cwiseMin(clamp * clamp * mean_square);
   age += dt;
   // A running mean until the memory is full, so the first seconds count as much as
   // the later ones (a start in the air has only the startup time to learn from).
   const double g = std::min(1.0, dt / std::min(age, time_constant));
-  mean_square += g * (x.cwiseAbs2() - mean_square);
+  mean_square += g * (sq - mean_square);
 }
 
 Vec3 spread_weights(const HealthySpread& s, double floor, double factor) {

@@ -15,6 +15,11 @@ double lp_gain(double dt, double tau) {
   return dt <= 0.0 ? 1.0 : dt / (tau + dt);
 }
 
+// After start-up a learned spread grows by at most this factor per spread.time_constant
+// (HealthySpread::learn): a unit's vibration level may change over a flight, a fault
+// that creeps in while the IMUs still agree must not teach the monitor to ignore it.
+constexpr double kSpreadClamp = 5.0;
+
 // An IMU's residual of `s` at one time scale (the gyro's: its magnetometer witness).
 Vec3 residual_of(const detail::ResidualPath& r, Sensor s) {
   return s == Sensor::kAccel ? r.accel : s == Sensor::kMag ? r.mag : r.gyro;
@@ -253,8 +258,9 @@ void FaultTolerantVoter::learn_pair_spreads(Sensor s, std::uint8_t active) {
       detail::PairState& p = a.pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
       if (p.last_ns != t_ns_) continue;  // no new difference in this step
       if (!startup && pair_disagreement(s, i, j) > cfg.alert_threshold) continue;
-      p.raw.learn(p.difference, p.dt, config_.spread.time_constant);
-      p.slow.learn(p.low_passed, p.dt, config_.spread.time_constant);
+      const double clamp = startup ? 0.0 : kSpreadClamp;
+      p.raw.learn(p.difference, p.dt, config_.spread.time_constant, clamp);
+      p.slow.learn(p.low_passed, p.dt, config_.spread.time_constant, clamp);
     }
   }
 }
@@ -289,7 +295,8 @@ void FaultTolerantVoter::learn_residual_spreads(Sensor s, std::uint8_t imus) {
       const Vec3 own = residual_of(r, s);
       const Vec3 apart = own - (sum - own) / (n - 1);
       r.apart_lag[z] += lp_gain(c.dt, config_.undecidable_retry) * (apart - r.apart_lag[z]);
-      r.spread[z].learn(share * (apart - r.apart_lag[z]), c.dt, config_.spread.time_constant);
+      r.spread[z].learn(share * (apart - r.apart_lag[z]), c.dt, config_.spread.time_constant,
+                        in_startup() ? 0.0 : kSpreadClamp);
     }
   }
 }
@@ -321,13 +328,16 @@ double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {
   double d = diff.norm();
   const double factor = config_.spread.factor;
   if (factor > 0.0) {
-    // Each axis weighed by its learned healthy spread (healthy_spread.hpp), the raw
-    // difference and its low-pass alike; the larger of the two is judged.
+    // Each axis weighed by its learned healthy spread (healthy_spread.hpp). Where the
+    // spread weighs the raw difference down (a vibrating pair), its low-pass is judged
+    // too, weighed by its own spread, and the larger counts; a quiet pair is judged on
+    // the raw difference alone, as configured, without the low-pass's lag.
     const detail::PairState& p = automata_[static_cast<std::size_t>(s)]
                                      .pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
     const double floor = detail::sensor_config(config_, s).alert_threshold;
-    d = diff.cwiseProduct(detail::spread_weights(p.raw, floor, factor)).norm();
-    if (p.last_ns >= 0)
+    const Vec3 w = detail::spread_weights(p.raw, floor, factor);
+    d = diff.cwiseProduct(w).norm();
+    if (p.last_ns >= 0 && w.minCoeff() < 1.0)
       d = std::max(d,
                    p.low_passed.cwiseProduct(detail::spread_weights(p.slow, floor, factor)).norm());
   }

@@ -116,12 +116,16 @@ int FaultTolerantVoter::path_statistics(Sensor s, std::uint8_t active, int path,
     by_model[2] = isolation_statistics(plain, active);
     models = 3;
   }
-  if (s == Sensor::kGyro) {
-    // Two witnesses of a gyro's attitude error, each in ≈ rad: the magnetometer (its
-    // gyro-only prediction) and the accelerometer (its filter's gravity residual since
-    // the gyros agreed, parting as the two filters' tilts part). A healthy gyro is
-    // explained by both; a faulty one shows in either (the accelerometer alone without a
-    // magnetometer, the magnetometer alone for a yaw-rate fault in level flight).
+  bool without_mag = false;  // a candidate whose gyro has no magnetometer witness
+  for (int i = 0; i < imu_count_; ++i)
+    without_mag =
+        without_mag || ((active >> i & 1) && !ch_[static_cast<std::size_t>(i)].gyro_pred_valid);
+  if (s == Sensor::kGyro && without_mag) {
+    // Without a magnetometer the gyro's witness is silent; a second one stands in, each
+    // in ≈ rad: the accelerometer (its filter's gravity residual since the gyros agreed,
+    // parting as the two filters' tilts part). The larger of the two counts. Not used
+    // beside a magnetometer: in a multirotor's manoeuvre the gravity residual carries the
+    // linear acceleration, which the magnetometer's earth-fixed field does not.
     std::array<Vec3, kMaxImus> tilt;
     tilt.fill(Vec3::Zero());
     for (int i = 0; i < imu_count_; ++i)
@@ -182,13 +186,19 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   const bool within = n_active < 2 || a.disagreement <= cfg.clear_threshold;
 
   // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
-  // and magnetometer, three for the accelerometer. At both time scales when the
-  // thresholds follow the healthy spread, the larger of the two counting: a fault shows
-  // in either, a healthy IMU is quiet in both. a.statistic: the smallest over the
-  // models, so an IMU counts against itself only as far as no model explains its reading.
+  // and magnetometer, three for the accelerometer. At both time scales where the
+  // healthy spread weighs the fast residuals down (a vibrating airframe), the larger of
+  // the two counting: a fault shows in either, a healthy IMU is quiet in both. a.statistic: the
+  // smallest over the models, so an IMU counts against itself only as far as no model explains its
+  // reading.
   ModelStatistics by_model{};
   const int models = path_statistics(s, active, 0, by_model);
-  if (config_.spread.factor > 0.0) {
+  bool vibrating = false;  // the spread weighs some candidate's fast residual down
+  for (int i = 0; i < imu_count_; ++i)
+    if (active >> i & 1)
+      vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0 ||
+                  (s == Sensor::kGyro && tilt_weights(i, 0).minCoeff() < 1.0);
+  if (vibrating) {
     ModelStatistics slow{};
     path_statistics(s, active, 1, slow);
     for (int m = 0; m < models; ++m)

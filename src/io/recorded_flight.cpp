@@ -67,7 +67,7 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
       if (!started) continue;
       ++o.samples;
       if (v.status == OutputStatus::kNoValidOutput) ++o.no_output;
-      if (v.faulty_mask & ~faulty_bits) o.wrong = true;
+      if ((v.faulty_mask & ~faulty_bits) && !o.wrong) o.wrong = true, o.t_wrong = t;
       if (faulty_bits && o.t_isolated < 0.0 && t >= 0.0 && (v.faulty_mask & faulty_bits))
         o.t_isolated = t;
     }

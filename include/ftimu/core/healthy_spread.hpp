@@ -28,8 +28,12 @@ struct HealthySpread {
   Vec3 mean_square = Vec3::Zero();  // per axis, units² of the difference
   double age = 0.0;                 // s of learning
 
-  // Learns one sample `x` that covered `dt` s.
-  void learn(const Vec3& x, double dt, double time_constant);
+  // Learns one sample `x` that covered `dt` s. With `clamp` > 0 each axis counts at
+  // most `clamp` of its current σ (a Huber-style update): a spread can then grow by at
+  // most a factor `clamp` per time constant, fast enough to follow a vibration level
+  // that changes over tens of seconds, too slow to learn away a fault that creeps in
+  // over a few seconds while the IMUs still agree.
+  void learn(const Vec3& x, double dt, double time_constant, double clamp = 0.0);
   Vec3 sigma() const { return mean_square.cwiseSqrt(); }
   double sigma_norm() const { return std::sqrt(mean_square.sum()); }
   void reset() { *this = HealthySpread{}; }

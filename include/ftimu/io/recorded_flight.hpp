@@ -34,6 +34,7 @@ struct SetOutcome {
   long no_output = 0;        // sets published as "no valid output" after the first valid one
   long samples = 0;          // sets published after the first valid one
   bool wrong = false;        // a healthy IMU in the faulty mask at any time
+  double t_wrong = -1.0;     // s: the first time it was (-1: never)
   double t_alert = -1.0;     // until an automaton (A, G, M) leaves Normal (-1: never)
   double t_isolated = -1.0;  // until the faulty IMU is in the faulty mask (-1: never)
 };
