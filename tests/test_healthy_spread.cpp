@@ -70,6 +70,32 @@ TEST_CASE(
   CHECK(w.z() == Approx(0.6 / 5.0));  // 5 σ = 5: a difference counts beyond 5 σ only
   // Nothing learned: the thresholds as configured.
   CHECK(detail::spread_weights(HealthySpread{}, 0.6, 5.0) == Vec3::Ones());
-  CHECK(detail::spread_scale(HealthySpread{}, 0.45, 5.0) == 1.0);
-  CHECK(detail::spread_scale(s, 0.45, 5.0) == Approx(5.0 * std::sqrt(1.0101) / 0.45));
+}
+
+TEST_CASE("healthy spread: with a clamp, a sudden large difference is learned only slowly",
+          "[spread]") {
+  // 30 s of 0.01 noise (memory full), then 1 s of a difference 100 σ large (a fault
+  // while the IMUs are still judged to agree): unclamped, one second of it lifts σ
+  // twentyfold; clamped at 5 σ, the mean square grows at most by e^((5² − 1)·t/τ), σ by
+  // e^(0.6) = 1.82 in this second.
+  HealthySpread free = learn_noise({0.01, 0.01, 0.01}, 30.0, 16);
+  HealthySpread clamped = free;
+  const double before = free.sigma().x();
+  for (double t = 0.0; t < 1.0; t += kDt) {
+    free.learn(Vec3(1.0, 0.0, 0.0), kDt, 20.0);
+    clamped.learn(Vec3(1.0, 0.0, 0.0), kDt, 20.0, 5.0);
+  }
+  CHECK(free.sigma().x() > 20.0 * before);
+  CHECK(clamped.sigma().x() > 1.5 * before);
+  CHECK(clamped.sigma().x() < 1.9 * before);
+}
+
+TEST_CASE("healthy spread: with a clamp, a higher vibration level is still learned", "[spread]") {
+  // The level triples (a manoeuvre, a worn propeller): within a few time constants the
+  // clamped spread gets there too.
+  HealthySpread s = learn_noise({0.1, 0.1, 0.1}, 5.0, 18, 5.0);
+  std::mt19937 rng(19);
+  std::normal_distribution<double> n(0.0, 0.3);
+  for (double t = 0.0; t < 30.0; t += kDt) s.learn(Vec3(n(rng), n(rng), n(rng)), kDt, 5.0, 5.0);
+  CHECK(s.sigma().x() == Approx(0.3).epsilon(0.15));
 }

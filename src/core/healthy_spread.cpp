@@ -25,8 +25,4 @@ Vec3 spread_weights(const HealthySpread& s, double floor, double factor) {
   return w;
 }
 
-double spread_scale(const HealthySpread& s, double floor, double factor) {
-  return std::max(1.0, factor * s.sigma_norm() / floor);
-}
-
 }  // namespace ftimu::detail

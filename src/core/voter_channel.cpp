@@ -15,9 +15,9 @@ double lp_gain(double dt, double tau) {
   return dt <= 0.0 ? 1.0 : dt / (tau + dt);
 }
 
-// After start-up a learned spread grows by at most this factor per spread.time_constant
-// (HealthySpread::learn): a unit's vibration level may change over a flight, a fault
-// that creeps in while the IMUs still agree must not teach the monitor to ignore it.
+// After start-up a sample counts at most this many of the learned σ (HealthySpread::
+// learn): a unit's vibration level may change over a flight, but a fault that is still
+// judged as agreement must not teach the monitor to ignore it at once.
 constexpr double kSpreadClamp = 5.0;
 
 // An IMU's residual of `s` at one time scale (the gyro's: its magnetometer witness).

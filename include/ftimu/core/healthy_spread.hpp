@@ -16,8 +16,8 @@
 //     w_a = min(1, δ / (factor · σ_a)),
 // i.e. an axis counts against δ only beyond `factor` of its own healthy σ: the
 // configured δ stays the floor (a pair quieter than δ/factor is judged exactly as
-// before), and a vibrating axis is judged against its own spread. Equivalent for a
-// scalar statistic: δ_eff = δ · max(1, factor · σ / δ).
+// before), and a vibrating axis is judged against its own spread (for one axis alone
+// the same as the threshold δ · max(1, factor · σ / δ)).
 #pragma once
 
 #include "ftimu/core/rotation.hpp"
@@ -29,19 +29,16 @@ struct HealthySpread {
   double age = 0.0;                 // s of learning
 
   // Learns one sample `x` that covered `dt` s. With `clamp` > 0 each axis counts at
-  // most `clamp` of its current σ (a Huber-style update): a spread can then grow by at
-  // most a factor `clamp` per time constant, fast enough to follow a vibration level
-  // that changes over tens of seconds, too slow to learn away a fault that creeps in
-  // over a few seconds while the IMUs still agree.
+  // most `clamp` of its current σ (a Huber-style update): its mean square then grows by
+  // at most e^((clamp² − 1)·t/time_constant) in t seconds (σ ×1.8 per second at 5 and
+  // 20 s), enough to follow a vibration level that changes over a flight, not enough to
+  // take in at once a fault that is still judged as agreement.
   void learn(const Vec3& x, double dt, double time_constant, double clamp = 0.0);
   Vec3 sigma() const { return mean_square.cwiseSqrt(); }
-  double sigma_norm() const { return std::sqrt(mean_square.sum()); }
   void reset() { *this = HealthySpread{}; }
 };
 
 // Per-axis weights w_a = min(1, floor / (factor · σ_a)) (1 where nothing is learned).
 Vec3 spread_weights(const HealthySpread& s, double floor, double factor);
-// The factor ≥ 1 by which a scalar threshold `floor` grows: max(1, factor · ‖σ‖ / floor).
-double spread_scale(const HealthySpread& s, double floor, double factor);
 
 }  // namespace ftimu::detail

@@ -43,8 +43,8 @@ struct ResidualPath {
   Vec3 mag = Vec3::Zero();  // |M_E|: measured − C_BE(q⁻)M_E
   Vec3 mag_base = Vec3::Zero();
   Vec3 gyro = Vec3::Zero();  // |M_E|: measured field − the gyro-only prediction
-  // Gyro isolation without a magnetometer (or beside it): the change of the
-  // accelerometer residual since the gyros last agreed. With healthy accelerometers
+  // Gyro isolation without a magnetometer: the change of the accelerometer residual
+  // since the gyros last agreed. With healthy accelerometers
   // the two IMUs' residuals part by C_BE(q_j)g − C_BE(q_i)g, their filters' tilt
   // difference, which a faulty gyro drives.
   Vec3 gyro_accel_base = Vec3::Zero();
