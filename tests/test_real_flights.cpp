@@ -19,17 +19,6 @@ io::RecordedFlight flight(const std::string& name) {
   return io::load_recorded_flight(io::default_data_dir() + "/ansfl-mimu/" + name, name);
 }
 
-std::vector<std::vector<int>> sets_of(int imus, int size) {
-  std::vector<std::vector<int>> out;
-  for (int mask = 0; mask < 1 << imus; ++mask) {
-    std::vector<int> s;
-    for (int i = 0; i < imus; ++i)
-      if (mask >> i & 1) s.push_back(i);
-    if (static_cast<int>(s.size()) == size) out.push_back(s);
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("real flight: no healthy DOT of a periodic flight is isolated, in any pair or triple",
@@ -38,7 +27,7 @@ TEST_CASE("real flight: no healthy DOT of a periodic flight is isolated, in any 
   REQUIRE(f.imus.size() == 4);
   const Config config;  // the shipped defaults (config/ftimu.yaml holds the same)
   for (int size : {2, 3}) {
-    for (const auto& members : sets_of(4, size)) {
+    for (const auto& members : io::imu_sets(4, size)) {
       io::SetRun run;
       run.members = members;
       const io::SetOutcome o = io::run_recorded_set(f, run, config);

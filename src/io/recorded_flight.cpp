@@ -1,6 +1,7 @@
 #include "ftimu/io/recorded_flight.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <filesystem>
 
 #include "ftimu/core/attitude_filter.hpp"
@@ -30,6 +31,18 @@ RecordedFlight load_recorded_flight(const std::string& dir, const std::string& n
   f.t1 = ns_to_seconds(first.back().t_ns);
   f.rate_hz = static_cast<double>(first.size() - 1) / (f.t1 - f.t0);
   return f;
+}
+
+std::vector<std::vector<int>> imu_sets(int imus, int size) {
+  std::vector<std::vector<int>> out;
+  for (unsigned mask = 0; mask < (1u << imus); ++mask) {
+    if (std::popcount(mask) != size) continue;
+    std::vector<int> set;
+    for (int i = 0; i < imus; ++i)
+      if (mask >> i & 1) set.push_back(i);
+    out.push_back(set);
+  }
+  return out;
 }
 
 // As ftimu-replay: the logs share their rows' times, so each IMU's row at the next

@@ -139,18 +139,6 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
   return io::run_recorded_set(fl, r, config);
 }
 
-std::vector<std::vector<int>> subsets(int imus, int size) {
-  std::vector<std::vector<int>> out;
-  for (int mask = 0; mask < 1 << imus; ++mask) {
-    if (__builtin_popcount(static_cast<unsigned>(mask)) != size) continue;
-    std::vector<int> s;
-    for (int i = 0; i < imus; ++i)
-      if (mask >> i & 1) s.push_back(i);
-    out.push_back(s);
-  }
-  return out;
-}
-
 std::string set_name(const std::vector<int>& members) {
   std::string s;
   for (int m : members) s += std::to_string(m + 1);
@@ -210,7 +198,7 @@ int body(cli::Args& args) {
     const int imus = static_cast<int>(flights[static_cast<std::size_t>(fi)].imus.size());
     for (int size : {2, 3}) {
       if (size > imus) continue;
-      for (const auto& members : subsets(imus, size)) {
+      for (const auto& members : io::imu_sets(imus, size)) {
         jobs.push_back({fi, members, -1, -1, 0});
         for (int c = 0; c < kFaultClasses; ++c)
           for (int fm = 0; fm < size; ++fm)

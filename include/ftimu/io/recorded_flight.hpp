@@ -48,6 +48,10 @@ struct SetRun {
       observe;
 };
 
+// Every set of `size` of the IMUs 0..imus−1 (0-based, ascending), in the order of
+// their bitmasks: the pairs and triples the real-flight checks run.
+std::vector<std::vector<int>> imu_sets(int imus, int size);
+
 SetOutcome run_recorded_set(const RecordedFlight& flight, const SetRun& run, const Config& config);
 
 }  // namespace ftimu::io
