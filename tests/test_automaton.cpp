@@ -236,6 +236,37 @@ TEST_CASE("automaton: a still vehicle that starts moving learns its static diffe
   CHECK(low_passed > 0.06);
 }
 
+TEST_CASE("automaton: one IMU that leaves rest alone is a fault, not a take-off", "[automaton]") {
+  // A 0.4 g accelerometer bias on the last IMU of a still vehicle: its filter's rest
+  // detector says "moving" and the others' say "still". Learning the offsets afresh (the
+  // start of motion) would take the bias into that IMU's offset in one step, so the fault
+  // must be isolated, with every sample (2 and 3 IMUs) and with one set in which that IMU's
+  // sample is missing right after the onset (the set in which only the others were still).
+  for (const int imus : {2, 3}) {
+    for (const bool missed : {false, true}) {
+      DYNAMIC_SECTION(imus << " IMUs, " << (missed ? "a sample missed" : "every sample")) {
+        const VoteMode mode = imus == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf;
+        const int last = imus - 1;
+        VoterHarness h(imus, mode);
+        auto still = [&](VoterHarness& x) {
+          for (int i = 0; i < imus; ++i) x.frame(i).estimate.at_rest = true;
+        };
+        h.run(kWarm + 2.0, still);
+        int k = 0;
+        h.run(0.5, [&](VoterHarness& x) {
+          still(x);
+          x.frame(last).estimate.at_rest = false;
+          x.frame(last).sample.accel.y() += 0.4 * 9.80665;
+          if (missed && ++k == 4) x.drop(last);
+        });
+        const MonitorEvent* f = h.find(Sensor::kAccel, fault_on(last));
+        INFO("log of " << h.log().size() << " transitions");
+        CHECK(f != nullptr);
+      }
+    }
+  }
+}
+
 TEST_CASE("automaton A: Fault -> Normal after the probation once the fault clears", "[automaton]") {
   VoterHarness h(2, VoteMode::kDuplex);
   h.run(kWarm);

@@ -192,14 +192,28 @@ void FaultTolerantVoter::update_offsets() {
 // vibration, so the static differences learned at rest no longer hold. They are learned
 // afresh (a running mean again) rather than waited out with offset_time_constant, in
 // which the step would cross the magnetometer's alert threshold.
+// The vehicle moves when its IMUs say so together: more than half of the streaming ones
+// (both of two). One IMU that leaves rest on its own is a fault, not a take-off, and a
+// set without some streaming IMU's sample keeps the last verdict. Before this rule a set
+// without IMU 3's sample (the others' said "still") followed by one with it (its 0.4 g
+// accelerometer bias said "moving") restarted the offsets: the bias went into IMU 3's
+// offset in one step and was never isolated (the daemon e2e test, once in ~10 TSan runs).
 void FaultTolerantVoter::restart_offsets_on_motion() {
   const std::uint8_t usable = usable_mask();
-  bool still = usable != 0;
+  std::uint8_t streaming = 0;  // filters running on links that are up, sample or not
   for (int i = 0; i < imu_count_; ++i)
-    if (usable >> i & 1) still = still && ch_[static_cast<std::size_t>(i)].frame.estimate.at_rest;
-  if (at_rest_ && !still)
+    if (ch_[static_cast<std::size_t>(i)].usable) streaming |= static_cast<std::uint8_t>(1u << i);
+  streaming &= link_healthy_mask();
+  if (usable == 0 || usable != streaming) return;
+  int moving = 0;
+  for (int i = 0; i < imu_count_; ++i)
+    if ((usable >> i & 1) && !ch_[static_cast<std::size_t>(i)].frame.estimate.at_rest) ++moving;
+  if (moving == 0) {
+    at_rest_ = true;
+  } else if (at_rest_ && 2 * moving > std::popcount(usable)) {
     for (int i = 0; i < imu_count_; ++i) ch_[static_cast<std::size_t>(i)].offset_age = 0.0;
-  at_rest_ = still;
+    at_rest_ = false;
+  }
 }
 
 double FaultTolerantVoter::departure(Sensor s, int i) const {

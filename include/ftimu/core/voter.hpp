@@ -149,7 +149,7 @@ class FaultTolerantVoter {
   FdirConfig config_;
   std::int64_t t_ns_ = 0;
   std::int64_t started_ns_ = -1;  // first set with every IMU's filter initialised
-  bool at_rest_ = false;          // every usable IMU's filter says still (motors off)
+  bool at_rest_ = false;          // every usable IMU's filter said still, and not most since
   bool in_startup() const;
   std::array<detail::ImuChannel, kMaxImus> ch_{};
   std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
