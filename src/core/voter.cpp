@@ -24,7 +24,7 @@ std::span<const MonitorEvent> FaultTolerantVoter::events() const {
   return {events_.data(), static_cast<std::size_t>(event_count_)};
 }
 
-void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu) {
+void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu, int unit) {
   if (event_count_ >= detail::kMaxEventsPerStep) {
     ++events_dropped_;
     return;
@@ -36,6 +36,7 @@ void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int 
   e.from = from;
   e.to = to;
   e.imu = static_cast<std::uint8_t>(imu);
+  e.unit = static_cast<std::uint8_t>(unit);
 }
 
 void FaultTolerantVoter::set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu) {
@@ -144,9 +145,7 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
     }
     if (to != from) {
       k.state = to;
-      emit(Sensor::kLink, from, to, (to == fault_on(i)) ? i + 1 : 0);
-      events_[static_cast<std::size_t>(std::max(0, event_count_ - 1))].unit =
-          static_cast<std::uint8_t>(i + 1);
+      emit(Sensor::kLink, from, to, (to == fault_on(i)) ? i + 1 : 0, i + 1);
     }
   }
 }

@@ -286,6 +286,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   drain(INT64_MAX / 2);  // end of the logs: every waiting set goes out
   out.commit();
   if (events) events->commit();
+  summary.events_dropped = voter.events_dropped();
   return summary;
 }
 
@@ -343,6 +344,14 @@ std::string replay_summary_text(const ReplaySummary& s, const std::string& out_p
   if (s.undecidable > 0) {
     std::snprintf(buf, sizeof buf, " %zu transition%s to undecidable (a fault, its IMU unknown).",
                   s.undecidable, s.undecidable == 1 ? "" : "s");
+    text += buf;
+  }
+  if (s.events_dropped > 0) {
+    std::snprintf(buf, sizeof buf,
+                  " %llu transition%s not kept (more in one step than the voter holds): the "
+                  "events file lacks them.",
+                  static_cast<unsigned long long>(s.events_dropped),
+                  s.events_dropped == 1 ? "" : "s");
     text += buf;
   }
   if (s.voted == 0) return text + " No sample voted.";

@@ -80,6 +80,10 @@ std::string format(const RtLogRecord& r) {
       return "mavlink output: socket buffer full, " + a + " frames dropped so far";
     case RtLogCode::kMavlinkError:
       return "mavlink output: send failed (" + err(r.a) + ")";
+    case RtLogCode::kEventsDropped:
+      return "fault monitor: " + a +
+             " transitions not logged so far (more in one step than it holds); the datagram's "
+             "states are current";
   }
   return "unknown event " + std::to_string(static_cast<int>(r.code));
 }

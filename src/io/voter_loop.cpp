@@ -197,6 +197,11 @@ void VoterLoop::run() {
                   static_cast<std::int64_t>(e.sensor),
                   (static_cast<std::int64_t>(e.from) << 8) | static_cast<std::int64_t>(e.to));
       }
+      if (voter_.events_dropped() != events_dropped_) {
+        events_dropped_ = voter_.events_dropped();
+        log_.post(RtLogCode::kEventsDropped, RtLogLevel::kWarn, 0,
+                  static_cast<std::int64_t>(events_dropped_));
+      }
       publish(&v, now);
       idle_ = false;
       last_voted_ns_ = now;

@@ -102,6 +102,7 @@ class FaultTolerantVoter {
   double isolation_statistic(Sensor s, int imu) const {
     return automata_[static_cast<int>(s)].statistic[static_cast<std::size_t>(imu)];
   }
+  // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
   std::uint64_t events_dropped() const { return events_dropped_; }
 
  private:
@@ -134,7 +135,9 @@ class FaultTolerantVoter {
   std::uint8_t healthy_mask() const;
   std::uint8_t usable_mask() const;
   void set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu);
-  void emit(Sensor s, MonitorState from, MonitorState to, int imu);
+  // `unit`: the link automaton's IMU (1-based), 0 for A, G, M. Beyond
+  // kMaxEventsPerStep in one step an event is counted in events_dropped(), not kept.
+  void emit(Sensor s, MonitorState from, MonitorState to, int imu, int unit = 0);
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
   // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the

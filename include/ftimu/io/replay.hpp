@@ -43,6 +43,9 @@ struct ReplaySummary {
   // Every automaton transition to a fault on one IMU, in time order.
   std::vector<MonitorEvent> isolations;
   std::size_t undecidable = 0;  // transitions to undecidable (a fault, its IMU unknown)
+  // Transitions the voter could not keep (more in one step than it holds): missing
+  // from the events file, so the summary says so.
+  std::uint64_t events_dropped = 0;
 };
 
 // Parses "single|duplex|triplex|triplex-ukf"; throws std::invalid_argument.

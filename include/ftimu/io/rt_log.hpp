@@ -36,6 +36,7 @@ enum class RtLogCode : std::uint16_t {
   kIdleOutput,      // a: ms since the last voted sample
   kMavlinkDropped,  // a: MAVLink frames dropped so far (buffer full)
   kMavlinkError,    // a: errno
+  kEventsDropped,   // a: automaton transitions not kept so far (more in one step than held)
 };
 
 struct RtLogRecord {

@@ -89,6 +89,7 @@ class VoterLoop {
   MavlinkFrames mavlink_frames_;
   std::int64_t last_publish_ns_ = 0;
   std::int64_t last_voted_ns_ = 0;
+  std::uint64_t events_dropped_ = 0;  // voter_.events_dropped() last logged
   bool idle_ = false;
   VoterStatus status_;
   ThreadHealth health_;
