@@ -39,12 +39,11 @@ void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int 
   e.unit = static_cast<std::uint8_t>(unit);
 }
 
-void FaultTolerantVoter::set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu) {
-  const MonitorState from = a.state;
-  a.state = to;
-  if (to == MonitorState::kAlert) a.alert_since_ns = t_ns_;
-  if (to == MonitorState::kUndecidable) a.retry_ns = t_ns_;
-  emit(s, from, to, imu);
+void FaultTolerantVoter::emit(Sensor s, const detail::Decision& d) {
+  for (int k = 0; k < d.count; ++k) {
+    const detail::Decision::Transition& x = d.transitions[static_cast<std::size_t>(k)];
+    emit(s, x.from, x.to, x.imu);
+  }
 }
 
 std::uint8_t FaultTolerantVoter::usable_mask() const {

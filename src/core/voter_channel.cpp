@@ -65,9 +65,21 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   const std::array<double, detail::kPaths> gain = {
       lp_gain(c.dt, config_.residual_time_constant),
       lp_gain(c.dt, config_.spread.slow_time_constant)};
-  // Accelerometer: raw measurement against the a-priori prediction C_BE(q⁻)g — not
-  // the filter's prefiltered, de-weighted input (eq. 34).
-  const Vec3 ra = s.accel - e.accel_predicted;
+  update_accel_residuals(c, gain);
+  // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
+  // (minus b̂_0i): a body-frame vector of a fixed earth field turns by −ω dt.
+  const Vec3 w = s.gyro - c.bias_ref;
+  if (c.gyro_pred_valid) c.gyro_mag_pred = quat_exp(w * c.dt).conjugate() * c.gyro_mag_pred;
+  if (s.mag_valid && c.field_norm > 0.0 && s.mag.allFinite()) update_mag_residuals(c, gain);
+  c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
+}
+
+// Accelerometer: raw measurement against the a-priori prediction C_BE(q⁻)g — not
+// the filter's prefiltered, de-weighted input (eq. 34) — at both time scales.
+void FaultTolerantVoter::update_accel_residuals(detail::ImuChannel& c,
+                                                const std::array<double, detail::kPaths>& gain) {
+  const ImuSample& s = c.frame.sample;
+  const Vec3 ra = s.accel - c.frame.estimate.accel_predicted;
   for (int p = 0; p < detail::kPaths; ++p) {
     detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
     const double g = gain[static_cast<std::size_t>(p)];
@@ -79,39 +91,37 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     }
   }
   c.res_valid = true;
+}
 
-  // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
-  // (minus b̂_0i): a body-frame vector of a fixed earth field turns by −ω dt.
-  const Vec3 w = s.gyro - c.bias_ref;
-  if (c.gyro_pred_valid) c.gyro_mag_pred = quat_exp(w * c.dt).conjugate() * c.gyro_mag_pred;
-
-  if (s.mag_valid && c.field_norm > 0.0 && s.mag.allFinite()) {
-    const Vec3 m = s.mag / c.field_norm;
-    c.mag_norm_dev = std::abs(m.norm() - 1.0);
-    c.mag_norm_ok = c.mag_norm_dev <= M.norm_recover_threshold;
-    const Vec3 rm = m - e.mag_predicted / c.field_norm;
-    for (int p = 0; p < detail::kPaths; ++p) {
-      detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
-      r.mag = c.mag_res_valid ? Vec3(r.mag + gain[static_cast<std::size_t>(p)] * (rm - r.mag)) : rm;
-      if (!c.mag_res_valid) r.mag_base = r.mag;
-    }
-    c.mag_res_valid = true;
-    if (!c.gyro_pred_valid) {
-      c.gyro_mag_pred = m;
-      for (auto& r : c.res) r.gyro.setZero();
-      c.gyro_pred_valid = true;
-    }
-    // While the gyros agree the prediction is closed on the measurement (a
-    // complementary filter with the residual time constant); while they disagree it
-    // runs open loop, so a faulty gyro turns it away from the measured field.
-    if (automata_[static_cast<int>(Sensor::kGyro)].agreeing)
-      c.gyro_mag_pred += gain[0] * (m - c.gyro_mag_pred);
-    for (int p = 0; p < detail::kPaths; ++p) {
-      detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
-      r.gyro += gain[static_cast<std::size_t>(p)] * ((m - c.gyro_mag_pred) - r.gyro);
-    }
+// Magnetometer (eqs. 30, 35) and the gyro's witness (eq. 33): the field norm, the
+// residual against C_BE(q⁻)M_E, and the field that this IMU's own gyro predicts.
+void FaultTolerantVoter::update_mag_residuals(detail::ImuChannel& c,
+                                              const std::array<double, detail::kPaths>& gain) {
+  const ImuSample& s = c.frame.sample;
+  const Vec3 m = s.mag / c.field_norm;
+  c.mag_norm_dev = std::abs(m.norm() - 1.0);
+  c.mag_norm_ok = c.mag_norm_dev <= config_.mag.norm_recover_threshold;
+  const Vec3 rm = m - c.frame.estimate.mag_predicted / c.field_norm;
+  for (int p = 0; p < detail::kPaths; ++p) {
+    detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+    r.mag = c.mag_res_valid ? Vec3(r.mag + gain[static_cast<std::size_t>(p)] * (rm - r.mag)) : rm;
+    if (!c.mag_res_valid) r.mag_base = r.mag;
   }
-  c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
+  c.mag_res_valid = true;
+  if (!c.gyro_pred_valid) {
+    c.gyro_mag_pred = m;
+    for (auto& r : c.res) r.gyro.setZero();
+    c.gyro_pred_valid = true;
+  }
+  // While the gyros agree the prediction is closed on the measurement (a
+  // complementary filter with the residual time constant); while they disagree it
+  // runs open loop, so a faulty gyro turns it away from the measured field.
+  if (automata_[static_cast<int>(Sensor::kGyro)].agreeing)
+    c.gyro_mag_pred += gain[0] * (m - c.gyro_mag_pred);
+  for (int p = 0; p < detail::kPaths; ++p) {
+    detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
+    r.gyro += gain[static_cast<std::size_t>(p)] * ((m - c.gyro_mag_pred) - r.gyro);
+  }
 }
 
 // b̂_0i of eq. 26 follows each filter's bias estimate only while the gyro automaton

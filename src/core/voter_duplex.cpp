@@ -116,82 +116,75 @@ int FaultTolerantVoter::path_statistics(Sensor s, std::uint8_t active, int path,
     by_model[2] = isolation_statistics(plain, active);
     models = 3;
   }
+  if (s == Sensor::kGyro) add_tilt_witness(active, path, by_model[0]);
+  return models;
+}
+
+// Without a magnetometer the gyro's witness is silent; a second one stands in, each in
+// ≈ rad: the accelerometer (its filter's gravity residual since the gyros agreed,
+// parting as the two filters' tilts part). The larger of the two counts. Not used
+// beside a magnetometer: in a multirotor's manoeuvre the gravity residual carries the
+// linear acceleration, which the magnetometer's earth-fixed field does not.
+void FaultTolerantVoter::add_tilt_witness(std::uint8_t active, int path,
+                                          std::array<double, kMaxImus>& gyro) const {
   bool without_mag = false;  // a candidate whose gyro has no magnetometer witness
   for (int i = 0; i < imu_count_; ++i)
     without_mag =
         without_mag || ((active >> i & 1) && !ch_[static_cast<std::size_t>(i)].gyro_pred_valid);
-  if (s == Sensor::kGyro && without_mag) {
-    // Without a magnetometer the gyro's witness is silent; a second one stands in, each
-    // in ≈ rad: the accelerometer (its filter's gravity residual since the gyros agreed,
-    // parting as the two filters' tilts part). The larger of the two counts. Not used
-    // beside a magnetometer: in a multirotor's manoeuvre the gravity residual carries the
-    // linear acceleration, which the magnetometer's earth-fixed field does not.
-    std::array<Vec3, kMaxImus> tilt;
-    tilt.fill(Vec3::Zero());
-    for (int i = 0; i < imu_count_; ++i)
-      if (ch_[static_cast<std::size_t>(i)].res_valid)
-        tilt[static_cast<std::size_t>(i)] =
-            (residual(i).accel - residual(i).gyro_accel_base).cwiseProduct(tilt_weights(i, path)) /
-            kStandardGravity;
-    const std::array<double, kMaxImus> by_tilt = isolation_statistics(tilt, active);
-    for (int i = 0; i < imu_count_; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      by_model[0][k] = std::max(by_model[0][k], by_tilt[k]);
-    }
+  if (!without_mag) return;
+  std::array<Vec3, kMaxImus> tilt;
+  tilt.fill(Vec3::Zero());
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    const detail::ResidualPath& r = c.res[static_cast<std::size_t>(path)];
+    if (c.res_valid)
+      tilt[static_cast<std::size_t>(i)] =
+          (r.accel - r.gyro_accel_base).cwiseProduct(tilt_weights(i, path)) / kStandardGravity;
   }
-  return models;
+  const std::array<double, kMaxImus> by_tilt = isolation_statistics(tilt, active);
+  for (int i = 0; i < imu_count_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    gyro[k] = std::max(gyro[k], by_tilt[k]);
+  }
 }
 
-void FaultTolerantVoter::step_duplex_like(Sensor s) {
-  const int z = static_cast<int>(s);
-  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
-  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
-  const std::int64_t t = t_ns_;
-  // Candidates: IMUs with a usable frame now, not isolated by this automaton.
-  const std::uint8_t usable = usable_mask();
-  const std::uint8_t active = usable & static_cast<std::uint8_t>(~a.faulty);
-  const int n_active = std::popcount(active);
-
-  // Per-IMU evidence that needs no second IMU: exact repeats (frozen, zero) and,
-  // for the magnetometer, the field norm (eq. 30).
-  std::uint8_t direct = 0;
-  bool fresh = true;  // magnetometer: every active IMU has a new sample
+// Per-IMU evidence that needs no second IMU: exact repeats (frozen, zero) and, for
+// the magnetometer, the field norm (eq. 30). `fresh`: every candidate has a new
+// sample of `s` (the magnetometer's is slower).
+std::uint8_t FaultTolerantVoter::direct_evidence(Sensor s, std::uint8_t usable, std::uint8_t active,
+                                                 bool& fresh) const {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  std::uint8_t stuck = 0, norm = 0;
+  fresh = true;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(usable >> i & 1)) continue;
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    const bool stuck = s == Sensor::kAccel  ? c.accel_stuck
-                       : s == Sensor::kGyro ? c.gyro_stuck
-                                            : c.mag_stuck;
+    const bool repeats = s == Sensor::kAccel  ? c.accel_stuck
+                         : s == Sensor::kGyro ? c.gyro_stuck
+                                              : c.mag_stuck;
     // Eq. 30 only once the magnetometers disagree (not in Normal): a field-norm
     // change that both IMUs see alike (motor currents, a nearby magnet) never
     // isolates one of them.
     const bool norm_bad =
         s == Sensor::kMag && a.state != MonitorState::kNormal && c.mag_norm_bad.since_ns >= 0 &&
-        t - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
-    if (stuck || norm_bad) direct |= static_cast<std::uint8_t>(1u << i);
+        t_ns_ - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
+    if (repeats) stuck |= static_cast<std::uint8_t>(1u << i);
+    if (norm_bad) norm |= static_cast<std::uint8_t>(1u << i);
     if (s == Sensor::kMag && (active >> i & 1) && !c.frame.sample.mag_valid) fresh = false;
   }
+  return stuck | norm;
+}
 
-  // Eqs. 24-29: the largest pairwise distance of the offset-free readings, less the
-  // part tolerance that grows with the reading (pair_disagreement).
-  update_pairs(s, usable);
-  double d = 0.0;
-  if (fresh) {
-    for (int i = 0; i < imu_count_; ++i)
-      for (int j = i + 1; j < imu_count_; ++j)
-        if ((active >> i & 1) && (active >> j & 1)) d = std::max(d, pair_disagreement(s, i, j));
-    a.disagreement = d;
-  }
-  const bool exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;
-  const bool within = n_active < 2 || a.disagreement <= cfg.clear_threshold;
-
-  // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
-  // and magnetometer, three for the accelerometer. At both time scales where the
-  // healthy spread weighs the fast residuals down (a vibrating airframe), the larger of
-  // the two counting: a fault shows in either, a healthy IMU is quiet in both. a.statistic: the
-  // smallest over the models, so an IMU counts against itself only as far as no model explains its
-  // reading.
-  ModelStatistics by_model{};
+// Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
+// and magnetometer, three for the accelerometer. At both time scales where the healthy
+// spread weighs the fast residuals down (a vibrating airframe), the larger of the two
+// counting: a fault shows in either, a healthy IMU is quiet in both. a.statistic: the
+// smallest over the models, so an IMU counts against itself only as far as no model
+// explains its reading. Returns the number of models.
+int FaultTolerantVoter::update_statistics(Sensor s, std::uint8_t active,
+                                          ModelStatistics& by_model) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  by_model = {};
   const int models = path_statistics(s, active, 0, by_model);
   bool vibrating = false;  // the spread weighs some candidate's fast residual down
   for (int i = 0; i < imu_count_; ++i)
@@ -213,39 +206,31 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     for (int m = 1; m < models; ++m)
       a.statistic[k] = std::min(a.statistic[k], by_model[static_cast<std::size_t>(m)][k]);
   }
+  return models;
+}
 
-  // Baselines follow while the IMUs agree; they freeze the moment they part.
-  a.agreeing =
-      in_startup() || (within && (a.state == MonitorState::kNormal || (a.faulty && !exceed)));
-  if (a.agreeing) {
-    follow_baselines(s, active);
-    learn_residual_spreads(s, active);
-  }
-  learn_pair_spreads(s, active);
-
-  if (in_startup()) {
-    // Learning only: offsets, references and baselines settle before any verdict.
-    a.agreeing = true;
-    return;
-  }
-
-  // Isolation evidence on IMU i (eqs. 32-35): no model explains it (a.statistic beyond
-  // δ_Z3) while another candidate j stays below δ_Z4 under some model (j vouches), and
-  // no model relative to the moment they agreed (0, 1) finds j worse than i by more than
-  // δ_Z3. The IMUs share one motion, so a model that points the other way is a reason to
-  // wait: without that check, a drift that cancelled the gravity model's error of a
-  // sustained pitch made the faulty IMU look explained and the healthy one was isolated
-  // (the rigid-body model had the faulty one 2 m/s² worse). The unaccelerated model (2)
-  // explains but never speaks against: it fails in every manoeuvre by design.
+// Isolation evidence on IMU i (eqs. 32-35): no model explains it (a.statistic beyond
+// δ_Z3) while another candidate j stays below δ_Z4 under some model (j vouches), and
+// no model relative to the moment they agreed (0, 1) finds j worse than i by more than
+// δ_Z3. The IMUs share one motion, so a model that points the other way is a reason to
+// wait: without that check, a drift that cancelled the gravity model's error of a
+// sustained pitch made the faulty IMU look explained and the healthy one was isolated
+// (the rigid-body model had the faulty one 2 m/s² worse). The unaccelerated model (2)
+// explains but never speaks against: it fails in every manoeuvre by design.
+std::uint8_t FaultTolerantVoter::vouched(Sensor s, std::uint8_t active,
+                                         const ModelStatistics& by_model, int models,
+                                         bool& all_high) const {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   std::uint8_t evidence = 0;
-  bool all_high = n_active >= 2;
+  all_high = std::popcount(active) >= 2;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(active >> i & 1)) continue;
     const auto ki = static_cast<std::size_t>(i);
     const bool unexplained = a.statistic[ki] > cfg.fault_threshold;
     if (!unexplained) all_high = false;
-    bool vouched = false;
-    for (int j = 0; j < imu_count_ && unexplained && !vouched; ++j) {
+    bool vouching = false;
+    for (int j = 0; j < imu_count_ && unexplained && !vouching; ++j) {
       const auto kj = static_cast<std::size_t>(j);
       if (j == i || !(active >> j & 1) || a.statistic[kj] > cfg.recover_threshold) continue;
       bool none_against = true;
@@ -253,113 +238,93 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
         const auto& sm = by_model[static_cast<std::size_t>(m)];
         none_against = none_against && sm[kj] - sm[ki] <= cfg.fault_threshold;
       }
-      vouched = none_against;
+      vouching = none_against;
     }
-    if (vouched) evidence |= static_cast<std::uint8_t>(1u << i);
+    if (vouching) evidence |= static_cast<std::uint8_t>(1u << i);
   }
+  return evidence;
+}
 
-  const MonitorState st = a.state;
-  const bool isolating = st == MonitorState::kAlert || st == MonitorState::kUndecidable ||
-                         (a.faulty != 0 && n_active >= 2);
-  std::uint8_t newly = 0;
+// The re-admission guard of each IMU this automaton isolated (eqs. 31, 33, 35): a
+// usable frame without direct evidence, its attitude back beside the healthy ones,
+// its reading within δ_Z2 of every candidate (and, for the magnetometer, its field
+// norm back). `stale`: a magnetometer without a new sample.
+void FaultTolerantVoter::readmission_guards(Sensor s, std::uint8_t usable,
+                                            detail::Evidence& e) const {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   for (int i = 0; i < imu_count_; ++i) {
-    // With IMUs already isolated, the remaining ones isolate only while they disagree.
-    const bool ev = isolating && (evidence >> i & 1) && (a.faulty == 0 || exceed);
-    if (a.isolate[static_cast<std::size_t>(i)].update(ev, t, cfg.fault_window))
-      newly |= static_cast<std::uint8_t>(1u << i);
-  }
-  // Direct evidence isolates at once, unless every candidate shows it (then which
-  // IMU is at fault is not known).
-  if (direct & active) {
-    if ((direct & active) == active && n_active >= 2) {
-      if (st != MonitorState::kUndecidable && !a.faulty) {
-        if (st == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
-        set_state(a, s, MonitorState::kUndecidable, 0);
-        a.clear.reset();
-      }
-    } else {
-      newly |= direct & active;
+    if (!(a.faulty >> i & 1)) continue;
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    bool ok = (usable >> i & 1) && !(e.direct >> i & 1) && readmittable(i);
+    if (s == Sensor::kMag) ok = ok && c.mag_norm_ok;
+    double di = 0.0;
+    int others = 0;
+    for (int j = 0; j < imu_count_; ++j) {
+      if (j == i || !(e.active >> j & 1)) continue;
+      di = std::max(di, pair_disagreement(s, i, j));
+      ++others;
     }
+    if (others > 0) ok = ok && di <= cfg.clear_threshold;
+    if (ok) e.readmit |= static_cast<std::uint8_t>(1u << i);
+    if (s == Sensor::kMag && !c.frame.sample.mag_valid)
+      e.stale |= static_cast<std::uint8_t>(1u << i);
   }
-  if (newly) {
-    if (a.state == MonitorState::kNormal) set_state(a, s, MonitorState::kAlert, 0);
-    for (int i = 0; i < imu_count_; ++i) {
-      if (!(newly >> i & 1)) continue;
-      a.faulty |= static_cast<std::uint8_t>(1u << i);
-      a.isolate[static_cast<std::size_t>(i)].reset();
-      a.recover[static_cast<std::size_t>(i)].reset();
-      set_state(a, s, fault_on(lowest_bit(a.faulty)), i + 1);
-    }
-    a.alert.reset();
-    a.clear.reset();
-    a.both.reset();
+}
+
+// Baselines follow while the IMUs agree and freeze the moment they part; the healthy
+// spreads learn from the same moments (healthy_spread.hpp).
+void FaultTolerantVoter::learn_while_agreeing(Sensor s, const detail::Evidence& e) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  a.agreeing =
+      in_startup() || (e.within && (a.state == MonitorState::kNormal || (a.faulty && !e.exceed)));
+  if (a.agreeing) {
+    follow_baselines(s, e.active);
+    learn_residual_spreads(s, e.active);
+  }
+  learn_pair_spreads(s, e.active);
+}
+
+// Duplex and triplex-ukf: evidence (direct, eqs. 24-29 disagreement, eqs. 32-35
+// statistics), then Fig. 1's transition (detail::next), then its events.
+void FaultTolerantVoter::step_duplex_like(Sensor s) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
+  const std::uint8_t usable = usable_mask();
+  detail::Evidence e;
+  e.imu_count = imu_count_;
+  e.active = usable & static_cast<std::uint8_t>(~a.faulty);
+  const int n_active = std::popcount(e.active);
+  bool fresh = true;
+  e.direct = direct_evidence(s, usable, e.active, fresh);
+
+  // Eqs. 24-29: the largest pairwise distance of the offset-free readings, less the
+  // part tolerance that grows with the reading (pair_disagreement).
+  update_pairs(s, usable);
+  if (fresh) {
+    double d = 0.0;
+    for (int i = 0; i < imu_count_; ++i)
+      for (int j = i + 1; j < imu_count_; ++j)
+        if ((e.active >> i & 1) && (e.active >> j & 1)) d = std::max(d, pair_disagreement(s, i, j));
+    a.disagreement = d;
+  }
+  e.exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;
+  e.within = n_active < 2 || a.disagreement <= cfg.clear_threshold;
+
+  ModelStatistics by_model;
+  const int models = update_statistics(s, e.active, by_model);
+  learn_while_agreeing(s, e);
+  if (in_startup()) {
+    // Learning only: offsets, references and baselines settle before any verdict.
+    a.agreeing = true;
     return;
   }
-
-  switch (a.state) {
-    case MonitorState::kNormal:
-      if (a.alert.update(exceed, t, cfg.alert_window)) {
-        set_state(a, s, MonitorState::kAlert, 0);
-        a.alert_since_ns = t;
-        a.clear.reset();
-        a.both.reset();
-      }
-      break;
-    case MonitorState::kAlert:
-    case MonitorState::kUndecidable: {
-      // Agreement clears the alert only without direct evidence: IMUs frozen alike
-      // agree, and clearing them made the automaton cycle Normal → Alert →
-      // Undecidable → Normal at every sample (an event flood, a state that flickers).
-      if (a.clear.update(within && !(direct & active), t, cfg.clear_window)) {
-        set_state(a, s, MonitorState::kNormal, 0);
-        a.alert.reset();
-        for (auto& p : a.isolate) p.reset();
-        break;
-      }
-      if (a.state == MonitorState::kAlert) {
-        const bool both = a.both.update(all_high, t, cfg.fault_window);
-        if (both || t - a.alert_since_ns >= seconds_to_ns(config_.undecidable_after))
-          set_state(a, s, MonitorState::kUndecidable, 0);
-      } else if (t - a.retry_ns >= seconds_to_ns(config_.undecidable_retry)) {
-        restart_isolation(s, active);
-        for (auto& p : a.isolate) p.reset();
-        a.retry_ns = t;
-      }
-      break;
-    }
-    default: {
-      // Fault on some IMUs: re-admission after probation (eqs. 31, 33, 35) once the
-      // recovered IMU agrees again with a healthy one and so does its attitude.
-      for (int i = 0; i < imu_count_; ++i) {
-        if (!(a.faulty >> i & 1)) continue;
-        bool ok = (usable >> i & 1) && !(direct >> i & 1) && readmittable(i);
-        if (s == Sensor::kMag) ok = ok && ch_[static_cast<std::size_t>(i)].mag_norm_ok;
-        double di = 0.0;
-        int others = 0;
-        for (int j = 0; j < imu_count_; ++j) {
-          if (j == i || !(active >> j & 1)) continue;
-          di = std::max(di, pair_disagreement(s, i, j));
-          ++others;
-        }
-        if (others > 0) ok = ok && di <= cfg.clear_threshold;
-        if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid) {
-          // No new sample: keep the probation running on the last verdict.
-          ok = a.recover[static_cast<std::size_t>(i)].holding() && ok;
-        }
-        if (a.recover[static_cast<std::size_t>(i)].update(ok, t, cfg.probation)) {
-          a.faulty &= static_cast<std::uint8_t>(~(1u << i));
-          a.recover[static_cast<std::size_t>(i)].reset();
-          const MonitorState to = a.faulty ? fault_on(lowest_bit(a.faulty)) : MonitorState::kNormal;
-          set_state(a, s, to, a.faulty ? lowest_bit(a.faulty) + 1 : 0);
-          if (!a.faulty) {
-            a.alert.reset();
-            a.clear.reset();
-          }
-        }
-      }
-      break;
-    }
-  }
+  e.vouched = vouched(s, e.active, by_model, models, e.all_high);
+  readmission_guards(s, usable, e);
+  const detail::AutomatonTiming timing{config_.undecidable_after, config_.undecidable_retry};
+  const detail::Decision d = detail::next(a, e, cfg, timing, t_ns_);
+  if (d.restart_isolation) restart_isolation(s, e.active);
+  emit(s, d);
 }
 
 }  // namespace ftimu

@@ -115,15 +115,15 @@ void FaultTolerantVoter::update_suspects(Sensor s) {
       a.suspects &= static_cast<std::uint8_t>(~(1u << i));
 }
 
-void FaultTolerantVoter::publish() {
-  const std::uint8_t u = usable_mask();
-  std::uint8_t h = healthy_mask() & u;
-  // A missed sample is a link Alert, not a lost IMU (docs/FDIR.md): a set without
-  // any healthy IMU's frame (the pairer refused a late one after a host stall) goes
-  // on from the last estimate of each healthy IMU whose filter is still usable, its
-  // last frame younger than link.timeout (update_channel), instead of "no valid
-  // output" between two good sets. With a healthy IMU in the set the missing one is
-  // left out, as always.
+// The IMUs the output is made of: the healthy ones with a usable frame now.
+// A missed sample is a link Alert, not a lost IMU (docs/FDIR.md): a set without
+// any healthy IMU's frame (the pairer refused a late one after a host stall) goes
+// on from the last estimate of each healthy IMU whose filter is still usable, its
+// last frame younger than link.timeout (update_channel), instead of "no valid
+// output" between two good sets. With a healthy IMU in the set the missing one is
+// left out, as always.
+std::uint8_t FaultTolerantVoter::output_set() const {
+  std::uint8_t h = healthy_mask() & usable_mask();
   if (h == 0) {
     for (int i = 0; i < imu_count_; ++i) {
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
@@ -131,23 +131,27 @@ void FaultTolerantVoter::publish() {
     }
     h &= healthy_mask();
   }
-  const int nh = std::popcount(h);
-  std::array<double, kMaxImus> w{};
-  for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
+  return h;
+}
 
-  // Leave every automaton's suspects out (update_suspects; none in triplex and single,
-  // which have no isolation statistic). Automata that suspect different IMUs so that
-  // none is left: the blend.
-  if (nh >= 2) {
-    std::uint8_t keep = h;
+// Weight 1 per IMU of `h`, every automaton's suspects left out (update_suspects; none
+// in triplex and single, which have no isolation statistic). Automata that suspect
+// different IMUs so that none is left: the blend.
+std::array<double, kMaxImus> FaultTolerantVoter::output_weights(std::uint8_t h) const {
+  std::uint8_t keep = h;
+  if (std::popcount(h) >= 2) {
     for (const auto& a : automata_) keep &= static_cast<std::uint8_t>(~a.suspects);
-    if (keep)
-      for (int i = 0; i < imu_count_; ++i)
-        w[static_cast<std::size_t>(i)] = (keep >> i & 1) ? 1.0 : 0.0;
+    if (!keep) keep = h;
   }
+  std::array<double, kMaxImus> w{};
+  for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (keep >> i & 1) ? 1.0 : 0.0;
+  return w;
+}
 
+// The automata's states as the datagram reports them: A, G, M as they are; for the
+// links, the worst of them (a lost link before one in Alert before Normal).
+void FaultTolerantVoter::report_states() {
   VotedAttitude& o = out_;
-  o.t_ns = t_ns_;
   for (int z = 0; z < 3; ++z)
     o.states[static_cast<std::size_t>(z)] = automata_[static_cast<std::size_t>(z)].state;
   MonitorState link = MonitorState::kNormal;
@@ -162,7 +166,61 @@ void FaultTolerantVoter::publish() {
   o.states[3] = link;
   const std::uint8_t all = static_cast<std::uint8_t>((1u << imu_count_) - 1u);
   o.faulty_mask = all & static_cast<std::uint8_t>(~healthy_mask());
+}
 
+// The published attitude follows `target` without a step when the weights `w` change
+// (published = target ⊗ offset, the offset decaying to identity), or steps and counts
+// the step (PX4's quat_reset_counter) where a blend would hide a real jump.
+Quat FaultTolerantVoter::bumpless(const Quat& target, const std::array<double, kMaxImus>& w,
+                                  bool restarted) {
+  detail::OutputState& s = out_state_;
+  const double dt = s.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - s.last_t_ns)) : 0.0;
+  s.last_t_ns = t_ns_;
+  // Nothing healthy for link.timeout (what makes a link lost): the held attitude is
+  // stale, and the offset from it is whatever the vehicle and the filters did in the
+  // meantime, not the difference of two current sources that a bumpless switch
+  // blends. Carried, it would also vanish at once in the decay over that long dt:
+  // both IMUs lost for 2 s and re-initialised stepped the output 3.84° uncounted.
+  // Stepped and counted instead, so a client sees the jump and its delta.
+  const bool stale = s.valid && t_ns_ - s.last_valid_ns >= seconds_to_ns(config_.link.timeout);
+  s.last_valid_ns = t_ns_;
+  if (!s.valid) {
+    s.valid = true;
+    s.offset = Quat::Identity();
+    s.published = target;
+  } else {
+    bool changed = restarted || stale;
+    for (int i = 0; i < imu_count_; ++i)
+      changed = changed || w[static_cast<std::size_t>(i)] != s.weight[static_cast<std::size_t>(i)];
+    if (changed) {
+      const Quat offset = (target.conjugate() * s.published).normalized();
+      if (stale || angle_between(offset, Quat::Identity()) > config_.output.max_step) {
+        const Quat before = s.published;
+        s.offset = Quat::Identity();
+        out_.delta_q_reset = (target * before.conjugate()).normalized();
+        ++out_.reset_counter;
+      } else {
+        s.offset = offset;
+      }
+    }
+    // Exactly identity (no switch pending, the usual case) stays identity: skip the decay.
+    if (s.offset.coeffs() != Quat::Identity().coeffs()) {
+      const double k = std::exp(-dt / config_.output.blend_time_constant);
+      s.offset = quat_exp(quat_log(s.offset) * k);
+    }
+    s.published = (target * s.offset).normalized();
+  }
+  s.weight = w;
+  return s.published;
+}
+
+void FaultTolerantVoter::publish() {
+  const std::uint8_t h = output_set();
+  const int nh = std::popcount(h);
+  const std::array<double, kMaxImus> w = output_weights(h);
+  VotedAttitude& o = out_;
+  o.t_ns = t_ns_;
+  report_states();
   bool undecidable = false;
   for (const auto& a : automata_)
     undecidable = undecidable || a.state == MonitorState::kUndecidable;
@@ -199,52 +257,10 @@ void FaultTolerantVoter::publish() {
     only = i;
     restarted = restarted || c.filter_reset_now;
   }
-  rate /= wsum;
-  force /= wsum;
-  const Quat target = weighted_mean(q, w, imu_count_);
-
-  detail::OutputState& s = out_state_;
-  const double dt = s.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - s.last_t_ns)) : 0.0;
-  s.last_t_ns = t_ns_;
-  // Nothing healthy for link.timeout (what makes a link lost): the held attitude is
-  // stale, and the offset from it is whatever the vehicle and the filters did in the
-  // meantime, not the difference of two current sources that a bumpless switch
-  // blends. Carried, it would also vanish at once in the decay over that long dt:
-  // both IMUs lost for 2 s and re-initialised stepped the output 3.84° uncounted.
-  // Stepped and counted instead, so a client sees the jump and its delta.
-  const bool stale = s.valid && t_ns_ - s.last_valid_ns >= seconds_to_ns(config_.link.timeout);
-  s.last_valid_ns = t_ns_;
-  if (!s.valid) {
-    s.valid = true;
-    s.offset = Quat::Identity();
-    s.published = target;
-  } else {
-    bool changed = restarted || stale;
-    for (int i = 0; i < imu_count_; ++i)
-      changed = changed || w[static_cast<std::size_t>(i)] != s.weight[static_cast<std::size_t>(i)];
-    if (changed) {
-      const Quat offset = (target.conjugate() * s.published).normalized();
-      if (stale || angle_between(offset, Quat::Identity()) > config_.output.max_step) {
-        const Quat before = s.published;
-        s.offset = Quat::Identity();
-        o.delta_q_reset = (target * before.conjugate()).normalized();
-        ++o.reset_counter;
-      } else {
-        s.offset = offset;
-      }
-    }
-    // Exactly identity (no switch pending, the usual case) stays identity: skip the decay.
-    if (s.offset.coeffs() != Quat::Identity().coeffs()) {
-      const double k = std::exp(-dt / config_.output.blend_time_constant);
-      s.offset = quat_exp(quat_log(s.offset) * k);
-    }
-    s.published = (target * s.offset).normalized();
-  }
-  s.weight = w;
-  o.q = canonical(s.published);
+  o.q = canonical(bumpless(weighted_mean(q, w, imu_count_), w, restarted));
   o.euler = euler_zyx(o.q);
-  o.rate = rate;
-  o.specific_force = force;
+  o.rate = rate / wsum;
+  o.specific_force = force / wsum;
   o.source = nw == 1 ? static_cast<OutputSource>(only + 1) : OutputSource::kBlend;
 }
 

@@ -107,11 +107,19 @@ class FaultTolerantVoter {
 
  private:
   void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
+  void update_accel_residuals(detail::ImuChannel& c,
+                              const std::array<double, detail::kPaths>& gain);
+  void update_mag_residuals(detail::ImuChannel& c, const std::array<double, detail::kPaths>& gain);
   void update_links(const AlignedFrames& frames);
   void update_offsets();
   void restart_offsets_on_motion();
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
+  // The evidence providers of step_duplex_like (voter_duplex.cpp).
+  std::uint8_t direct_evidence(Sensor s, std::uint8_t usable, std::uint8_t active,
+                               bool& fresh) const;
+  void learn_while_agreeing(Sensor s, const detail::Evidence& e);
+  void readmission_guards(Sensor s, std::uint8_t usable, detail::Evidence& e) const;
   void update_pairs(Sensor s, std::uint8_t usable);        // pairwise differences, low-passed
   void learn_pair_spreads(Sensor s, std::uint8_t active);  // their healthy spread
   void learn_residual_spreads(Sensor s, std::uint8_t imus);
@@ -123,21 +131,34 @@ class FaultTolerantVoter {
   // Each IMU's isolation statistic of `s` under each model at one time scale, in units
   // of its healthy spread; returns the number of models.
   int path_statistics(Sensor s, std::uint8_t active, int path, ModelStatistics& by_model) const;
+  int update_statistics(Sensor s, std::uint8_t active, ModelStatistics& by_model);
+  // The gyro's accelerometer witness, where a candidate has no magnetometer.
+  void add_tilt_witness(std::uint8_t active, int path, std::array<double, kMaxImus>& gyro) const;
+  std::uint8_t vouched(Sensor s, std::uint8_t active, const ModelStatistics& by_model, int models,
+                       bool& all_high) const;
   void follow_baselines(Sensor s, std::uint8_t imus);   // residual baselines := residuals
   void restart_isolation(Sensor s, std::uint8_t imus);  // a fresh test window (Undecidable)
   std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
                                                     std::uint8_t active) const;
-  void step_triplex(Sensor s);  // hardware voting
+  void step_triplex(Sensor s);  // hardware voting (voter_triplex.cpp)
+  void vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
+  void vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
+  void triplex_readmission(Sensor s, std::uint8_t usable, const std::array<int, kMaxImus>& idx,
+                           int n, detail::Decision& d);
   void update_biases();
   void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
   void learn_alignment();
   void publish();
+  std::uint8_t output_set() const;  // the IMUs the output is made of (voter_output.cpp)
+  std::array<double, kMaxImus> output_weights(std::uint8_t h) const;
+  void report_states();
+  Quat bumpless(const Quat& target, const std::array<double, kMaxImus>& w, bool restarted);
   std::uint8_t healthy_mask() const;
   std::uint8_t usable_mask() const;
-  void set_state(detail::SensorAutomaton& a, Sensor s, MonitorState to, int imu);
   // `unit`: the link automaton's IMU (1-based), 0 for A, G, M. Beyond
   // kMaxEventsPerStep in one step an event is counted in events_dropped(), not kept.
   void emit(Sensor s, MonitorState from, MonitorState to, int imu, int unit = 0);
+  void emit(Sensor s, const detail::Decision& d);  // every transition of `d`
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
   // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "ftimu/core/fdir_automaton.hpp"
 #include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/fdir_types.hpp"
 #include "ftimu/core/healthy_spread.hpp"
@@ -18,15 +19,6 @@ inline const SensorFdirConfig& sensor_config(const FdirConfig& c, Sensor s) {
          : s == Sensor::kGyro ? c.gyro
                               : static_cast<const SensorFdirConfig&>(c.mag);
 }
-
-// The paper's "for all h ∈ [k − k_Z, k]" in seconds: true once `cond` has held
-// without a break for `window_s`. Rate-independent, allocation-free.
-struct Persistence {
-  std::int64_t since_ns = -1;
-  bool update(bool cond, std::int64_t t_ns, double window_s);
-  void reset() { since_ns = -1; }
-  bool holding() const { return since_ns >= 0; }
-};
 
 // The isolation residuals of one IMU (eqs. 32-35) low-passed at one time scale, and
 // their baselines from the last moment the IMUs agreed. Two scales: the fast one
@@ -121,16 +113,9 @@ inline int pair_index(int i, int j) {
   return i + j - 1;  // i < j
 }
 
-// One of the automata A, G, M (paper Fig. 1) for up to three IMUs.
-struct SensorAutomaton {
-  MonitorState state = MonitorState::kNormal;
-  std::uint8_t faulty = 0;  // bit i: IMU i isolated by this automaton
-  Persistence alert, clear, timeout_anchor;
-  std::array<Persistence, kMaxImus> isolate{};
-  Persistence both;  // isolation evidence against every candidate at once
-  std::array<Persistence, kMaxImus> recover{};
-  std::int64_t alert_since_ns = -1;
-  std::int64_t retry_ns = -1;  // Undecidable: when the isolation test last (re)started
+// One of the automata A, G, M (paper Fig. 1) for up to three IMUs: its memory of
+// Fig. 1 (fdir_automaton.hpp) and what its evidence providers keep between steps.
+struct SensorAutomaton : AutomatonMemory {
   double disagreement = 0.0;
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
