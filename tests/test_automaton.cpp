@@ -354,6 +354,43 @@ TEST_CASE("automaton M: bias and field norm (eqs. 28, 30) isolate the magnetomet
   CHECK(v.faulty_mask == 1);
 }
 
+TEST_CASE("automaton M: the blame never moves to the last magnetometer on its field norm alone",
+          "[automaton]") {
+  // IMU 2's magnetometer is isolated (a bias); then both units see the same field-norm
+  // anomaly (flying past steel: |B| ×1.3 for 3 s). Eq. 30 alone cannot say that IMU 1 is
+  // wrong when there is no candidate left to compare it with: before this rule it isolated
+  // IMU 1 as well (fault on IMU 2 → fault on IMU 1, the blame moving on a held-back dual-IMU
+  // autopilot log) and the output had no magnetometer left to blame the right one.
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  const Vec3 bias(0.3 * 48.0, 0.0, 0.0);
+  h.run(0.5, [&](VoterHarness& x) { x.frame(1).sample.mag += bias; });
+  REQUIRE(h.find(Sensor::kMag, MonitorState::kFaultImu2));
+  const VotedAttitude& v = h.run(3.0, [&](VoterHarness& x) {
+    x.frame(1).sample.mag += bias;
+    x.frame(0).sample.mag *= 1.3;
+    x.frame(1).sample.mag *= 1.3;
+  });
+  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu1) == nullptr);
+  CHECK(v.faulty_mask == 0x2);
+  for (const MonitorEvent& e : h.log())
+    if (e.sensor == Sensor::kMag) CHECK(e.imu != 1);
+}
+
+TEST_CASE("automaton M: a field-norm anomaly that every magnetometer sees isolates none",
+          "[automaton]") {
+  // Common mode (issue 18): the same |B| ×1.3 on both units while they also disagree by a
+  // small bias is no evidence against either one.
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(kWarm);
+  h.run(3.0, [](VoterHarness& x) {
+    x.frame(0).sample.mag *= 1.3;
+    x.frame(1).sample.mag *= 1.3;
+  });
+  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu1) == nullptr);
+  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu2) == nullptr);
+}
+
 TEST_CASE("automaton: a frozen sensor is isolated on its own IMU", "[automaton]") {
   VoterHarness h(2, VoteMode::kDuplex);
   h.run(kWarm);

@@ -172,6 +172,11 @@ std::uint8_t FaultTolerantVoter::direct_evidence(Sensor s, std::uint8_t usable, 
     if (norm_bad) norm |= static_cast<std::uint8_t>(1u << i);
     if (s == Sensor::kMag && (active >> i & 1) && !c.frame.sample.mag_valid) fresh = false;
   }
+  // The field norm convicts a candidate only beside another whose norm is right: an
+  // anomaly that every remaining magnetometer sees (flying past steel) says nothing
+  // about which one is wrong. Without this, with IMU 2 out, a common anomaly isolated
+  // IMU 1 too and the blame moved from one unit to the other (issue 18, item 7).
+  if ((active & static_cast<std::uint8_t>(~norm)) == 0) norm &= static_cast<std::uint8_t>(~active);
   return stuck | norm;
 }
 
