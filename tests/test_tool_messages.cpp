@@ -1,5 +1,6 @@
-// What ftimu-sim and ftimu-sub tell their user on stderr: the files written, the
-// address listened on, a warning when the datagrams stop.
+// What ftimu-sim, ftimu-sub and ftimu-eval tell their user on stderr: the files
+// written, the address listened on, a warning when the datagrams stop, the folder
+// that is missing.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -50,6 +51,20 @@ TEST_CASE("ftimu-sim names the files it wrote, their rows and the flight in one 
         "ftimu-sim: wrote " + out + "/: imu1.csv (" + std::to_string(imu1) + " rows), imu2.csv (" +
             std::to_string(imu2) + " rows), truth.csv (" + std::to_string(truth) +
             " rows), scenario.yaml; hover profile, 2.000 s at 100 Hz, seed 3, 1 fault\n");
+}
+
+TEST_CASE("ftimu-eval without its recordings names the folder it looked for, prints no table",
+          "[eval_tool]") {
+  TempDir dir, logs;
+  const std::string missing = dir.file("no-such-data");
+  const int status = ftimu::test::wait_exit(ftimu::test::spawn(
+      ftimu::test::tool_path("ftimu-eval"), {"--data", missing}, logs.file("stdout")));
+  CHECK(status == 1);
+  CHECK(slurp(logs.file("stdout")).empty());
+  const std::string err = slurp(logs.file("stdout.err"));
+  INFO(err);
+  CHECK(err.find("ftimu-eval: --data " + missing + ": no such directory") == 0);
+  CHECK(err.find("filesystem error") == std::string::npos);
 }
 
 TEST_CASE("ftimu-sub says where it listens and warns once per 2 s of silence", "[sub_tool]") {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
 
 #include "ftimu/core/attitude_filter.hpp"
 #include "ftimu/io/csv.hpp"
@@ -37,6 +38,11 @@ std::vector<Quat> run_filter(const std::vector<ImuSample>& samples, const Filter
 }  // namespace
 
 std::vector<std::string> broad_trials(const std::string& broad_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(broad_dir, ec))
+    throw std::runtime_error(broad_dir +
+                             ": no such directory (the BROAD trials, one folder each holding "
+                             "imu1.csv.gz and reference.csv.gz: tests/data/README.md)");
   std::vector<std::string> out;
   for (const auto& entry : fs::directory_iterator(broad_dir))
     if (entry.is_directory() && fs::exists(entry.path() / "imu1.csv.gz"))

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,11 @@ int run(ftimu::cli::Args& args) {
       args.unknown();
   }
   {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(data, ec))
+      throw std::runtime_error("--data " + data +
+                               ": no such directory (it holds broad/ and px4-auav-x21/, as "
+                               "tests/data does: tests/data/README.md)");
     ftimu::FilterConfig config;
     if (!config_path.empty()) config = ftimu::io::load_config(config_path).filter;
     std::printf(
