@@ -208,7 +208,9 @@ TEST_CASE(
   CHECK(readmitted >= 90);  // the last half second
   CHECK(h.daemon().link(1).losses.load() == 1);
   CHECK(h.daemon().link(1).opens.load() == 2);
-  CHECK(h.log_text().find("imu 2 link lost") != std::string::npos);
+  // The log line names the device as well as the IMU.
+  CHECK(h.log_text().find("imu 2 (" + h.config().daemon.devices[1].path + ") link lost") !=
+        std::string::npos);
 }
 
 namespace {
@@ -319,7 +321,8 @@ TEST_CASE("daemon e2e: a stall with the link open is not taken for a wrong strea
   });
   const std::string log = h.log_text();
   INFO(log);
-  REQUIRE(log.find("imu 1 silent") != std::string::npos);
+  REQUIRE(log.find("imu 1 (" + h.config().daemon.devices[0].path + ") silent") !=
+          std::string::npos);
   CHECK(log.find("streams at") == std::string::npos);
 }
 

@@ -2,10 +2,13 @@
 // IMUs unplugged and replugged again and again, and both lost at once. The
 // published stream must never stall while an IMU is healthy, every event must
 // be counted and visible in the datagram and the log, and with no IMU left the
-// controller must be told so, not fed stale attitude.
+// controller must be told so, not fed stale attitude. And one corrupted sample with a
+// good CRC (issue 23) never reaches the controller.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "daemon_harness.hpp"
@@ -60,7 +63,8 @@ TEST_CASE("daemon e2e: each IMU unplugged and replugged ten times, output never 
   for (int i = 0; i < 2; ++i) {
     CHECK(h.daemon().link(i).losses.load() == 10);
     CHECK(h.daemon().link(i).opens.load() == 11);
-    CHECK(count_of(log, "imu " + std::to_string(i + 1) + " link lost") == 10);
+    const std::string& path = h.config().daemon.devices[static_cast<std::size_t>(i)].path;
+    CHECK(count_of(log, "imu " + std::to_string(i + 1) + " (" + path + ") link lost") == 10);
   }
   // One IMU was always plugged in: full-rate output throughout, never "no valid
   // output" (until the flight ends: then both go silent).
@@ -147,4 +151,72 @@ TEST_CASE("daemon e2e: both IMUs lost at once, the controller is told and output
   for (const Received& r : rx)
     ok_at_end += r.recv_ns > back_ns + 1'500'000'000 && r.d.status == Datagram::SystemStatus::ok;
   CHECK(ok_at_end > 350);
+}
+
+namespace {
+
+// The largest rotation between consecutive datagrams of steps 300-780 of the flight (the
+// start-up learning over, the flight not over), in degrees.
+double largest_step_deg(const DaemonHarness& h, const std::vector<Received>& rx) {
+  double worst = 0.0;
+  for (std::size_t i = 1; i < rx.size(); ++i) {
+    const std::int64_t k = h.step_of(rx[i].d);
+    if (k < 300 || k > 780) continue;
+    const auto& a = rx[i - 1].d.q;
+    const auto& b = rx[i].d.q;
+    const double dot = std::abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+    worst = std::max(worst, 2.0 * std::acos(std::min(1.0, dot)) * 180.0 / 3.141592653589793);
+  }
+  return worst;
+}
+
+// One frame of IMU 2 at t = 2 s carries gyro y + `value` (rad/s), with a good CRC.
+void one_bad_gyro_sample(double value, const char* reason) {
+  sim::Scenario s = flight(4.0);
+  char fault[128];
+  std::snprintf(fault, sizeof fault, "imu=2,sensor=gyro,axis=y,type=bias,t=2,t_end=2.004,value=%g",
+                value);
+  s.faults.push_back(sim::parse_fault(fault));
+  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  h.run(1.0);
+  const std::vector<Received> rx = h.received();
+  const std::string log = h.log_text();
+  INFO(h.daemon().stats_line() << "\n" << log);
+  REQUIRE(rx.size() > 700);
+  // The controller never sees it: no step in the attitude (the flight turns < 0.3° per
+  // datagram), nobody declared faulty.
+  CHECK(largest_step_deg(h, rx) < 1.0);
+  // The set without the refused sample is voted from IMU 1 alone: degraded for that
+  // datagram (one IMU left, docs/PROTOCOL.md), never "no valid output".
+  bool faulty = false;
+  int degraded = 0, no_output = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    const std::int64_t k = h.step_of(rx[i].d);
+    if (k < 50 || k > 780) continue;
+    faulty = faulty || rx[i].d.faulty_mask != 0;
+    degraded += rx[i].d.status == Datagram::SystemStatus::degraded;
+    no_output += rx[i].d.status == Datagram::SystemStatus::no_valid_output;
+  }
+  CHECK_FALSE(faulty);
+  CHECK(degraded <= 3);
+  CHECK(no_output == 0);
+  // Counted in the health record and named in the log, with the device.
+  CHECK(rx.back().d.imu[1].rejected == 1);
+  CHECK(rx.back().d.imu[0].rejected == 0);
+  const std::string& path = h.config().daemon.devices[1].path;
+  CHECK(log.find("imu 2 (" + path + ") ingress check: " + reason) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: one absurd gyro sample is refused at ingress, not published",
+          "[daemon_e2e]") {
+  // Before the ingress checks: pitch +75° for 25 ms with status ok, then a stepped reset.
+  one_bad_gyro_sample(1e30, "sample out of range");
+}
+
+TEST_CASE("daemon e2e: one in-range gyro spike is refused at ingress, not published",
+          "[daemon_e2e]") {
+  // Before: 30 rad/s for one frame moved the published pitch by 4°, silently, for good.
+  one_bad_gyro_sample(30.0, "gyro step faster than a vehicle turns");
 }

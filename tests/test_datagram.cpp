@@ -35,8 +35,8 @@ Datagram sample_datagram() {
   d.link_state = Datagram::AutomatonState::fault_on_imu_3;
   d.reset_counter = 2;
   d.delta_q_reset = {0.99, 0.01, -0.02, 0.1};
-  d.imu[0] = {true, false, 1000, 3, 17, 2, 5'000'000};
-  d.imu[1] = {true, true, 1001, 0, 0, 0, 1'000'000};
+  d.imu[0] = {true, false, 1000, 3, 17, 2, 5'000'000, 65535};
+  d.imu[1] = {true, true, 1001, 0, 0, 0, 1'000'000, 1};
   d.imu[2] = {true, true, 999, 1, 4, 1, -1};
   return d;
 }

@@ -29,6 +29,7 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
   const Config config;
   AttitudeFilter f0(config.filter), f1(config.filter);
   AttitudeFilter* filters[2] = {&f0, &f1};
+  SampleGate gates[2];
   FramePairer pairer(2, config.pairing, 1.0 / s.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   Outcome o;
@@ -38,8 +39,8 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
       if (!step.imu[static_cast<std::size_t>(i)]) continue;
       ImuFrame fr;
       fr.imu = static_cast<std::uint8_t>(i);
-      step_frame(*filters[i], *step.imu[static_cast<std::size_t>(i)], fr);
-      pairer.push(fr);
+      if (step_frame(gates[i], *filters[i], *step.imu[static_cast<std::size_t>(i)], fr))
+        pairer.push(fr);
     }
     AlignedFrames set;
     while (pairer.pop(step.truth.t_ns, set)) {

@@ -72,7 +72,10 @@ TEST_CASE("rt log: the housekeeping text names what happened", "[rt_log]") {
   r.a = 2;
   r.b = 400;
   CHECK(format(r) == "imu 1 cannot open device (No such file or directory); retry in 400 ms");
-  for (int code = 0; code <= static_cast<int>(RtLogCode::kEventsDropped); ++code) {
+  // With the daemon's device paths, the IMU's line names its device.
+  CHECK(format(r, {"/dev/imu1", "/dev/imu2"}) ==
+        "imu 1 (/dev/imu1) cannot open device (No such file or directory); retry in 400 ms");
+  for (int code = 0; code <= static_cast<int>(RtLogCode::kSampleRejected); ++code) {
     r.code = static_cast<RtLogCode>(code);
     CHECK(format(r).find("unknown event") == std::string::npos);
   }

@@ -65,6 +65,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
       notifier_(std::move(notifier)),
       log_(static_cast<std::size_t>(ftimu::imu_count(config.daemon.mode)) + 1) {
   const DaemonConfig& d = config_.daemon;
+  for (const DaemonDeviceConfig& dev : d.devices) device_names_.push_back(dev.path);
   stats_period_ns_ = seconds_to_ns(d.stats_period);
   // What the system allows, asked once here so that a refusal is one warning
   // with its reason; the threads then apply only what was granted.
@@ -173,7 +174,9 @@ void Daemon::stop() {
 }
 
 void Daemon::drain_log() {
-  log_.drain([this](const RtLogRecord& r) { logger_->log(to_spdlog(r.level), "{}", format(r)); });
+  log_.drain([this](const RtLogRecord& r) {
+    logger_->log(to_spdlog(r.level), "{}", format(r, device_names_));
+  });
 }
 
 std::string Daemon::stats_line() const {

@@ -56,7 +56,28 @@ void ImuReader::beat() {
             static_cast<std::int64_t>(t.generation));
 }
 
+// The gate's verdict into the link's counters and, for the 1st, 2nd, 4th ... refusal,
+// one log line with the reason (a flood of bad samples cannot flood the log ring).
+void ImuReader::note_ingress(const IngressCounters& before) {
+  const IngressCounters& now = gate_.counters();
+  const auto rel = std::memory_order_relaxed;
+  auto note = [&](std::uint64_t was, std::uint64_t is, std::atomic<std::uint64_t>& counter,
+                  SampleVerdict why) {
+    if (is == was) return;
+    counter.fetch_add(is - was, rel);
+    const std::uint64_t n = status_.rejected() + status_.mag_dropped.load(rel);
+    if (log_occurrence(n))
+      log_.post(RtLogCode::kSampleRejected, RtLogLevel::kWarn, frame_.imu,
+                static_cast<std::int64_t>(why), static_cast<std::int64_t>(n));
+  };
+  note(before.not_finite, now.not_finite, status_.rejected_not_finite, SampleVerdict::kNotFinite);
+  note(before.out_of_range, now.out_of_range, status_.rejected_range, SampleVerdict::kOutOfRange);
+  note(before.gyro_step, now.gyro_step, status_.rejected_gyro_step, SampleVerdict::kGyroStep);
+  note(before.mag_dropped, now.mag_dropped, status_.mag_dropped, SampleVerdict::kAccepted);
+}
+
 void ImuReader::reset_parsers() {
+  gate_.restart();  // a new connection: no last sample to compare the gyro with
   const MavlinkCounters& m = mavlink_.counters();
   mav_base_.frames_ok += m.frames_ok;
   mav_base_.crc_errors += m.crc_errors;
@@ -117,7 +138,14 @@ void ImuReader::flush_chunk(std::int64_t read_ns) {
 
 void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
   const std::uint32_t resets_before = filter_.counters().initialisations;
-  step_frame(filter_, s, frame_);
+  const IngressCounters before = gate_.counters();
+  const bool accepted = step_frame(gate_, filter_, s, frame_);
+  note_ingress(before);
+  if (!accepted) {
+    // The frame arrived (the link is not silent); its sample is missing to the voter.
+    status_.last_frame_ns.store(read_ns, std::memory_order_relaxed);
+    return;
+  }
   if (frame_.filter_resets != resets_before) {
     status_.filter_resets.store(frame_.filter_resets, std::memory_order_relaxed);
     log_.post(RtLogCode::kFilterReset, RtLogLevel::kInfo, frame_.imu, frame_.filter_resets);

@@ -50,6 +50,7 @@ std::vector<std::vector<int>> imu_sets(int imus, int size) {
 SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const Config& config) {
   const int n = static_cast<int>(run.members.size());
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
+  std::vector<SampleGate> gates(static_cast<std::size_t>(n));
   FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
   FaultTolerantVoter voter(n, n == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf, config.fdir);
   std::vector<sim::FaultInjector> injectors;
@@ -102,8 +103,7 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
       if (!injectors[km].apply(s)) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(m);
-      step_frame(filters[km], s, f);
-      pairer.push(f);
+      if (step_frame(gates[km], filters[km], s, f)) pairer.push(f);
     }
     drain(t);
   }

@@ -96,6 +96,7 @@ ReplaySummary replay_single(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   AttitudeFilter filter(o.config.filter);
+  SampleGate gate;
   ReplaySummary summary;
   StatusTimeline timeline(summary);
   ImuSample s;
@@ -103,6 +104,7 @@ ReplaySummary replay_single(const ReplayOptions& o) {
   double row[19];
   while (reader.next(s, t)) {
     timeline.read(s.t_ns);
+    if (gate.check(s) != SampleVerdict::kAccepted) continue;  // as in step_frame
     const AttitudeEstimate& e = filter.step(s);
     // One IMU: its filter's output is the output, valid once it has initialised.
     timeline.add(s.t_ns, e.initialized ? OutputStatus::kOk : OutputStatus::kNoValidOutput);
@@ -130,6 +132,7 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     // A single IMU has no automata: the events file exists and is empty (JSON Lines).
     events->commit();
   }
+  summary.ingress = {gate.counters()};
   return summary;
 }
 
@@ -207,6 +210,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(o.config.filter));
+  std::vector<SampleGate> gates(static_cast<std::size_t>(n));
   // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
   const double period = median_sample_period(o.imu_paths.front());
   FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
@@ -275,8 +279,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       if (!have[k] || head[k].t_ns != t) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(i);
-      step_frame(filters[k], head[k], f);
-      pairer.push(f);
+      if (step_frame(gates[k], filters[k], head[k], f)) pairer.push(f);
       timeline.read(t);
       double ts = 0.0;
       have[k] = readers[k]->next(head[k], ts);
@@ -287,6 +290,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   out.commit();
   if (events) events->commit();
   summary.events_dropped = voter.events_dropped();
+  for (const SampleGate& g : gates) summary.ingress.push_back(g.counters());
   return summary;
 }
 
@@ -352,6 +356,19 @@ std::string replay_summary_text(const ReplaySummary& s, const std::string& out_p
                   "events file lacks them.",
                   static_cast<unsigned long long>(s.events_dropped),
                   s.events_dropped == 1 ? "" : "s");
+    text += buf;
+  }
+  for (std::size_t k = 0; k < s.ingress.size(); ++k) {
+    const IngressCounters& c = s.ingress[k];
+    if (c.rejected() == 0 && c.mag_dropped == 0) continue;
+    std::snprintf(buf, sizeof buf,
+                  " Log %zu: %llu sample%s refused by the ingress checks (not finite %llu, out of "
+                  "range %llu, gyro step %llu), %llu magnetometer reading%s dropped.",
+                  k + 1, static_cast<unsigned long long>(c.rejected()),
+                  c.rejected() == 1 ? "" : "s", static_cast<unsigned long long>(c.not_finite),
+                  static_cast<unsigned long long>(c.out_of_range),
+                  static_cast<unsigned long long>(c.gyro_step),
+                  static_cast<unsigned long long>(c.mag_dropped), c.mag_dropped == 1 ? "" : "s");
     text += buf;
   }
   if (s.voted == 0) return text + " No sample voted.";

@@ -36,8 +36,9 @@ std::string err(std::int64_t e) {
 
 }  // namespace
 
-std::string format(const RtLogRecord& r) {
-  const std::string imu = "imu " + std::to_string(r.imu + 1);
+std::string format(const RtLogRecord& r, const std::vector<std::string>& devices) {
+  std::string imu = "imu " + std::to_string(r.imu + 1);
+  if (r.imu < devices.size() && !devices[r.imu].empty()) imu += " (" + devices[r.imu] + ")";
   const std::string a = std::to_string(r.a);
   switch (r.code) {
     case RtLogCode::kThreadStarted:
@@ -80,6 +81,15 @@ std::string format(const RtLogRecord& r) {
       return "mavlink output: socket buffer full, " + a + " frames dropped so far";
     case RtLogCode::kMavlinkError:
       return "mavlink output: send failed (" + err(r.a) + ")";
+    case RtLogCode::kSampleRejected: {
+      static const char* kWhy[] = {
+          "magnetometer reading not finite or out of range: the sample is used without it",
+          "sample not finite: refused, the filter predicts through it",
+          "sample out of range: refused, the filter predicts through it",
+          "gyro step faster than a vehicle turns: refused, the filter predicts through it"};
+      const char* why = r.a >= 0 && r.a < 4 ? kWhy[r.a] : "?";
+      return imu + " ingress check: " + why + " (" + std::to_string(r.b) + " so far)";
+    }
     case RtLogCode::kEventsDropped:
       return "fault monitor: " + a +
              " transitions not logged so far (more in one step than it holds); the datagram's "

@@ -63,6 +63,7 @@ void VoterLoop::fill_health(std::int64_t now) {
     h.crc_errors = static_cast<std::uint32_t>(s.crc_errors.load(r));
     h.resync_bytes = static_cast<std::uint32_t>(s.resync_bytes.load(r));
     h.sequence_gaps = static_cast<std::uint32_t>(s.sequence_gaps.load(r));
+    h.rejected = static_cast<std::uint16_t>(s.rejected());
   }
 }
 

@@ -238,6 +238,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
     }
   sim::RecordedUnit copy(sim::ImuParams{}, rate, field > 0.0 ? field : 1.0, 7);
   AttitudeFilter f1(config.filter), f2(config.filter), fs(config.filter);
+  SampleGate g1, g2;
   FramePairer pairer(2, config.pairing, 1.0 / rate);
   FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
   FaultTolerantVoter single(1, VoteMode::kSingle, config.fdir);
@@ -245,9 +246,10 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
   for (const ImuSample& s : rec) {
     ImuFrame a, b;
     a.imu = 0;
-    step_frame(f1, s, a);
     b.imu = 1;
-    step_frame(f2, copy.apply(s), b);
+    const bool have_a = step_frame(g1, f1, s, a);
+    const bool have_b = step_frame(g2, f2, copy.apply(s), b);
+    if (!have_a) continue;  // the ingress checks refused the recording's sample
     ImuFrame c = a;
     c.estimate = fs.step(s);
     AlignedFrames one;
@@ -256,7 +258,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
     const VotedAttitude& vs = single.step(one);
     single_alarm = single_alarm || vs.faulty_mask != 0;
     pairer.push(a);
-    pairer.push(b);
+    if (have_b) pairer.push(b);
     AlignedFrames set;
     while (pairer.pop(s.t_ns, set)) {
       const VotedAttitude& v = duplex.step(set);

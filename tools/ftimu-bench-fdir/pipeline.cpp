@@ -15,6 +15,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
                      Reference* record, Trace* trace, const Reference* ideal) {
   sim::Flight flight(spec.scenario);
   const int n = flight.imu_count();
+  std::array<SampleGate, kMaxImus> gates{};
   std::array<AttitudeFilter, kMaxImus> filters{
       AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
   FramePairer pairer(n, config.pairing, 1.0 / spec.scenario.rate);
@@ -38,8 +39,8 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
       if (i == spec.withhold_imu && ns_to_seconds(step.truth.t_ns) >= spec.t_fault) continue;
       ImuFrame f;
       f.imu = static_cast<std::uint8_t>(i);
-      step_frame(filters[static_cast<std::size_t>(i)], *step.imu[static_cast<std::size_t>(i)], f);
-      pairer.push(f);
+      const auto u = static_cast<std::size_t>(i);
+      if (step_frame(gates[u], filters[u], *step.imu[u], f)) pairer.push(f);
     }
     AlignedFrames set;
     while (pairer.pop(step.truth.t_ns, set)) {

@@ -56,6 +56,7 @@ double core_pairs_per_second(const std::vector<Pair>& flight, const ftimu::Confi
                              double& sink) {
   using namespace ftimu;
   AttitudeFilter filters[2] = {AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
+  SampleGate gates[2];
   // The flight's own period: the simulator's default rate, as make_flight uses it.
   FramePairer pairer(2, config.pairing, 1.0 / ftimu::sim::Scenario{}.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
@@ -65,8 +66,7 @@ double core_pairs_per_second(const std::vector<Pair>& flight, const ftimu::Confi
   const auto t0 = Clock::now();
   for (const Pair& p : flight) {
     for (int i = 0; i < 2; ++i) {
-      step_frame(filters[i], p.s[i], frame[i]);
-      pairer.push(frame[i]);
+      if (step_frame(gates[i], filters[i], p.s[i], frame[i])) pairer.push(frame[i]);
     }
     AlignedFrames set;
     while (pairer.pop(std::max(p.s[0].t_ns, p.s[1].t_ns), set)) {

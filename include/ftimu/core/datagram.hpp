@@ -26,6 +26,7 @@ struct DatagramImuHealth {
   std::uint32_t resync_bytes = 0;
   std::uint32_t sequence_gaps = 0;
   std::int64_t last_sample_age_ns = -1;  // publish time − last sample time; −1: none yet
+  std::uint16_t rejected = 0;            // samples the ingress checks refused (wraps at 2^16)
   bool operator==(const DatagramImuHealth&) const = default;
 };
 
@@ -110,7 +111,7 @@ inline void encode(const Datagram& d, std::span<std::uint8_t, Datagram::kSize> o
     const DatagramImuHealth& h = d.imu[k];
     r[0] = h.present ? 1 : 0;
     r[1] = h.healthy ? 1 : 0;
-    le::put_u16(r + 2, 0);  // reserved
+    le::put_u16(r + 2, h.rejected);  // was reserved (0): version 1 decoders ignore it
     le::put_u32(r + 4, h.frames);
     le::put_u32(r + 8, h.crc_errors);
     le::put_u32(r + 12, h.resync_bytes);
@@ -179,6 +180,7 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
     DatagramImuHealth& h = d.imu[k];
     h.present = r[0] == 1;
     h.healthy = r[1] == 1;
+    h.rejected = le::get_u16(r + 2);
     h.frames = le::get_u32(r + 4);
     h.crc_errors = le::get_u32(r + 8);
     h.resync_bytes = le::get_u32(r + 12);

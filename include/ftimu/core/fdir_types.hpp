@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/sample_gate.hpp"
 
 namespace ftimu {
 
@@ -22,13 +23,19 @@ struct ImuFrame {
   std::uint32_t filter_resets = 0;  // AttitudeFilterCounters::initialisations
 };
 
-// One sample through its IMU's filter into the frame the pairer takes (`imu`
-// is left as it is): what the daemon's reader thread does per sample, and what
-// the replay and the benchmarks do, so that all of them run the same step.
-inline void step_frame(AttitudeFilter& filter, const ImuSample& sample, ImuFrame& frame) {
-  frame.sample = sample;
-  frame.estimate = filter.step(sample);
+// One sample through its IMU's ingress checks (sample_gate.hpp) and filter into
+// the frame the pairer takes (`imu` is left as it is): what the daemon's reader
+// thread does per sample, and what the replay and the benchmarks do, so that all of
+// them run the same step. False: the gate refused the sample, no frame is made, and
+// the filter predicts through the gap at its next sample, as for a missed one.
+inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample& sample,
+                       ImuFrame& frame) {
+  ImuSample s = sample;
+  if (gate.check(s) != SampleVerdict::kAccepted) return false;
+  frame.sample = s;
+  frame.estimate = filter.step(s);
   frame.filter_resets = filter.counters().initialisations;
+  return true;
 }
 
 enum class Sensor : std::uint8_t { kAccel = 0, kGyro = 1, kMag = 2, kLink = 3 };

@@ -90,6 +90,7 @@ class Daemon {
   ThreadHealth& health(int thread) const;
 
   Config config_;
+  std::vector<std::string> device_names_;  // daemon.devices' paths, for the log lines
   std::shared_ptr<spdlog::logger> logger_;
   std::shared_ptr<const SdNotifier> notifier_;
   std::vector<std::string> grant_warnings_;  // scheduling the system refused

@@ -45,6 +45,16 @@ struct ImuLinkStatus {
   std::atomic<std::uint64_t> ring_full{0};  // frames the voter could not take
   std::atomic<std::uint64_t> stamps_clamped{0};
   std::atomic<std::uint64_t> filter_resets{0};
+  // Samples the ingress checks refused (sample_gate.hpp), by reason, and readings
+  // kept without their magnetometer.
+  std::atomic<std::uint64_t> rejected_not_finite{0};
+  std::atomic<std::uint64_t> rejected_range{0};
+  std::atomic<std::uint64_t> rejected_gyro_step{0};
+  std::atomic<std::uint64_t> mag_dropped{0};
+  std::uint64_t rejected() const {
+    const auto r = std::memory_order_relaxed;
+    return rejected_not_finite.load(r) + rejected_range.load(r) + rejected_gyro_step.load(r);
+  }
 };
 
 struct ImuReaderSetup {
@@ -81,6 +91,7 @@ class ImuReader {
   void process(std::span<const std::uint8_t> bytes, std::int64_t t_ns);
   void publish_counters();
   void reset_parsers();
+  void note_ingress(const IngressCounters& before);
   bool wait(std::int64_t ns);  // false when stopping; beats meanwhile
   void beat();                 // heartbeat, freeze injection, pending tunings
 
@@ -93,6 +104,7 @@ class ImuReader {
   MavlinkImuStream mavlink_;
   NativeFrameDecoder native_;
   AttitudeFilter filter_;
+  SampleGate gate_;
   ImuFrame frame_;
   ImuLinkStatus status_;
   ThreadHealth health_;

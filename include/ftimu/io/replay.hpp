@@ -9,6 +9,7 @@
 
 #include "ftimu/core/config.hpp"
 #include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/sample_gate.hpp"
 
 namespace ftimu::io {
 
@@ -46,6 +47,8 @@ struct ReplaySummary {
   // Transitions the voter could not keep (more in one step than it holds): missing
   // from the events file, so the summary says so.
   std::uint64_t events_dropped = 0;
+  // Per log (in --imu order): the samples the ingress checks refused, by reason.
+  std::vector<IngressCounters> ingress;
 };
 
 // Parses "single|duplex|triplex|triplex-ukf"; throws std::invalid_argument.

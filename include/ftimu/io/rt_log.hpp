@@ -37,6 +37,7 @@ enum class RtLogCode : std::uint16_t {
   kMavlinkDropped,  // a: MAVLink frames dropped so far (buffer full)
   kMavlinkError,    // a: errno
   kEventsDropped,   // a: automaton transitions not kept so far (more in one step than held)
+  kSampleRejected,  // imu, a: SampleVerdict (kAccepted: magnetometer dropped), b: so far
 };
 
 struct RtLogRecord {
@@ -55,7 +56,9 @@ constexpr bool log_occurrence(std::uint64_t n) noexcept {
 }
 
 // "imu 2 link lost: Input/output error" — for the housekeeping thread.
-std::string format(const RtLogRecord& r);
+// `devices`: the IMUs' device paths (daemon.devices), named beside the IMU's number
+// ("imu 2 (/dev/imu2) link lost ..."); empty under --simulate.
+std::string format(const RtLogRecord& r, const std::vector<std::string>& devices = {});
 
 // One producer (one RT thread), one consumer (housekeeping).
 class RtLogChannel {
