@@ -59,11 +59,12 @@ TEST_CASE("over one hour at 200 Hz the covariance stays symmetric positive defin
       imu.attitude = (Quat(Eigen::AngleAxisd(deg(1), Vec3::UnitZ())) * imu.attitude).normalized();
     const AttitudeEstimate& e = filter.step(imu.sample(i));
     if (i % 1000 == 0) {
-      const auto& P = filter.ukf().covariance();
+      const auto& P = filter.state().ukf.covariance();
       worst_asymmetry = std::max(worst_asymmetry, (P - P.transpose()).cwiseAbs().maxCoeff());
       min_eigen = std::min(
           min_eigen, Eigen::SelfAdjointEigenSolver<AttitudeUkf::Cov>(P).eigenvalues().minCoeff());
-      worst_norm_error = std::max(worst_norm_error, std::abs(filter.ukf().state().q.norm() - 1.0));
+      worst_norm_error =
+          std::max(worst_norm_error, std::abs(filter.state().ukf.estimate().q.norm() - 1.0));
       REQUIRE(e.q.coeffs().allFinite());
     }
   }

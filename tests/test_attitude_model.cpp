@@ -72,42 +72,45 @@ TEST_CASE("the UKF predicts the same from the tangent-space process as from the 
           "[attitude_model]") {
   std::mt19937 rng(3);
   AttitudeUkf plain, local;
+  AttitudeUkf::Memory plain_s, local_s;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Identity();
   P.topLeftCorner<3, 3>() *= 0.05;
   P.bottomRightCorner<3, 3>() *= 1e-4;
   P(0, 4) = P(4, 0) = 1e-4;  // correlated attitude and bias, as after some updates
   const AttitudeState x0 = random_state(rng);
-  plain.reset(x0, P);
-  local.reset(x0, P);
+  plain_s.reset(x0, P);
+  local_s.reset(x0, P);
   const AttitudeUkf::Cov Q = AttitudeUkf::Cov::Identity() * 1e-8;
   for (int k = 0; k < 100; ++k) {
     const Vec3 omega = random_offset(rng, 1.0, 0.0).head<3>();
     const double dt = 0.005, decay = 0.99995;
-    plain.predict([&](const AttitudeState& x) { return propagate(x, omega, dt, decay); }, Q);
-    const GyroProcess process(local.state(), omega, dt, decay);
-    local.predict_local(process.centre(), process, Q);
+    plain.predict(
+        plain_s, [&](const AttitudeState& x) { return propagate(x, omega, dt, decay); }, Q);
+    const GyroProcess process(local_s.estimate(), omega, dt, decay);
+    local.predict_local(local_s, process.centre(), process, Q);
   }
-  CHECK(angle_between(plain.state().q, local.state().q) < 1e-10);
-  CHECK((plain.state().b - local.state().b).norm() < 1e-12);
-  CHECK((plain.covariance() - local.covariance()).norm() < 1e-12);
+  CHECK(angle_between(plain_s.estimate().q, local_s.estimate().q) < 1e-10);
+  CHECK((plain_s.estimate().b - local_s.estimate().b).norm() < 1e-12);
+  CHECK((plain_s.covariance() - local_s.covariance()).norm() < 1e-12);
 }
 
 TEST_CASE("the UKF's innovation from sigma offsets equals the one from sigma points",
           "[attitude_model]") {
   std::mt19937 rng(5);
   AttitudeUkf ukf;
+  AttitudeUkf::Memory mem;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Identity() * 0.02;
   P(1, 3) = P(3, 1) = 1e-3;
   const AttitudeState x = random_state(rng);
-  ukf.reset(x, P);
+  mem.reset(x, P);
   const Vec3 gravity_earth(0.0, 0.0, -kStandardGravity);
   const Vec3 y(0.3, -0.2, -9.7);
   const Mat3 R = Mat3::Identity() * 0.01;
   const auto from_points = ukf.innovation<3>(
-      [&](const AttitudeState& s) { return Vec3(earth_to_body(s.q) * gravity_earth); }, y, R);
+      mem, [&](const AttitudeState& s) { return Vec3(earth_to_body(s.q) * gravity_earth); }, y, R);
   const Vec3 at_estimate = earth_to_body(x.q) * gravity_earth;
   const auto from_offsets = ukf.innovation_local<3>(
-      [&](const VecM<6>& d) { return seen_from_offset(at_estimate, d.head<3>()); }, y, R);
+      mem, [&](const VecM<6>& d) { return seen_from_offset(at_estimate, d.head<3>()); }, y, R);
   CHECK((from_points.predicted - from_offsets.predicted).norm() < 1e-12);
   CHECK((from_points.S - from_offsets.S).norm() < 1e-12);
   CHECK((from_points.cross - from_offsets.cross).norm() < 1e-12);

@@ -20,12 +20,13 @@ struct Tally {
 template <class Edit>
 Tally run(test::StaticImu& imu, const FilterConfig& config, double seconds, Edit&& edit) {
   RestDetector detector;
+  const RestThresholds limits(config);
   Tally t;
   for (int i = 0; i < static_cast<int>(seconds * imu.rate_hz); ++i) {
     ImuSample s = imu.sample(i);
     edit(s, ns_to_seconds(s.t_ns));
     RestWindow w;
-    const RestVerdict v = detector.add(s, config, w);
+    const RestVerdict v = detector.add(s, limits, w);
     if (v == RestVerdict::kStill) ++t.still, t.last = w;
     if (v == RestVerdict::kMoving) ++t.moving;
   }

@@ -6,14 +6,6 @@
 namespace ftimu {
 namespace {
 
-// Below this fraction of g the accelerometer carries no usable direction (free fall,
-// or a sensor reading zero): the step is gyro-only.
-constexpr double kMinAccelFraction = 0.2;
-
-Vec3 gravity_specific_force(double g) {
-  return Vec3(0.0, 0.0, -g);
-}
-
 double heading_of(const Vec3& v_earth) {
   return std::atan2(v_earth.y(), v_earth.x());
 }
@@ -35,20 +27,55 @@ double exp_neg(double x) {
   return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
 }
 
+void assign(Vec3& to, const PlainVec3& from) {
+  to = from.view();
+}
+void assign(PlainVec3& to, const Vec3& from) {
+  to.view() = from;
+}
+
+// The innovation figures of the last step, between the estimate and the state's record
+// of it (AttitudeFilterState::Published), in either direction.
+template <class From, class To>
+void copy_published(const From& from, To& to) {
+  assign(to.accel_predicted, from.accel_predicted);
+  assign(to.mag_predicted, from.mag_predicted);
+  to.accel_nis = from.accel_nis;
+  to.heading_residual = from.heading_residual;
+  to.heading_nis = from.heading_nis;
+  to.accel_noise_scale = from.accel_noise_scale;
+  to.mag_noise_scale = from.mag_noise_scale;
+  to.mag_use = from.mag_use;
+}
+
 }  // namespace
 
-AttitudeFilter::AttitudeFilter(const FilterConfig& config) : ukf_(config.unscented) {
-  set_config(config);
-}
+AttitudeFilter::AttitudeFilter(const FilterConfig& config)
+    : config_(config), coeffs_(config), ukf_(config.unscented) {}
 
 void AttitudeFilter::set_config(const FilterConfig& config) {
   config_ = config;
+  coeffs_ = AttitudeFilterCoefficients(config);
   ukf_.set_config(config.unscented);
 }
 
-const AttitudeFilterCounters& AttitudeFilter::counters() const {
-  counters_.ukf = ukf_.health();
-  return counters_;
+bool AttitudeFilter::set_state(const State& s) {
+  if (!is_valid(s)) return false;
+  st_ = s;
+  pending_ = 0;
+  rest_pending_ = false;
+  set_mag_reference(st_.mag_reference.view());
+  // The estimate as the filter the state was taken from published it: its a-posteriori
+  // fields follow from the state, the innovation figures are recorded in it. (A state
+  // taken right after reset(), whose estimate holds only q and bias, publishes the full
+  // a-posteriori estimate.)
+  est_ = AttitudeEstimate{};
+  est_.initialized = st_.initialized;
+  est_.mag_reference = st_.mag_reference.view();
+  est_.at_rest = st_.at_rest;
+  copy_published(st_.published, est_);
+  if (st_.initialized) finish();
+  return true;
 }
 
 void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
@@ -57,70 +84,71 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   x.q = q.normalized();
   x.b = bias;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
-  P.topLeftCorner<3, 3>().diagonal().setConstant(config_.initial_tilt_sigma *
-                                                 config_.initial_tilt_sigma);
-  P.bottomRightCorner<3, 3>().diagonal().setConstant(config_.initial_bias_sigma *
-                                                     config_.initial_bias_sigma);
-  ukf_.reset(x, P);
-  rest_.reset();
+  P.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.initial_tilt_var);
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(coeffs_.initial_bias_var);
+  st_.ukf.reset(x, P);
+  st_.rest.reset();
   rest_pending_ = false;
   est_ = AttitudeEstimate{};
-  est_.initialized = true;
+  est_.initialized = st_.initialized = true;
   est_.t_ns = t_ns;
   set_mag_reference(mag_reference);
-  mag_learned_ = mag_reference.squaredNorm() > 0.0;
-  last_t_ns_ = t_ns;
-  last_gyro_.setZero();
+  st_.mag_learned = mag_reference.squaredNorm() > 0.0;
+  st_.last_t_ns = t_ns;
+  st_.last_gyro = PlainVec3{};
   est_.q = x.q;
   est_.bias = bias;
+  st_.at_rest = est_.at_rest;
+  st_.published = State::Published{};
 }
 
 void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
-  const double g = config_.gravity;
-  if (!s.accel.allFinite() || s.accel.norm() < kMinAccelFraction * g)
+  if (!s.accel.allFinite() || s.accel.norm() < coeffs_.min_accel)
     return;  // wait for a usable sample
   const bool use_mag = s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0 &&
                        s.accel.normalized().cross(s.mag.normalized()).norm() > 0.1;
   AttitudeState x;
   x.q = use_mag ? attitude_from_accel_mag(s.accel, s.mag, config_.declination)
                 : attitude_from_accel(s.accel);
-  x.b = keep_bias && est_.initialized ? ukf_.state().b : Vec3::Zero();
+  x.b = keep_bias && st_.initialized ? st_.ukf.estimate().b : Vec3::Zero();
   // Initial uncertainty is tilt vs heading in the earth frame; P is body-frame.
   const Mat3 R = body_to_earth(x.q);
   Mat3 P_earth = Mat3::Zero();
-  const double heading_sigma = use_mag ? config_.initial_heading_sigma : kPi;
-  P_earth.diagonal() << config_.initial_tilt_sigma * config_.initial_tilt_sigma,
-      config_.initial_tilt_sigma * config_.initial_tilt_sigma, heading_sigma * heading_sigma;
+  const double heading_var = use_mag ? coeffs_.initial_heading_var : kPi * kPi;
+  P_earth.diagonal() << coeffs_.initial_tilt_var, coeffs_.initial_tilt_var, heading_var;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
   P.topLeftCorner<3, 3>() = R.transpose() * P_earth * R;
-  const double bias_sigma =
-      keep_bias && est_.initialized
-          ? std::sqrt(ukf_.covariance().bottomRightCorner<3, 3>().trace() / 3.0)
-          : config_.initial_bias_sigma;
-  P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_sigma * bias_sigma);
-  ukf_.reset(x, P);
-  ++counters_.initialisations;
-  est_.initialized = true;
-  mag_learned_ = use_mag;
-  mag_disturbed_s_ = 0.0;
+  double bias_var = coeffs_.initial_bias_var;
+  if (keep_bias && st_.initialized) {
+    const double bias_sigma =
+        std::sqrt(st_.ukf.covariance().bottomRightCorner<3, 3>().trace() / 3.0);
+    bias_var = bias_sigma * bias_sigma;
+  }
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_var);
+  st_.ukf.reset(x, P);
+  ++st_.events.initialisations;
+  est_.initialized = st_.initialized = true;
+  st_.mag_learned = use_mag;
+  st_.mag_disturbed_s = 0.0;
   set_mag_reference(use_mag ? Vec3(R * s.mag) : Vec3::Zero());
   est_.mag_use = use_mag ? MagUse::kLearned : MagUse::kAbsent;
   prior_to_body_ = R.transpose();
-  est_.accel_predicted = prior_to_body_ * gravity_specific_force(g);
-  strapdown_ = x.q;
-  accel_lp1_ = accel_lp2_ = R * s.accel;
+  est_.accel_predicted = prior_to_body_ * coeffs_.gravity_force;
+  st_.strapdown = PlainQuat::of(x.q);
+  st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(R * s.accel);
   est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
   est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
-  last_t_ns_ = s.t_ns;
-  last_gyro_ = s.gyro;
-  rest_.reset();
+  st_.last_t_ns = s.t_ns;
+  st_.last_gyro = PlainVec3::of(s.gyro);
+  st_.rest.reset();
   rest_pending_ = false;
-  est_.at_rest = false;
+  est_.at_rest = st_.at_rest = false;
   finish();
 }
 
 void AttitudeFilter::set_mag_reference(const Vec3& m_earth) {
   est_.mag_reference = m_earth;
+  st_.mag_reference = PlainVec3::of(m_earth);
   mag_ref_norm_ = m_earth.norm();
   if (mag_ref_norm_ > 0.0) {
     mag_ref_dip_ = dip_of(m_earth);
@@ -132,58 +160,58 @@ void AttitudeFilter::set_mag_reference(const Vec3& m_earth) {
 // that the tilt-compensated field points to magnetic north (+ declination), then
 // take that field as M_E.
 void AttitudeFilter::learn_mag_reference(const ImuSample& s) {
-  AttitudeState x = ukf_.state();
+  AttitudeState x = st_.ukf.estimate();
   const Vec3 m_earth = body_to_earth(x.q) * s.mag;
   const double turn = wrap_pi(config_.declination - heading_of(m_earth));
   x.q = (Quat(Eigen::AngleAxisd(turn, Vec3::UnitZ())) * x.q).normalized();
-  ukf_.set_state(x);
+  st_.ukf.set_estimate(x);
   set_mag_reference(body_to_earth(x.q) * s.mag);
-  mag_learned_ = true;
-  mag_disturbed_s_ = 0.0;
+  st_.mag_learned = true;
+  st_.mag_disturbed_s = 0.0;
 }
 
 bool AttitudeFilter::predict(const ImuSample& s) {
   pending_ = 0;
-  if (!est_.initialized) {
+  if (!st_.initialized) {
     initialise(s, false);
     return false;
   }
   if (!s.gyro.allFinite()) {  // a corrupted sample must not poison the state
-    ++counters_.bad_samples;
+    ++st_.events.bad_samples;
     return false;
   }
-  const double dt = ns_to_seconds(s.t_ns - last_t_ns_);
+  const double dt = ns_to_seconds(s.t_ns - st_.last_t_ns);
   if (dt <= 0.0) {
-    ++counters_.out_of_order;
+    ++st_.events.out_of_order;
     return false;
   }
   if (dt > config_.max_sample_gap) {
-    ++counters_.gaps;
+    ++st_.events.gaps;
     initialise(s, true);
     return false;
   }
   dt_ = dt;
   const Vec3 omega = s.gyro;
-  const GyroProcess process(ukf_.state(), omega, dt, exp_neg(dt / config_.gyro_bias_time_constant));
+  const GyroProcess process(st_.ukf.estimate(), omega, dt,
+                            exp_neg(dt / config_.gyro_bias_time_constant));
   AttitudeUkf::Cov Q = AttitudeUkf::Cov::Zero();
-  Q.topLeftCorner<3, 3>().diagonal().setConstant(config_.gyro_noise_density *
-                                                 config_.gyro_noise_density * dt);
-  Q.bottomRightCorner<3, 3>().diagonal().setConstant(config_.gyro_bias_random_walk *
-                                                     config_.gyro_bias_random_walk * dt);
-  ukf_.predict_local(process.centre(), process, Q);
-  {
-    AttitudeState x = ukf_.state();  // keep |q| = 1 against rounding drift over hours
-    x.q = unit(x.q);
-    ukf_.set_state(x);
-  }
-  strapdown_ = unit(strapdown_ * quat_exp((omega - ukf_.state().b) * dt));
-  last_t_ns_ = s.t_ns;
-  last_gyro_ = s.gyro;
-  prior_to_body_ = earth_to_body(ukf_.state().q);
-  est_.accel_predicted = prior_to_body_ * gravity_specific_force(config_.gravity);
+  Q.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.gyro_noise_var * dt);
+  Q.bottomRightCorner<3, 3>().diagonal().setConstant(coeffs_.bias_walk_var * dt);
+  ukf_.predict_local(st_.ukf, process.centre(), process, Q);
+  // In place, on the stored numbers: the step's hot path, where a copy of the state out
+  // and back costs more than this renormalisation.
+  auto q = st_.ukf.x.q.view();
+  q = unit(q);  // keep |q| = 1 against rounding drift over hours
+  const auto b = st_.ukf.x.b.view();
+  auto strapdown = st_.strapdown.view();
+  strapdown = unit(strapdown * quat_exp((omega - b) * dt));
+  st_.last_t_ns = s.t_ns;
+  st_.last_gyro.view() = s.gyro;
+  prior_to_body_ = earth_to_body(q);
+  est_.accel_predicted = prior_to_body_ * coeffs_.gravity_force;
   est_.mag_predicted = prior_to_body_ * est_.mag_reference;
-  const RestVerdict rest = rest_.add(s, config_, rest_window_);
-  if (rest != RestVerdict::kOpen) est_.at_rest = rest == RestVerdict::kStill;
+  const RestVerdict rest = st_.rest.add(s, coeffs_.rest, rest_window_);
+  if (rest != RestVerdict::kOpen) est_.at_rest = st_.at_rest = rest == RestVerdict::kStill;
   rest_pending_ = rest == RestVerdict::kStill;
   return true;
 }
@@ -195,7 +223,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   est_.accel_noise_scale = est_.mag_noise_scale = 1.0;
   const double g = config_.gravity;
   const double accel_norm = s.accel.norm();
-  if (!s.accel.allFinite() || accel_norm < kMinAccelFraction * g) return;  // gyro-only step
+  if (!s.accel.allFinite() || accel_norm < coeffs_.min_accel) return;  // gyro-only step
 
   const Mat3 R_prior = prior_to_body_.transpose();  // R(x⁻), from predict()
   const Vec3& accel_prior = est_.accel_predicted;   // C_BE(x⁻)·g
@@ -206,25 +234,26 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   Vec3 accel_used = s.accel;
   if (config_.accel_filter_time_constant > 0.0) {
     const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
-    const Mat3 to_strapdown = body_to_earth(strapdown_);
-    accel_lp1_ += k * (to_strapdown * s.accel - accel_lp1_);
-    accel_lp2_ += k * (accel_lp1_ - accel_lp2_);
-    accel_used = to_strapdown.transpose() * accel_lp2_;
+    const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
+    auto lp1 = st_.accel_lp1.view();
+    auto lp2 = st_.accel_lp2.view();
+    lp1 += k * (to_strapdown * s.accel - lp1);
+    lp2 += k * (lp1 - lp2);
+    accel_used = to_strapdown.transpose() * lp2;
   }
   const double accel_dev = std::abs(accel_norm - g) / g;
   const double accel_scale =
       1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
-  const double accel_var =
-      config_.accel_noise_density * config_.accel_noise_density * rate * accel_scale;
+  const double accel_var = coeffs_.accel_noise_var * rate * accel_scale;
   const double used_norm = accel_used.norm();
-  if (used_norm < kMinAccelFraction * g) return;
+  if (used_norm < coeffs_.min_accel) return;
   const Vec3 accel_dir = accel_used * (g / used_norm);
 
   // Magnetometer: decide whether this sample may be fused.
   double mag_var = 0.0;
   double heading_error = 0.0;
   if (s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0) {
-    if (!mag_learned_) {
+    if (!st_.mag_learned) {
       learn_mag_reference(s);
       est_.mag_use = MagUse::kLearned;
     } else {
@@ -235,20 +264,20 @@ void AttitudeFilter::innovation(const ImuSample& s) {
           std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
       const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
       if (disturbed) {
-        mag_disturbed_s_ += dt_;
+        st_.mag_disturbed_s += dt_;
         est_.mag_use = MagUse::kRejected;
-        ++counters_.mag_rejected;
-        if (config_.mag_relearn_after > 0.0 && mag_disturbed_s_ >= config_.mag_relearn_after) {
+        ++st_.events.mag_rejected;
+        if (config_.mag_relearn_after > 0.0 && st_.mag_disturbed_s >= config_.mag_relearn_after) {
           // A field that has stayed away from M_E this long is the new normal
           // (another site, a changed airframe): adopt it at the current heading.
           set_mag_reference(m_earth);
           norm_dev = dip_dev = 0.0;
-          mag_disturbed_s_ = 0.0;
+          st_.mag_disturbed_s = 0.0;
           est_.mag_use = MagUse::kRelearned;
-          ++counters_.mag_relearned;
+          ++st_.events.mag_relearned;
         }
       } else {
-        mag_disturbed_s_ = 0.0;
+        st_.mag_disturbed_s = 0.0;
         est_.mag_use = MagUse::kFused;
       }
       if (est_.mag_use == MagUse::kFused || est_.mag_use == MagUse::kRelearned) {
@@ -256,8 +285,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
                      kd = dip_dev / config_.mag_dip_tolerance;
         const double mag_scale = 1.0 + kn * kn + kd * kd;
         // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
-        mag_var = config_.mag_noise_density * config_.mag_noise_density * rate * mag_scale /
-                  (mag_ref_cos_dip_ * mag_ref_cos_dip_);
+        mag_var = coeffs_.mag_noise_var * rate * mag_scale / (mag_ref_cos_dip_ * mag_ref_cos_dip_);
         // ψ_ref − ψ_m as the signed angle from the measured to the reference horizontal field.
         const Vec3& ref = est_.mag_reference;
         heading_error = std::atan2(m_earth.x() * ref.y() - m_earth.y() * ref.x(),
@@ -286,7 +314,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     y << accel_dir, heading_error;
     MatRC<4, 4> R = MatRC<4, 4>::Zero();
     R.diagonal() << accel_var, accel_var, accel_var, mag_var;
-    inn4_ = ukf_.innovation_local<4>(h, y, R, residual);
+    inn4_ = ukf_.innovation_local<4>(st_.ukf, h, y, R, residual);
     // The accelerometer's own NIS: S's leading 3×3 block has the leading block of S's
     // factor as its factor, so the first three components of L⁻¹ν are that block's
     // whitened residual; only when S failed to factorise is the block factorised alone.
@@ -302,7 +330,7 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
     const double fm = gate_factor(est_.heading_nis, config_.mag_gate);
     if (fa > 1.0 || fm > 1.0) {
-      if (fa > 1.0) ++counters_.accel_gated;
+      if (fa > 1.0) ++st_.events.accel_gated;
       R.diagonal() << fa * accel_var, fa * accel_var, fa * accel_var, fm * mag_var;
       inn4_.set_noise(R);
     }
@@ -312,11 +340,11 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   } else {
     auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, d.head<3>()); };
     const Mat3 R = Mat3::Identity() * accel_var;
-    inn3_ = ukf_.innovation_local<3>(h, accel_dir, R);
+    inn3_ = ukf_.innovation_local<3>(st_.ukf, h, accel_dir, R);
     est_.accel_nis = inn3_.nis;
     const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
     if (fa > 1.0) {
-      ++counters_.accel_gated;
+      ++st_.events.accel_gated;
       inn3_.set_noise(R * fa);
     }
     est_.accel_noise_scale = accel_scale * fa;
@@ -325,8 +353,8 @@ void AttitudeFilter::innovation(const ImuSample& s) {
 }
 
 void AttitudeFilter::update() {
-  if (pending_ == 4) ukf_.update(inn4_);
-  if (pending_ == 3) ukf_.update(inn3_);
+  if (pending_ == 4) ukf_.update(st_.ukf, inn4_);
+  if (pending_ == 3) ukf_.update(st_.ukf, inn3_);
   pending_ = 0;
   if (rest_pending_) zero_rate_update();
   finish();
@@ -340,33 +368,34 @@ void AttitudeFilter::update() {
 // at most rest_max_rate of it, and the magnetometer's heading then pulls it out again.
 void AttitudeFilter::zero_rate_update() {
   rest_pending_ = false;
-  const Vec3 b = ukf_.state().b;
+  const Vec3 b = st_.ukf.estimate().b;
   auto h = [&](const VecM<6>& d) { return Vec3(b + d.tail<3>()); };
   Mat3 R = Mat3::Zero();
-  R.diagonal() = rest_window_.gyro_mean_var.array() + config_.rest_max_rate * config_.rest_max_rate;
-  inn3_ = ukf_.innovation_local<3>(h, rest_window_.gyro_mean, R);
-  if (!ukf_.update(inn3_)) return;
-  ++counters_.rest_updates;
+  R.diagonal() = rest_window_.gyro_mean_var.array() + coeffs_.rest_rate_var;
+  inn3_ = ukf_.innovation_local<3>(st_.ukf, h, rest_window_.gyro_mean, R);
+  if (!ukf_.update(st_.ukf, inn3_)) return;
+  ++st_.events.rest_updates;
   // At rest the specific force is gravity: a prefilter left behind by more than a still
   // window allows (the lag 2τ·δb of a wrong bias, at start-up) restarts from the window's
   // mean; one that agrees keeps its state, which a slow start of motion late in the window
   // would otherwise corrupt.
   if (config_.accel_filter_time_constant > 0.0) {
-    const Mat3 to_strapdown = body_to_earth(strapdown_);
-    const Vec3 filtered = to_strapdown.transpose() * accel_lp2_;
+    const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
+    const Vec3 filtered = to_strapdown.transpose() * st_.accel_lp2.view();
     const Vec3& mean = rest_window_.accel_mean;
     if (angle_between(filtered, mean) > rest_window_.accel_turn)
-      accel_lp1_ = accel_lp2_ = to_strapdown * mean;
+      st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(to_strapdown * mean);
   }
 }
 
 void AttitudeFilter::finish() {
-  const AttitudeState& x = ukf_.state();
-  est_.t_ns = last_t_ns_;
-  est_.q = canonical(x.q);
-  est_.bias = x.b;
-  est_.rate = last_gyro_ - x.b;
-  est_.attitude_sigma = std::sqrt(ukf_.covariance().topLeftCorner<3, 3>().trace());
+  const auto b = st_.ukf.x.b.view();
+  est_.t_ns = st_.last_t_ns;
+  est_.q = canonical(st_.ukf.x.q.view());
+  est_.bias = b;
+  est_.rate = st_.last_gyro.view() - b;
+  est_.attitude_sigma = std::sqrt(st_.ukf.covariance().topLeftCorner<3, 3>().trace());
+  copy_published(est_, st_.published);
 }
 
 const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s) {

@@ -98,7 +98,7 @@ int run(ftimu::cli::Args& args) {
       ftimu::ImuSample s = stream[i];
       s.t_ns += offset;
       predicting.predict(s);
-      sink += predicting.ukf().state().q.w();
+      sink += predicting.state().ukf.x.q.view().w();
     }
   });
   std::printf("attitude UKF, median of %d batches of %zu steps:\n", batches, steps);

@@ -31,10 +31,17 @@
 //   fused as a measurement of the bias, σ² = its sampling variance + rest_max_rate², and
 //   the accelerometer prefilter restarts from the window's mean (at rest the specific
 //   force is gravity, so the lag a wrong bias put into it is dropped, not waited out).
+//
+// Parameters, coefficients and state are kept apart (as VQF does): the configuration;
+// what follows from it alone (attitude_filter_coefficients.hpp, and the UKF's weights);
+// and everything that evolves (attitude_filter_state.hpp), which can be taken out and
+// restored whole, so that a restarted daemon goes on where it stopped.
 #pragma once
 
 #include <cstdint>
 
+#include "ftimu/core/attitude_filter_coefficients.hpp"
+#include "ftimu/core/attitude_filter_state.hpp"
 #include "ftimu/core/attitude_model.hpp"
 #include "ftimu/core/filter_config.hpp"
 #include "ftimu/core/imu_sample.hpp"
@@ -44,15 +51,6 @@
 namespace ftimu {
 
 using AttitudeUkf = UnscentedKalmanFilter<AttitudeManifold>;
-
-// Why the magnetometer sample of a step was or was not fused.
-enum class MagUse : std::uint8_t {
-  kAbsent,     // no new magnetometer sample in this row
-  kFused,      // fused (possibly with reduced trust)
-  kRejected,   // norm or dip too far from M_E: not fused
-  kRelearned,  // the reference M_E was replaced by the current field, then fused
-  kLearned,    // first magnetometer sample: heading aligned and M_E learned
-};
 
 // Everything one step yields. The predicted outputs and innovations are those
 // of the a-priori state: what a fault monitor compares against (eqs. 30-35).
@@ -80,26 +78,22 @@ struct AttitudeEstimate {
   Vec3 euler() const { return euler_zyx(q); }
 };
 
-// Counters over the filter's life (cumulative, never reset by re-initialisation).
-struct AttitudeFilterCounters {
-  std::uint32_t initialisations = 0;  // first start and every re-initialisation
-  std::uint32_t gaps = 0;             // sample gaps longer than max_sample_gap
-  std::uint32_t out_of_order = 0;     // samples with t ≤ previous t (dropped)
-  std::uint32_t bad_samples = 0;      // non-finite gyro (dropped)
-  std::uint32_t mag_rejected = 0;
-  std::uint32_t mag_relearned = 0;
-  std::uint32_t accel_gated = 0;   // accelerometer innovations beyond the gate
-  std::uint32_t rest_updates = 0;  // zero-rate updates of the gyro bias (still windows)
-  UkfHealth ukf;
-};
-
 class AttitudeFilter {
  public:
+  using State = AttitudeFilterState;
+
   explicit AttitudeFilter(const FilterConfig& config = {});
 
   // New tunings take effect from the next step; the state is kept.
   void set_config(const FilterConfig& config);
   const FilterConfig& config() const { return config_; }
+
+  // The whole evolving state, complete between steps (not between predict() and
+  // update()). set_state() takes one over, from this filter or another with the same
+  // configuration, and the filter then steps on exactly as the one it was taken from;
+  // a state that is_valid() refuses changes nothing and returns false.
+  const State& state() const { return st_; }
+  bool set_state(const State& s);
 
   // One sample: predict to its time with the gyro, then fuse accelerometer and
   // magnetometer. Initialises on the first sample and after a long gap.
@@ -114,9 +108,8 @@ class AttitudeFilter {
   void update();
 
   const AttitudeEstimate& estimate() const { return est_; }
-  const AttitudeFilterCounters& counters() const;
-  const AttitudeUkf& ukf() const { return ukf_; }
-  bool initialized() const { return est_.initialized; }
+  AttitudeFilterCounters counters() const { return {st_.events, st_.ukf.health}; }
+  bool initialized() const { return st_.initialized; }
 
   // Start from a known state (tests, hot restarts).
   void reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference);
@@ -125,33 +118,28 @@ class AttitudeFilter {
   void initialise(const ImuSample& s, bool keep_bias);
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
-  void finish();                                // fills the a-posteriori fields of est_
-  void zero_rate_update();                      // fuses rest_window_: true rate = 0
+  void finish();  // fills the a-posteriori fields of est_ and records est_ in st_.published
+  void zero_rate_update();  // fuses rest_window_: true rate = 0
 
-  FilterConfig config_;
-  AttitudeUkf ukf_;
-  AttitudeEstimate est_;
-  mutable AttitudeFilterCounters counters_;
-  std::int64_t last_t_ns_ = 0;
-  Vec3 last_gyro_ = Vec3::Zero();
-  double dt_ = 0.0;
-  double mag_disturbed_s_ = 0.0;
-  Mat3 prior_to_body_ = Mat3::Identity();  // C_BE(x⁻) of the last predict(), for innovation()
-  Quat strapdown_ = Quat::Identity();      // q_g: gyro-only attitude, frame of the accel prefilter
-  Vec3 accel_lp1_ = Vec3::Zero();          // prefilter stages, in q_g's frame, m/s²
-  Vec3 accel_lp2_ = Vec3::Zero();          // how long the field has been rejected without a break
-  bool mag_learned_ = false;
+  FilterConfig config_;                // parameters
+  AttitudeFilterCoefficients coeffs_;  // derived from config_
+  AttitudeUkf ukf_;                    // the UKF's weights (from config_) and scratch
+  State st_;
+  AttitudeEstimate est_;  // the last step's output
+
+  // Figures of st_.mag_reference, kept with it (set_mag_reference) and rebuilt from it by
+  // set_state(); only read while a reference is learned.
   double mag_ref_norm_ = 1.0;  // |M_E|
   double mag_ref_dip_ = 0.0;   // dip of M_E, rad
   double mag_ref_cos_dip_ = 1.0;
 
-  // The pending innovation between innovation() and update().
+  // Within one step, from predict() to update().
+  double dt_ = 0.0;
+  Mat3 prior_to_body_ = Mat3::Identity();  // C_BE(x⁻) of predict(), for innovation()
   Innovation<6, 4> inn4_;
   Innovation<6, 3> inn3_;
-  int pending_ = 0;  // 0 none, 3 accelerometer only, 4 accelerometer + heading
-
-  RestDetector rest_;
-  RestWindow rest_window_;  // the still window closed by the last predict()
+  int pending_ = 0;         // innovation pending: 0 none, 3 accelerometer, 4 + heading
+  RestWindow rest_window_;  // the still window closed by predict()
   bool rest_pending_ = false;
 };
 

@@ -3,6 +3,7 @@
 // at the estimate: every sigma point is x ⊞ δ, and both models take δ directly.
 #pragma once
 
+#include "ftimu/core/plain_matrix.hpp"
 #include "ftimu/core/rotation.hpp"
 #include "ftimu/core/ukf.hpp"
 
@@ -13,6 +14,13 @@ struct AttitudeState {
   Vec3 b = Vec3::Zero();      // gyro bias, rad/s (measured = true + b)
 };
 
+// The same as the UKF keeps it between steps: plain numbers, so that the filter's state
+// is trivially copyable (plain_matrix.hpp).
+struct StoredAttitudeState {
+  PlainQuat q;
+  PlainVec3 b;
+};
+
 // ⊞ and ⊟ use the Gibbs (Rodrigues-parameter) chart δθ = 2·vec(r)/w(r): an exact
 // inverse pair, equal to the rotation vector to first order (2·tan(θ/2) = θ +
 // θ³/12), and free of transcendental functions — the UKF evaluates them 50 times
@@ -20,7 +28,15 @@ struct AttitudeState {
 // Physics (the gyro integration) keeps the exact exponential map.
 struct AttitudeManifold {
   using State = AttitudeState;
+  using Stored = StoredAttitudeState;
   static constexpr int kDim = 6;
+  static State load(const Stored& s) { return {Quat(s.q.view()), Vec3(s.b.view())}; }
+  // In place: the UKF stores every estimate it computes, and a temporary Stored would be
+  // filled twice (its defaults, then the numbers).
+  static void store(const State& x, Stored& out) {
+    out.q.view() = x.q;
+    out.b.view() = x.b;
+  }
   static Quat chart_exp(const Vec3& d) {
     const double k = 1.0 / std::sqrt(1.0 + 0.25 * d.squaredNorm());
     return Quat(k, 0.5 * k * d.x(), 0.5 * k * d.y(), 0.5 * k * d.z());

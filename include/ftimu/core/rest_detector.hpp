@@ -20,13 +20,16 @@
 // A rotation slower than `rest_max_rate` may still pass, so that is the σ the filter
 // gives the measurement "true rate = 0" (attitude_filter.cpp).
 //
-// Pure and allocation-free: sums of fixed-size vectors, time as an argument.
+// Pure and allocation-free: sums of fixed-size vectors, time as an argument. Its
+// members are plain numbers, so the detector is trivially copyable and sits whole in the
+// attitude filter's saved state (attitude_filter_state.hpp).
 #pragma once
 
 #include <cstdint>
 
 #include "ftimu/core/filter_config.hpp"
 #include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/plain_matrix.hpp"
 
 namespace ftimu {
 
@@ -38,6 +41,16 @@ struct RestWindow {
   double accel_turn = 0.0;            // rad: how far a still direction may be from the mean
 };
 
+// The configuration's figures the test compares against, derived once per configuration.
+struct RestThresholds {
+  explicit RestThresholds(const FilterConfig& config);
+  bool enabled;            // rest_window > 0
+  std::int64_t window_ns;  // rest_window
+  double gyro_var_limit;   // rest_gyro_std²
+  double accel_var_limit;  // rest_accel_std²
+  double turn;             // rest_max_rate·rest_window: rotation allowed between windows
+};
+
 enum class RestVerdict : std::uint8_t {
   kOpen,    // the window goes on
   kMoving,  // the sample closed a window that is not still
@@ -47,32 +60,35 @@ enum class RestVerdict : std::uint8_t {
 class RestDetector {
  public:
   // Adds one sample; says whether it closed a window, and whether that one was still.
-  RestVerdict add(const ImuSample& s, const FilterConfig& config, RestWindow& out);
+  RestVerdict add(const ImuSample& s, const RestThresholds& limits, RestWindow& out);
   // Forget everything (re-initialisation, reset of the filter).
   void reset();
+  // Finite sums and non-negative counts: what a restored copy must hold.
+  bool valid() const;
 
  private:
   // Sums of one vector over a window, shifted by its first value so that the variance
   // keeps its digits when the mean is large against the spread (accelerometer: 9.8 vs 0.02).
   struct Moments {
     int n = 0;
-    Vec3 shift = Vec3::Zero();
-    Vec3 sum = Vec3::Zero();
-    Vec3 sum_sq = Vec3::Zero();
+    PlainVec3 shift;
+    PlainVec3 sum;
+    PlainVec3 sum_sq;
     void add(const Vec3& v);
-    Vec3 mean() const { return shift + sum / n; }
+    Vec3 mean() const { return shift.view() + sum.view() / n; }
     Vec3 variance() const;  // per axis, population
+    bool valid() const;
   };
   struct Summary {  // one closed window
     bool quiet = false;
-    Vec3 accel_dir = Vec3::Zero();
+    PlainVec3 accel_dir;
     double accel_noise = 0.0;  // rad: σ of accel_dir from the sample noise
     bool has_mag = false;
-    Vec3 mag_dir = Vec3::Zero();
+    PlainVec3 mag_dir;
     double mag_noise = 0.0;
   };
 
-  bool close(const FilterConfig& config, RestWindow& out);
+  bool close(const RestThresholds& limits, RestWindow& out);
 
   bool started_ = false;
   std::int64_t start_ns_ = 0;

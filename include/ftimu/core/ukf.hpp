@@ -11,6 +11,11 @@
 // Predict (eqs. 14-17), innovation (eqs. 18-21) and update (eqs. 22-23) are
 // separate calls so that a fault monitor can read each innovation, its
 // covariance and NIS before the correction is applied.
+//
+// What evolves (estimate, covariance, rescue counts) is a UkfState the caller owns and
+// passes to each call; the filter object holds only what follows from its configuration
+// (the weights) and per-call scratch. So an owner can save and restore its whole state,
+// the UKF's part included, as one plain struct (attitude_filter_state.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +24,7 @@
 #include <type_traits>
 
 #include "ftimu/core/filter_config.hpp"
+#include "ftimu/core/plain_matrix.hpp"
 
 namespace ftimu {
 
@@ -31,8 +37,8 @@ using MatRC = Eigen::Matrix<double, R, C>;
 // Hand-rolled because at n ≤ 6 Eigen's LLT spends more on its norm estimate and
 // blocking than on the factorisation. False when A is not positive definite or
 // not finite (NaN fails every comparison, so it is caught here too).
-template <int N>
-bool cholesky(const MatRC<N, N>& A, MatRC<N, N>& L) {
+template <int N, class Derived>
+bool cholesky(const Eigen::MatrixBase<Derived>& A, MatRC<N, N>& L) {
   L.setZero();
 #pragma GCC unroll 6
   for (int j = 0; j < N; ++j) {
@@ -122,12 +128,63 @@ struct UkfHealth {
 //   using State = ...;  static constexpr int kDim = N;
 //   static State plus(const State&, const VecM<N>&);          // x ⊞ δ
 //   static VecM<N> minus(const State& a, const State& b);     // a ⊟ b, so b ⊞ (a ⊟ b) = a
+// and optionally, when State is not trivially copyable (Eigen members), a plain form
+// that UkfState keeps instead:
+//   using Stored = ...;  static State load(const Stored&);  static void store(const State&,
+//   Stored&);
+
+// How a UkfState keeps the manifold's state: as the State itself, or as its Stored form.
+template <class Manifold>
+struct StateStorage {
+  using State = typename Manifold::State;
+  using Type = State;
+  static const State& load(const Type& s) { return s; }
+  static void store(const State& x, Type& out) { out = x; }
+};
+template <class Manifold>
+requires requires {
+  typename Manifold::Stored;
+}
+struct StateStorage<Manifold> {
+  using State = typename Manifold::State;
+  using Type = typename Manifold::Stored;
+  static State load(const Type& s) { return Manifold::load(s); }
+  static void store(const State& x, Type& out) { Manifold::store(x, out); }
+};
+
+// What of a UKF evolves from one call to the next. Trivially copyable when the
+// manifold's stored state is.
+template <class Manifold>
+struct UkfState {
+  static constexpr int N = Manifold::kDim;
+  using Storage = StateStorage<Manifold>;
+  using State = typename Manifold::State;
+  using Cov = MatRC<N, N>;
+
+  typename Storage::Type x{};  // the estimate
+  PlainMatrix<N, N> P = PlainMatrix<N, N>::identity();
+  PlainMatrix<N, N> reset_cov = PlainMatrix<N, N>::identity();  // P's fallback, see below
+  UkfHealth health;
+
+  // Eq. 13. `reset_cov` is what P falls back to if it can no longer be factorised.
+  void reset(const State& x0, const Cov& P0) {
+    Storage::store(x0, x);
+    P.view() = P0;
+    reset_cov.view() = P0;
+  }
+  decltype(auto) estimate() const { return Storage::load(x); }
+  // Replace the estimate, keeping P (e.g. a heading alignment about earth z).
+  void set_estimate(const State& x1) { Storage::store(x1, x); }
+  Eigen::Map<const Cov> covariance() const { return P.view(); }
+};
+
 template <class Manifold>
 class UnscentedKalmanFilter {
  public:
   static constexpr int N = Manifold::kDim;
   static constexpr int kSigma = 2 * N + 1;
   using State = typename Manifold::State;
+  using Memory = UkfState<Manifold>;
   using Tangent = VecM<N>;
   using Cov = MatRC<N, N>;
 
@@ -148,28 +205,15 @@ class UnscentedKalmanFilter {
   double mean_weight(int i) const { return wm_(i); }
   double cov_weight(int i) const { return wc_(i); }
 
-  // Eq. 13. `reset_cov` is what P falls back to if it can no longer be factorised.
-  void reset(const State& x, const Cov& P) {
-    x_ = x;
-    P_ = P;
-    reset_cov_ = P;
-  }
-
-  // Replace the estimate, keeping P (e.g. a heading alignment about earth z).
-  void set_state(const State& x) { x_ = x; }
-
-  const State& state() const { return x_; }
-  const Cov& covariance() const { return P_; }
-  const UkfHealth& health() const { return health_; }
-
   // Eqs. 14-17: x⁻ = E[f(X_i)], P⁻ = Σ W_c (X_i ⊟ x⁻)(X_i ⊟ x⁻)ᵀ + Q.
   // f: State(const State&), the process model for this step.
   template <class Process>
-  void predict(Process&& f, const Cov& Q) {
-    const State centre = f(x_);
+  void predict(Memory& s, Process&& f, const Cov& Q) {
+    const State x = s.estimate();
+    const State centre = f(x);
     predict_local(
-        centre, [&](const Tangent& d) { return Manifold::minus(f(Manifold::plus(x_, d)), centre); },
-        Q);
+        s, centre,
+        [&](const Tangent& d) { return Manifold::minus(f(Manifold::plus(x, d)), centre); }, Q);
   }
 
   // The same prediction in the tangent space, the error-state form of USQUE (Crassidis &
@@ -186,8 +230,8 @@ class UnscentedKalmanFilter {
   // 2·W·γ² = 1 (eq. 11): P⁻_tt = a² P_tt and P⁻_ht = a·W·γ Σ_i (d_{+i} − d_{−i}) L_t,iᵀ,
   // so only the head block is summed over the points (half the products of P⁻).
   template <class Deviation>
-  void predict_local(const State& centre, Deviation&& deviation, const Cov& Q) {
-    draw_sigma_points<false>();
+  void predict_local(Memory& s, const State& centre, Deviation&& deviation, const Cov& Q) {
+    draw_sigma_points<false>(s);
     using Process = std::remove_cvref_t<Deviation>;
     constexpr int T = linear_tail<Process>();
     constexpr int H = N - T;
@@ -200,7 +244,6 @@ class UnscentedKalmanFilter {
     const VecM<H> mean = head.lazyProduct(wm_);
     Tangent step = Tangent::Zero();
     step.template head<H>() = mean;
-    x_ = Manifold::plus(centre, step);
     head.colwise() -= mean;
     Cov P;
     P.template topLeftCorner<H, H>() = weighted_gram<H, kSigma>(head, wc_(0), wc_(1));
@@ -213,40 +256,45 @@ class UnscentedKalmanFilter {
       cross *= a * wc_(1);
       P.template topRightCorner<H, T>() = cross;
       P.template bottomLeftCorner<T, H>() = cross.transpose();
-      P.template bottomRightCorner<T, T>() = (a * a) * P_.template bottomRightCorner<T, T>();
+      P.template bottomRightCorner<T, T>() =
+          (a * a) * s.P.view().template bottomRightCorner<T, T>();
     }
-    P_ = P + Q;  // exactly symmetric: the blocks mirror each other, P_ and Q are symmetric
+    s.P.view() = P + Q;  // exactly symmetric: the blocks mirror each other, P and Q are symmetric
+    // Last: a store through `s` may, for all the compiler knows, alias this filter's own
+    // arrays, which would then be reloaded.
+    s.set_estimate(Manifold::plus(centre, step));
   }
 
   // Eqs. 18-21 for a measurement y = h(x) + v, v ~ N(0, R). Sigma points are
   // redrawn from P⁻ (eq. 18). `residual(y, y_i)` is y ⊟ y_i for the measurement
   // space (plain subtraction for vectors, wrapped difference for angles).
   template <int M, class Measure, class Residual>
-  Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
+  Innovation<N, M> innovation(Memory& s, Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
-    draw_sigma_points<true>();
+    draw_sigma_points<true>(s);
     return innovation_at<M>([&](int i) -> VecM<M> { return h(sigma_[i]); }, y, R, residual);
   }
 
   template <int M, class Measure>
-  Innovation<N, M> innovation(Measure&& h, const VecM<M>& y, const MatRC<M, M>& R) {
-    return innovation<M>(h, y, R, minus_vector<M>);
+  Innovation<N, M> innovation(Memory& s, Measure&& h, const VecM<M>& y, const MatRC<M, M>& R) {
+    return innovation<M>(s, h, y, R, minus_vector<M>);
   }
 
   // The same with the measurement written as a function of the sigma offset,
   // h_local(δ) = h(x⁻ ⊞ δ): a caller that has h(x⁻)'s parts at hand (a rotation of a
   // predicted vector, the yaw of δ itself) then never forms the points on the manifold.
   template <int M, class Measure, class Residual>
-  Innovation<N, M> innovation_local(Measure&& h_local, const VecM<M>& y, const MatRC<M, M>& R,
-                                    Residual&& residual) {
-    draw_sigma_points<false>();
+  Innovation<N, M> innovation_local(Memory& s, Measure&& h_local, const VecM<M>& y,
+                                    const MatRC<M, M>& R, Residual&& residual) {
+    draw_sigma_points<false>(s);
     return innovation_at<M>([&](int i) -> VecM<M> { return h_local(Tangent(dev_.col(i))); }, y, R,
                             residual);
   }
 
   template <int M, class Measure>
-  Innovation<N, M> innovation_local(Measure&& h_local, const VecM<M>& y, const MatRC<M, M>& R) {
-    return innovation_local<M>(h_local, y, R, minus_vector<M>);
+  Innovation<N, M> innovation_local(Memory& s, Measure&& h_local, const VecM<M>& y,
+                                    const MatRC<M, M>& R) {
+    return innovation_local<M>(s, h_local, y, R, minus_vector<M>);
   }
 
   // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ. With S = L Lᵀ and
@@ -254,18 +302,19 @@ class UnscentedKalmanFilter {
   // substitution, no gain matrix, and P⁺ symmetric by construction (its lower
   // triangle, mirrored). Returns false (and changes nothing) for an invalid innovation.
   template <int M>
-  bool update(const Innovation<N, M>& inn) {
+  static bool update(Memory& s, const Innovation<N, M>& inn) {
     if (!inn.valid) {
-      ++health_.rejected_updates;
+      ++s.health.rejected_updates;
       return false;
     }
     const MatRC<M, N> Y = forward_substitute<M, N>(inn.S_chol, inn.cross.transpose());
-    x_ = Manifold::plus(x_, Y.transpose() * inn.whitened);
+    s.set_estimate(Manifold::plus(s.estimate(), Y.transpose() * inn.whitened));
+    auto P = s.P.view();
     for (int j = 0; j < N; ++j) {
       for (int i = j; i < N; ++i) {
-        const double p = P_(i, j) - Y.col(i).dot(Y.col(j));
-        P_(i, j) = p;
-        P_(j, i) = p;
+        const double p = P(i, j) - Y.col(i).dot(Y.col(j));
+        P(i, j) = p;
+        P(j, i) = p;
       }
     }
     return true;
@@ -316,19 +365,19 @@ class UnscentedKalmanFilter {
   // A factorisation failure never produces NaN: symmetrise and add jitter, and as a
   // last resort fall back to the reset covariance; each rescue is counted.
   template <bool kStates>
-  void draw_sigma_points() {
+  void draw_sigma_points(Memory& s) {
     Cov L;
-    if (!cholesky<N>(P_, L)) {
-      ++health_.cholesky_repairs;
-      Cov repaired = 0.5 * (P_ + P_.transpose());
+    if (!cholesky<N>(s.P.view(), L)) {
+      ++s.health.cholesky_repairs;
+      Cov repaired = 0.5 * (s.P.view() + s.P.view().transpose());
       const double scale = std::max(repaired.diagonal().cwiseAbs().maxCoeff(), 1e-12);
       repaired.diagonal().array() += 1e-9 * scale;
       if (!repaired.allFinite() || !cholesky<N>(repaired, L)) {
-        ++health_.covariance_resets;
-        repaired = reset_cov_;
+        ++s.health.covariance_resets;
+        repaired = s.reset_cov.view();
         cholesky<N>(repaired, L);
       }
-      P_ = repaired;
+      s.P.view() = repaired;
     }
     dev_.col(0).setZero();
     for (int i = 0; i < N; ++i) {
@@ -337,20 +386,19 @@ class UnscentedKalmanFilter {
       dev_.col(1 + N + i) = -d;
     }
     if constexpr (kStates) {
-      sigma_[0] = x_;
-      for (int i = 1; i < kSigma; ++i) sigma_[i] = Manifold::plus(x_, Tangent(dev_.col(i)));
+      const State x = s.estimate();
+      sigma_[0] = x;
+      for (int i = 1; i < kSigma; ++i) sigma_[i] = Manifold::plus(x, Tangent(dev_.col(i)));
     }
   }
 
-  State x_{};
-  Cov P_ = Cov::Identity();
-  Cov reset_cov_ = Cov::Identity();
+  // The weights, from the configuration.
   double gamma_ = 1.0;
   VecM<kSigma> wm_ = VecM<kSigma>::Zero();  // mean weights W_m
   VecM<kSigma> wc_ = VecM<kSigma>::Zero();  // covariance weights W_c
-  State sigma_[kSigma]{};                   // X_i, drawn only for a measurement of the state itself
+  // Scratch of one call: each call that reads the sigma points draws them first.
+  State sigma_[kSigma]{};  // X_i, drawn only for a measurement of the state itself
   MatRC<N, kSigma> dev_ = MatRC<N, kSigma>::Zero();  // δ_i = X_i ⊟ x (after predict: centred on x⁻)
-  UkfHealth health_;
 };
 
 }  // namespace ftimu
