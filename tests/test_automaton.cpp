@@ -3,6 +3,7 @@
 // (eqs. 24-35) and of the link automaton, and the fdir configuration.
 #include <catch2/catch.hpp>
 
+#include "ftimu/core/setting_diff.hpp"
 #include "ftimu/io/config_loader.hpp"
 #include "voter_harness.hpp"
 
@@ -394,45 +395,19 @@ TEST_CASE("automaton link: missed samples, stall, re-admission", "[automaton]") 
 }
 
 TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton][config]") {
+  // Key by key from the rows (core/setting.hpp): a field without a row cannot exist.
   const Config c = io::load_config(std::string(FTIMU_SOURCE_DIR) + "/config/ftimu.yaml");
-  const FdirConfig d;
-  auto same = [](const SensorFdirConfig& a, const SensorFdirConfig& b) {
-    return a.alert_threshold == b.alert_threshold && a.alert_window == b.alert_window &&
-           a.clear_threshold == b.clear_threshold && a.clear_window == b.clear_window &&
-           a.fault_threshold == b.fault_threshold && a.fault_window == b.fault_window &&
-           a.recover_threshold == b.recover_threshold && a.probation == b.probation &&
-           a.stuck_window == b.stuck_window && a.relative_threshold == b.relative_threshold;
-  };
-  CHECK(same(c.fdir.accel, d.accel));
-  CHECK(same(c.fdir.gyro, d.gyro));
-  CHECK(same(c.fdir.mag, d.mag));
-  CHECK(c.fdir.mag.norm_fault_threshold == d.mag.norm_fault_threshold);
-  CHECK(c.fdir.mag.norm_fault_window == d.mag.norm_fault_window);
-  CHECK(c.fdir.mag.norm_recover_threshold == d.mag.norm_recover_threshold);
-  CHECK(c.fdir.startup_time == d.startup_time);
-  CHECK(c.fdir.undecidable_after == d.undecidable_after);
-  CHECK(c.fdir.undecidable_retry == d.undecidable_retry);
-  CHECK(c.fdir.residual_time_constant == d.residual_time_constant);
-  CHECK(c.fdir.offset_time_constant == d.offset_time_constant);
-  CHECK(c.fdir.bias_time_constant == d.bias_time_constant);
-  CHECK(c.fdir.spread == d.spread);
-  CHECK(c.fdir.link.timeout == d.link.timeout);
-  CHECK(c.fdir.link.missed_fraction == d.link.missed_fraction);
-  CHECK(c.fdir.link.window == d.link.window);
-  CHECK(c.fdir.link.probation == d.link.probation);
-  CHECK(c.fdir.triplex.accel_threshold == d.triplex.accel_threshold);
-  CHECK(c.fdir.triplex.gyro_threshold == d.triplex.gyro_threshold);
-  CHECK(c.fdir.triplex.mag_threshold == d.triplex.mag_threshold);
-  CHECK(c.fdir.triplex.persistence == d.triplex.persistence);
-  CHECK(c.fdir.output.blend_time_constant == d.output.blend_time_constant);
-  CHECK(c.fdir.output.alignment_time_constant == d.output.alignment_time_constant);
-  CHECK(c.fdir.output.readmit_attitude == d.output.readmit_attitude);
-  CHECK(c.fdir.output.max_step == d.output.max_step);
-  CHECK(c.pairing.tolerance_periods == PairingConfig{}.tolerance_periods);
-  CHECK(c.pairing.max_wait_periods == PairingConfig{}.max_wait_periods);
-  // Trip-wire: a new field changes the size; bind, document, validate and check it.
-  CHECK(sizeof(FdirConfig) == 54 * sizeof(double));
-  CHECK(validate(d).empty());
+  const Config d;
+  std::string differing;
+  for (const SettingChange& k : setting_changes(c, d)) differing += k.key + " ";
+  CHECK(differing == "");
+  CHECK(c.fdir == d.fdir);
+  CHECK(c.pairing == d.pairing);
+  CHECK(validate(d.fdir).empty());
+  // The three automata start from their own rows, not from SensorFdirConfig's zeros.
+  CHECK(d.fdir.accel.alert_threshold == 0.6);
+  CHECK(d.fdir.gyro.fault_threshold == 0.03);
+  CHECK(d.fdir.mag.norm_fault_threshold == 0.12);
 }
 
 TEST_CASE("fdir config: ranges and hysteresis are enforced with key paths", "[automaton][config]") {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <string>
 
+#include "ftimu/core/setting_diff.hpp"
 #include "ftimu/io/config_loader.hpp"
 
 using namespace ftimu::io;
@@ -27,36 +28,13 @@ std::string error_text(const std::string& text) {
 }  // namespace
 
 TEST_CASE("config loader: the shipped file holds exactly the struct defaults", "[config_loader]") {
+  // Every row of every section (core/setting.hpp), compared key by key.
   const Config loaded = load_config(kShipped);
-  const FilterConfig d;
-  const FilterConfig& f = loaded.filter;
-  CHECK(f.unscented.alpha == d.unscented.alpha);
-  CHECK(f.unscented.beta == d.unscented.beta);
-  CHECK(f.unscented.kappa == d.unscented.kappa);
-  CHECK(f.gyro_noise_density == d.gyro_noise_density);
-  CHECK(f.gyro_bias_random_walk == d.gyro_bias_random_walk);
-  CHECK(f.gyro_bias_time_constant == d.gyro_bias_time_constant);
-  CHECK(f.accel_filter_time_constant == d.accel_filter_time_constant);
-  CHECK(f.accel_noise_density == d.accel_noise_density);
-  CHECK(f.accel_norm_tolerance == d.accel_norm_tolerance);
-  CHECK(f.accel_gate == d.accel_gate);
-  CHECK(f.mag_noise_density == d.mag_noise_density);
-  CHECK(f.mag_norm_tolerance == d.mag_norm_tolerance);
-  CHECK(f.mag_dip_tolerance == d.mag_dip_tolerance);
-  CHECK(f.mag_reject_norm == d.mag_reject_norm);
-  CHECK(f.mag_reject_dip == d.mag_reject_dip);
-  CHECK(f.mag_gate == d.mag_gate);
-  CHECK(f.mag_relearn_after == d.mag_relearn_after);
-  CHECK(f.declination == d.declination);
-  CHECK(f.initial_tilt_sigma == d.initial_tilt_sigma);
-  CHECK(f.initial_heading_sigma == d.initial_heading_sigma);
-  CHECK(f.initial_bias_sigma == d.initial_bias_sigma);
-  CHECK(f.max_sample_gap == d.max_sample_gap);
-  CHECK(f.rest_window == d.rest_window);
-  CHECK(f.rest_gyro_std == d.rest_gyro_std);
-  CHECK(f.rest_accel_std == d.rest_accel_std);
-  CHECK(f.rest_max_rate == d.rest_max_rate);
-  CHECK(f.gravity == d.gravity);
+  std::string differing;
+  for (const ftimu::SettingChange& c : ftimu::setting_changes(loaded, Config{}))
+    differing += c.key + " ";
+  CHECK(differing == "");
+  CHECK(loaded == Config{});
 }
 
 TEST_CASE("config loader: the shipped file lists every key the loader binds", "[config_loader]") {
@@ -67,13 +45,6 @@ TEST_CASE("config loader: the shipped file lists every key the loader binds", "[
   binder.root([&](MapBinder& root) { bind(root, config); });
   CHECK(diagnostics.empty());
   CHECK(binder.absent_keys() == std::vector<std::string>{});
-}
-
-TEST_CASE("config loader: FilterConfig has the fields the loader binds", "[config_loader]") {
-  // Trip-wire: 27 doubles are bound (and checked above). A new field changes the size;
-  // then bind it in config_loader.cpp, document it in config/ftimu.yaml, validate it,
-  // add it to the defaults test above, and update this count.
-  CHECK(sizeof(FilterConfig) == 27 * sizeof(double));
 }
 
 TEST_CASE("config loader: an empty file is all defaults", "[config_loader]") {
@@ -95,7 +66,8 @@ TEST_CASE("config loader: errors name file, line, column and filter key path", "
   CHECK(error_text("filter:\n  gravity: \"9.8\"\n") ==
         "c.yaml:2:12: filter.gravity: expected number, got string \"9.8\"");
   CHECK(error_text("filter:\n  mag_reject_norm: 0.01\n  max_sample_gap: -1\n  gravity: 1\n") ==
-        "c.yaml:2:20: filter.mag_reject_norm: must exceed mag_norm_tolerance (0.05), got 0.01\n"
+        "c.yaml:2:20: filter.mag_reject_norm: must exceed filter.mag_norm_tolerance (0.05), got "
+        "0.01\n"
         "c.yaml:3:19: filter.max_sample_gap: must be > 0 and finite, got -1\n"
         "c.yaml:4:12: filter.gravity: must be in [9.7, 9.9] m/s^2, got 1");
   CHECK(error_text("filter: [1, 2]\n") == "c.yaml:1:9: filter: expected mapping, got sequence");

@@ -3,6 +3,7 @@
 // name file, line and key as everywhere else.
 #include <catch2/catch.hpp>
 
+#include "ftimu/core/setting_diff.hpp"
 #include "ftimu/io/config_loader.hpp"
 
 using namespace ftimu;
@@ -23,46 +24,16 @@ std::string error_text(const std::string& text) {
 
 TEST_CASE("daemon config: the shipped ftimud.yaml loads and its values are the defaults",
           "[daemon_config]") {
+  // Key by key from the rows: only the devices are set, the rest states the defaults.
   const Config c = load_config(kShipped);
-  const DaemonConfig d;
-  const DaemonConfig& l = c.daemon;
-  CHECK(l.mode == d.mode);
-  REQUIRE(l.devices.size() == 2);
-  for (const DaemonDeviceConfig& dev : l.devices) {
-    const DaemonDeviceConfig def;
+  CHECK(setting_changes(c, Config{}) == std::vector<SettingChange>{{"daemon.devices", false}});
+  REQUIRE(c.daemon.devices.size() == 2);
+  for (const DaemonDeviceConfig& dev : c.daemon.devices) {
     CHECK(dev.path.rfind("/dev/serial/by-id/", 0) == 0);
-    CHECK(dev.protocol == def.protocol);
-    CHECK(dev.baud == def.baud);
-    CHECK(dev.sysid == def.sysid);
-    CHECK(dev.compid == def.compid);
-    CHECK(dev.messages == def.messages);
+    DaemonDeviceConfig def;
+    def.path = dev.path;
+    CHECK(dev == def);
   }
-  REQUIRE(l.outputs.size() == 1);
-  const DaemonEndpointConfig e;
-  CHECK(l.outputs[0].address == e.address);
-  CHECK(l.outputs[0].port == e.port);
-  CHECK(l.outputs[0].multicast_interface == e.multicast_interface);
-  CHECK(l.outputs[0].multicast_ttl == e.multicast_ttl);
-  CHECK(l.outputs[0].multicast_loopback == e.multicast_loopback);
-  CHECK(l.sample_rate == d.sample_rate);
-  CHECK(l.link_timeout == d.link_timeout);
-  CHECK(l.idle_output_period == d.idle_output_period);
-  CHECK(l.reopen_backoff_min == d.reopen_backoff_min);
-  CHECK(l.reopen_backoff_max == d.reopen_backoff_max);
-  CHECK(l.threads == d.threads);
-  CHECK(l.lock_memory == d.lock_memory);
-  CHECK(l.stats_period == d.stats_period);
-  CHECK(l.log_level == d.log_level);
-  CHECK(l.simulate_scenario == d.simulate_scenario);
-  const MavlinkOutputConfig m;
-  CHECK(l.mavlink.enabled == m.enabled);
-  CHECK(l.mavlink.address == m.address);
-  CHECK(l.mavlink.port == m.port);
-  CHECK(l.mavlink.rate == m.rate);
-  CHECK(l.mavlink.heartbeat_rate == m.heartbeat_rate);
-  CHECK(l.mavlink.sysid == m.sysid);
-  CHECK(l.mavlink.compid == m.compid);
-  CHECK(l.mavlink.version == m.version);
 }
 
 TEST_CASE("daemon config: the mavlink section is off by default and its ranges are checked",
@@ -74,17 +45,17 @@ TEST_CASE("daemon config: the mavlink section is off by default and its ranges a
   CHECK(m.version == 2);
   CHECK(error_text("daemon:\n  mavlink:\n    enabled: true\n    rate: 120\n") == "(no error)");
   CHECK(error_text("daemon:\n  mavlink:\n    rate: 0\n    heartbeat_rate: 20\n") ==
-        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000], got 0\n"
-        "d.yaml:4:21: daemon.mavlink.heartbeat_rate: must be in (0, 10], got 20");
+        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000] Hz, got 0\n"
+        "d.yaml:4:21: daemon.mavlink.heartbeat_rate: must be in (0, 10] Hz, got 20");
   CHECK(error_text("daemon:\n  mavlink:\n    rate: 1000.5\n") ==
-        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000], got 1000.5");
+        "d.yaml:3:11: daemon.mavlink.rate: must be in (0, 1000] Hz, got 1000.5");
   CHECK(error_text("daemon:\n  mavlink:\n    address: qgc.local\n    port: 70000\n") ==
         "d.yaml:3:14: daemon.mavlink.address: must be an IPv4 address, got 'qgc.local'\n"
         "d.yaml:4:11: daemon.mavlink.port: must be in [1, 65535], got 70000");
   CHECK(error_text("daemon:\n  mavlink:\n    sysid: 0\n    compid: 256\n    version: 3\n") ==
         "d.yaml:3:12: daemon.mavlink.sysid: must be in [1, 255], got 0\n"
         "d.yaml:4:13: daemon.mavlink.compid: must be in [1, 255], got 256\n"
-        "d.yaml:5:14: daemon.mavlink.version: must be 1 or 2, got 3");
+        "d.yaml:5:14: daemon.mavlink.version: must be in [1, 2], got 3");
   // Sharing the native datagram's endpoint is refused only when MAVLink is on.
   CHECK(error_text("daemon:\n  mavlink:\n    port: 14660\n") == "(no error)");
   CHECK(error_text("daemon:\n  mavlink:\n    enabled: true\n    port: 14660\n") ==
@@ -108,7 +79,7 @@ TEST_CASE("daemon config: devices, outputs and ranges are checked", "[daemon_con
         "d.yaml:3:16: daemon.outputs[0].address: must be an IPv4 address, got 'localhost'\n"
         "d.yaml:4:13: daemon.outputs[0].port: must be in [1, 65535], got 0");
   CHECK(error_text("daemon:\n  sample_rate: 0\n  log_level: loud\n") ==
-        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0\n"
+        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000] Hz, got 0\n"
         "d.yaml:3:14: daemon.log_level: must be one of trace, debug, info, warn, error, off; got "
         "'loud'");
   CHECK(error_text(
@@ -147,7 +118,7 @@ TEST_CASE("daemon config: missing devices are reported with every other error", 
   // Found with the range error, not only once it is fixed; at `daemon.devices` when
   // present, else at the nearest enclosing key, else at the file's start.
   CHECK(errors("daemon:\n  sample_rate: 0\n  devices: []\n") ==
-        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0\n"
+        "d.yaml:2:16: daemon.sample_rate: must be in [1, 10000] Hz, got 0\n"
         "d.yaml:3:12: daemon.devices: no IMU devices configured (only --simulate runs without)");
   CHECK(errors("filter:\n  gravity: 9.81\ndaemon:\n  mode: duplex\n") ==
         "d.yaml:3:1: daemon.devices: no IMU devices configured (only --simulate runs without) "

@@ -94,7 +94,7 @@ TEST_CASE("ftimud: every class of configuration error names its place, exits 78,
       {"out of range, all at once",
        "daemon:\n  sample_rate: 0\n  threads:\n    voter:\n      priority: 120\n"
        "      cpus: [1, 1]\n",
-       {"e.yaml:2:16: daemon.sample_rate: must be in [1, 10000], got 0",
+       {"e.yaml:2:16: daemon.sample_rate: must be in [1, 10000] Hz, got 0",
         "e.yaml:5:17: daemon.threads.voter.priority: must be in [0, 99]",
         "e.yaml:6:13: daemon.threads.voter.cpus: CPU 1 listed twice"}},
   };

@@ -13,6 +13,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "ftimu/core/setting_diff.hpp"
 #include "ftimu/io/clock.hpp"
 #include "ftimu/io/thread_setup.hpp"
 
@@ -212,49 +213,30 @@ void Daemon::freeze_thread(int thread, std::int64_t ns) {
 ReloadReport Daemon::reload(const Config& next, std::int64_t ack_timeout_ns) {
   ReloadReport r;
   r.generation = ++reload_generation_;
-  if (!(next.filter == config_.filter)) r.changed.push_back("filter");
-  if (!(next.pairing == config_.pairing)) r.changed.push_back("pairing");
-  const FdirConfig& a = config_.fdir;
-  const FdirConfig& b = next.fdir;
-  const std::pair<bool, const char*> fdir[] = {
-      {a.accel == b.accel, "fdir.accel"},   {a.gyro == b.gyro, "fdir.gyro"},
-      {a.mag == b.mag, "fdir.mag"},         {a.spread == b.spread, "fdir.spread"},
-      {a.link == b.link, "fdir.link"},      {a.triplex == b.triplex, "fdir.triplex"},
-      {a.output == b.output, "fdir.output"}};
-  for (const auto& [same, key] : fdir)
-    if (!same) r.changed.push_back(key);
-  if (a.startup_time != b.startup_time || a.undecidable_after != b.undecidable_after ||
-      a.undecidable_retry != b.undecidable_retry ||
-      a.residual_time_constant != b.residual_time_constant ||
-      a.offset_time_constant != b.offset_time_constant ||
-      a.bias_time_constant != b.bias_time_constant)
-    r.changed.push_back("fdir (time constants)");
-  if (next.daemon.log_level != config_.daemon.log_level) r.changed.push_back("daemon.log_level");
-  if (next.daemon.stats_period != config_.daemon.stats_period)
-    r.changed.push_back("daemon.stats_period");
-  r.needs_restart = restart_only_changes(config_.daemon, next.daemon);
+  // The rows' reload flags decide (core/setting.hpp): live keys are applied, the
+  // others named and kept until a restart.
+  for (const SettingChange& c : setting_changes(config_, next))
+    (c.live ? r.changed : r.needs_restart).push_back(c.key);
+  // Only the live fields are written: the restart-only ones (device paths, ...) are
+  // read by the housekeeping thread meanwhile.
+  apply_live_settings(config_, next);
 
   // Every thread gets the new set, changed or not, so that the acknowledgement
   // proves each one is taking reloads.
   std::vector<std::pair<std::string, const ThreadHealth*>> waiting;
   for (int i = 0; i < imu_count(); ++i) {
     ImuReader& reader = *readers_[static_cast<std::size_t>(i)];
-    if (!reader.tunings().push(ReaderTuning{next.filter, r.generation}))
+    if (!reader.tunings().push(ReaderTuning{config_.filter, r.generation}))
       r.pending.push_back("reader thread of imu " + std::to_string(i + 1) + " (queue full)");
     else
       waiting.emplace_back("reader thread of imu " + std::to_string(i + 1), &reader.health());
   }
-  if (!voter_->tunings().push(VoterTuning{next.fdir, next.pairing, r.generation}))
+  if (!voter_->tunings().push(VoterTuning{config_.fdir, config_.pairing, r.generation}))
     r.pending.push_back("voter thread (queue full)");
   else
     waiting.emplace_back("voter thread", &voter_->health());
-  config_.filter = next.filter;
-  config_.pairing = next.pairing;
-  config_.fdir = next.fdir;
-  config_.daemon.log_level = next.daemon.log_level;
-  config_.daemon.stats_period = next.daemon.stats_period;
-  logger_->set_level(spdlog::level::from_str(next.daemon.log_level));
-  stats_period_ns_ = seconds_to_ns(next.daemon.stats_period);
+  logger_->set_level(spdlog::level::from_str(config_.daemon.log_level));
+  stats_period_ns_ = seconds_to_ns(config_.daemon.stats_period);
 
   const std::int64_t deadline = monotonic_ns() + ack_timeout_ns;
   auto acked = [&](const ThreadHealth* h) {

@@ -1,86 +1,128 @@
-// Tuning of the per-IMU attitude UKF. Every field: unit, meaning, default.
-// Defaults are physical figures for low-cost MEMS IMUs (MPU-9250 / ICM-20948 /
-// BMI088 class), not fitted to one recording. YAML: section `filter:` of
-// config/ftimu.yaml, one key per field, same names.
+// Tuning of the per-IMU attitude UKF: section `filter:` of config/ftimu.yaml.
+// Every field is one row below (setting.hpp): key, type, unit, range, reload,
+// meaning, default. Defaults are physical figures for low-cost MEMS IMUs
+// (MPU-9250 / ICM-20948 / BMI088 class), not fitted to one recording. Every key
+// reloads live (SIGHUP): each reader thread takes the new set between samples.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ftimu/core/setting.hpp"
+
 namespace ftimu {
 
-// Scaled unscented transform (paper eqs. 7-12; docs/PAPER-NOTES.md: use a weight set that
-// sums to one, not eq. 16). λ = α²(n+κ) − n.
+// clang-format off
+// Scaled unscented transform (paper eqs. 7-12; docs/PAPER-NOTES.md: use a weight set
+// that sums to one, not eq. 16). lambda = alpha^2 (n + kappa) - n.
+#define FTIMU_UNSCENTED_SETTINGS(X)                                                                \
+  /* alpha = 0 collapses every sigma point onto the mean; alpha > 1 spreads them beyond the        \
+     region where the linearisation error is bounded (Julier's scaled transform). */               \
+  X(double, alpha, "1", in_left_open(0.0, 1.0), kLive,                                             \
+    "spread of the sigma points (1 with kappa = 0: +-sqrt(n) sigma)", 1.0)                         \
+  X(double, beta, "1", kNonNegative, kLive,                                                        \
+    "prior knowledge of the distribution; 2 is optimal for Gaussians", 2.0)                        \
+  /* kappa >= 0 keeps n + kappa > 0 for every state size n, so lambda + n stays positive. */       \
+  X(double, kappa, "1", kNonNegative, kLive, "secondary scaling", 0.0)
+
+#define FTIMU_FILTER_SETTINGS(X)                                                                   \
+  X(UnscentedConfig, unscented, "", kAnyValue, kLive,                                              \
+    "Scaled unscented transform: lambda = alpha^2 (n + kappa) - n.")                               \
+  /* Process model (paper eq. 3). The gyro is the process input. */                                \
+  X(double, gyro_noise_density, "rad/s/sqrt(Hz)", kPositive, kLive,                                \
+    "gyro white noise plus integration and timing error; drives the attitude process noise",       \
+    2.0e-3)                                                                                        \
+  /* Zero would freeze the bias estimate after start-up: its covariance could only shrink. */      \
+  X(double, gyro_bias_random_walk, "rad/s/sqrt(s)", kPositive, kLive,                              \
+    "how fast the gyro bias may wander", 5.0e-5)                                                   \
+  X(double, gyro_bias_time_constant, "s", kPositive, kLive,                                        \
+    "tau_b of the first-order Markov bias model (eq. 3)", 3600.0)                                  \
+  /* Accelerometer output C_BE(q) g (eq. 4), valid without acceleration: its noise is set          \
+     for a manoeuvring vehicle, and grows further with the departure from 1 g. */                  \
+  X(double, accel_filter_time_constant, "s", kNonNegative, kLive,                                  \
+    "linear acceleration is low-passed (2nd order) in a gyro-strapdown frame before fusion; "      \
+    "gravity passes with no lag. 0 = raw samples", 3.0)                                            \
+  X(double, accel_noise_density, "m/s^2/sqrt(Hz)", kPositive, kLive,                               \
+    "per-sample variance = density^2 * rate", 0.05)                                                \
+  X(double, accel_norm_tolerance, "fraction of g", kPositive, kLive,                               \
+    "| |a| - g | / g at which the variance doubles (it scales with 1 + (dev/tol)^2)", 0.05)        \
+  X(double, accel_gate, "NIS", kPositive, kLive,                                                   \
+    "chi^2 with 3 dof (16.27 = 99.9 %); beyond it the noise is inflated until NIS equals "         \
+    "the gate (robust update)", 16.27)                                                             \
+  /* Magnetometer output C_BE(q) M_E (eq. 4), trusted for heading only: the filter fuses           \
+     the heading of the tilt-compensated field so that a magnetic disturbance cannot tilt          \
+     roll and pitch. Units of |M_E|, the field learned at start-up. */                             \
+  X(double, mag_noise_density, "|M_E|/sqrt(Hz)", kPositive, kLive,                                 \
+    "per-sample variance = density^2 * rate", 0.02)                                                \
+  X(double, mag_norm_tolerance, "fraction of |M_E|", kPositive, kLive,                             \
+    "field-strength departure at which the variance doubles", 0.05)                                \
+  X(double, mag_dip_tolerance, "rad", kPositive, kLive,                                            \
+    "dip-angle departure at which the variance doubles", 0.05)                                     \
+  X(double, mag_reject_norm, "fraction of |M_E|", kPositive, kLive,                                \
+    "beyond it the sample is not fused", 0.25)                                                     \
+  /* A dip departure cannot exceed pi: a larger threshold would silently mean "never". */          \
+  X(double, mag_reject_dip, "rad", in_left_open(0.0, kSettingPi), kLive,                           \
+    "beyond it the sample is not fused", 0.25)                                                     \
+  X(double, mag_gate, "NIS", kPositive, kLive,                                                     \
+    "chi^2 with 1 dof (10.83 = 99.9 %), robust as accel_gate", 10.83)                              \
+  X(double, mag_relearn_after, "s", kNonNegative, kLive,                                           \
+    "a field rejected this long, and steady, becomes the new reference (a new site or a "          \
+    "changed airframe); 0 = never", 30.0)                                                          \
+  X(double, declination, "rad", in_closed(-kSettingPi, kSettingPi), kLive,                         \
+    "magnetic declination, added to the heading", 0.0)                                             \
+  /* Initialisation and time. A sigma beyond pi is no longer an angle uncertainty: the             \
+     sigma points would wrap around. */                                                            \
+  X(double, initial_tilt_sigma, "rad", in_left_open(0.0, kSettingPi), kLive,                       \
+    "roll/pitch sigma after the accelerometer levelling", 0.05)                                    \
+  X(double, initial_heading_sigma, "rad", in_left_open(0.0, kSettingPi), kLive,                    \
+    "heading sigma after the magnetometer alignment", 0.2)                                         \
+  X(double, initial_bias_sigma, "rad/s", kPositive, kLive,                                         \
+    "gyro bias sigma at start (uncalibrated MEMS: zero-rate tolerance up to +-5 deg/s = "          \
+    "0.09 rad/s)", 0.05)                                                                           \
+  X(double, max_sample_gap, "s", kPositive, kLive,                                                 \
+    "a longer gap between samples re-initialises the filter", 0.25)                                \
+  /* Zero-rate update (rest_detector.hpp): while the vehicle stands still the mean gyro            \
+     reading is the bias, fused as a measurement of it (a flight stack's gyro calibration          \
+     before arming, done continuously). Thresholds sit several times above a still board's         \
+     noise (MPU-9250: 0.02 m/s^2, 0.0012 rad/s; the BROAD recordings' IMU 0.07 m/s^2,              \
+     0.0018 rad/s) and below what running rotors shake into it (a few tenths of m/s^2).            \
+     A window needs two samples at any rate the daemon takes; beyond a minute the update           \
+     would come too late to matter and a slow drift of the board would blur its mean. */           \
+  X(double, rest_window, "s", in_closed(0.0, 60.0), kLive,                                         \
+    "length of one stillness test of the zero-rate update (while the vehicle stands still "        \
+    "the mean gyro reading is the bias, fused as a measurement of it); 0 = no zero-rate "          \
+    "update", 0.5)                                                                                 \
+  X(double, rest_gyro_std, "rad/s", kPositive, kLive,                                              \
+    "largest per-axis gyro sigma within a still window", 0.01)                                     \
+  X(double, rest_accel_std, "m/s^2", kPositive, kLive,                                             \
+    "largest per-axis accelerometer sigma within a still window (running rotors shake the "        \
+    "board far beyond it)", 0.2)                                                                   \
+  X(double, rest_max_rate, "rad/s", kPositive, kLive,                                              \
+    "the slowest rotation the test need not see: sigma of \"true rate = 0\", and (times "          \
+    "rest_window) the turn of gravity or field allowed between two still windows", 0.005)          \
+  /* Surface gravity spans 9.78 (equator) to 9.83 (poles); outside [9.7, 9.9] the value is         \
+     a unit mistake (g instead of m/s^2) or a typo, not a location. */                             \
+  X(double, gravity, "m/s^2", in_closed(9.7, 9.9), kLive, "local gravity magnitude", 9.80665)
+// clang-format on
+
 struct UnscentedConfig {
-  double alpha = 1.0;  // spread of the sigma points, (0, 1]. 1 with κ=0 puts them at ±√n σ.
-  double beta = 2.0;   // prior knowledge of the distribution, ≥ 0; 2 is optimal for Gaussians.
-  double kappa = 0.0;  // secondary scaling, ≥ 0 (n + κ > 0).
+  FTIMU_UNSCENTED_SETTINGS(FTIMU_SETTING_FIELD)
   bool operator==(const UnscentedConfig&) const = default;
 };
+FTIMU_SETTINGS(UnscentedConfig, FTIMU_UNSCENTED_SETTINGS)
 
 struct FilterConfig {
-  UnscentedConfig unscented;
-
-  // Process model (paper eq. 3). The gyro is the process input.
-  double gyro_noise_density = 2.0e-3;       // rad/s/√Hz: gyro white noise plus integration and
-                                            // timing error; drives attitude process noise.
-  double gyro_bias_random_walk = 5.0e-5;    // rad/s/√s: how fast the bias may wander.
-  double gyro_bias_time_constant = 3600.0;  // s: τ_b, first-order Markov bias (eq. 3).
-
-  // Accelerometer output C_BE(q)·g (eq. 4), valid without acceleration: its noise is
-  // set for a manoeuvring vehicle, and grows further with the departure from 1 g.
-  double accel_filter_time_constant = 3.0;  // s: linear acceleration is low-passed (2nd order)
-                                            // in a gyro-strapdown frame before fusion; gravity
-                                            // passes with no lag. 0: raw samples.
-  double accel_noise_density = 0.05;        // m/s²/√Hz: per-sample σ² = density² · rate.
-  double accel_norm_tolerance = 0.05;       // fraction of g: |‖a‖−g|/g at which σ² doubles
-                                            // (σ² scales with 1 + (dev/tol)²).
-  double accel_gate = 16.27;  // NIS (χ², 3 dof; 16.27 = 99.9 %) beyond which the accelerometer
-                              // noise is inflated until NIS equals the gate (robust update).
-
-  // Magnetometer output C_BE(q)·M_E (eq. 4), trusted for heading only: the filter
-  // fuses the heading of the tilt-compensated field so that a magnetic disturbance
-  // cannot tilt roll and pitch. Units of |M_E| (the field learned at start-up).
-  double mag_noise_density = 0.02;   // |M_E|/√Hz: per-sample σ² = density² · rate.
-  double mag_norm_tolerance = 0.05;  // fraction of |M_E| at which σ² doubles.
-  double mag_dip_tolerance = 0.05;   // rad of dip-angle departure at which σ² doubles.
-  double mag_reject_norm = 0.25;     // fraction of |M_E|: beyond it the sample is not fused.
-  double mag_reject_dip = 0.25;      // rad: beyond it the sample is not fused.
-  double mag_gate = 10.83;           // NIS (χ², 1 dof; 10.83 = 99.9 %), robust as accel_gate.
-  double mag_relearn_after = 30.0;   // s: a field rejected this long, and steady, becomes the
-                                     // new reference (a new site or a changed airframe). 0: never.
-  double declination = 0.0;          // rad: magnetic declination, added to the heading.
-
-  // Initialisation and time.
-  double initial_tilt_sigma = 0.05;    // rad: roll/pitch σ after the accelerometer levelling.
-  double initial_heading_sigma = 0.2;  // rad: heading σ after the magnetometer alignment.
-  double initial_bias_sigma = 0.05;    // rad/s: gyro bias σ at start (uncalibrated MEMS:
-                                       // zero-rate tolerance up to ±5 °/s = 0.09 rad/s).
-  double max_sample_gap = 0.25;        // s: a longer gap re-initialises the filter.
-
-  // Zero-rate update (rest_detector.hpp): while the vehicle stands still the mean gyro
-  // reading is the bias, fused as a measurement of it (a flight stack's gyro calibration
-  // before arming, done continuously). Thresholds sit several times above a still
-  // board's noise (MPU-9250: 0.02 m/s², 0.0012 rad/s; the BROAD recordings' IMU 0.07 m/s²,
-  // 0.0018 rad/s) and below what running rotors shake into it (a few tenths of m/s²).
-  double rest_window = 0.5;      // s: length of one stillness test; 0: no zero-rate update.
-  double rest_gyro_std = 0.01;   // rad/s: largest per-axis gyro σ within a still window.
-  double rest_accel_std = 0.2;   // m/s²: largest per-axis accelerometer σ within a still window.
-  double rest_max_rate = 0.005;  // rad/s: the slowest rotation the test need not see; the σ
-                                 // of "true rate = 0" and, times rest_window, the turn of
-                                 // gravity or field allowed between two windows.
-  double gravity = 9.80665;      // m/s²: local gravity magnitude.
+  FTIMU_FILTER_SETTINGS(FTIMU_SETTING_FIELD)
   bool operator==(const FilterConfig&) const = default;
 };
+FTIMU_SETTINGS(FilterConfig, FTIMU_FILTER_SETTINGS)
 
-// One validation problem: dotted key path below `filter` and what is wrong.
-struct ConfigIssue {
-  std::string key;
-  std::string message;
-  bool operator==(const ConfigIssue&) const = default;
-};
+// The rules between keys of `filter:` (setting_checks.hpp), for validate and the reference.
+std::span<const SettingRule> filter_rules();
 
-// Range checks of every field (pure; the YAML layer adds file:line:col).
+// The ranges of every row and the rules between keys (pure; the YAML layer adds
+// file:line:col). Key paths start with `prefix`.
 std::vector<ConfigIssue> validate(const FilterConfig& config, const std::string& prefix = "filter");
 
 }  // namespace ftimu

@@ -24,21 +24,8 @@ Config load_config_text(const std::string& text, const std::string& name,
 Config load_config(const YamlDocument& doc,
                    DeviceRequirement devices = DeviceRequirement::kOptional);
 
-// The bindings, one per section struct: the keys of a section are the field names.
-// Exposed so that a tool can bind a section on its own, and tests can inspect
-// Binder::absent_keys().
-void bind(MapBinder& section, UnscentedConfig& config);
-void bind(MapBinder& section, FilterConfig& config);
-void bind(MapBinder& section, PairingConfig& config);
-void bind(MapBinder& section, SensorFdirConfig& config);
-void bind(MapBinder& section, MagFdirConfig& config);
-void bind(MapBinder& section, FdirConfig& config);
-void bind(MapBinder& section, DaemonDeviceConfig& config);
-void bind(MapBinder& section, DaemonEndpointConfig& config);
-void bind(MapBinder& section, DaemonThreadConfig& config);
-void bind(MapBinder& section, DaemonThreadsConfig& config);
-void bind(MapBinder& section, MavlinkOutputConfig& config);
-void bind(MapBinder& section, DaemonConfig& config);
+// Binds every row of every section (core/setting.hpp) below `root`. Exposed so that
+// tests can inspect Binder::absent_keys().
 void bind(MapBinder& root, Config& config);
 
 }  // namespace ftimu::io

@@ -33,12 +33,13 @@ namespace ftimu::io {
 // The voter's part of a Config (pairing and fdir sections, daemon timing).
 VoterSetup voter_setup(const Config& config);
 
-// What a reload did. Only filter:, pairing:, fdir: and daemon.log_level /
-// daemon.stats_period change live; the rest waits for a restart.
+// What a reload did. The keys whose rows say kLive (every key of filter:, pairing:,
+// fdir: and daemon.log_level / daemon.stats_period) change live; the rest waits for
+// a restart.
 struct ReloadReport {
   std::uint64_t generation = 0;            // 1 for the first reload
-  std::vector<std::string> changed;        // live sections whose values changed
-  std::vector<std::string> needs_restart;  // daemon keys that differ, not applied
+  std::vector<std::string> changed;        // live keys whose values changed
+  std::vector<std::string> needs_restart;  // restart-only keys that differ, not applied
   std::vector<std::string> pending;        // threads that had not applied it in time
 };
 
