@@ -11,105 +11,112 @@
 # `filter:`, `pairing:` and `fdir:` sections and daemon.log_level and
 # daemon.stats_period change live; every other daemon key needs a restart, and a
 # reload that changes one names it in the log.
+#
+# Generated from the rows of include/ftimu/core/*_config.hpp by `ftimu-config --write .`:
+# edit the rows, not this file (a test fails when the two disagree). docs/CONFIG.md
+# lists every key with unit, range, reload behaviour and meaning.
 
+# The daemon ftimud (struct DaemonConfig); only ftimud reads this section. config/ftimud.yaml is the
+# example for a real installation.
 daemon:
-  # Voting scheme, one of:
-  #   single       one IMU, no fault tolerance (its filter's attitude is published)
-  #   duplex       two IMUs, the paper's UKF-based detection and isolation
-  #   triplex      three IMUs, hardware (majority) voting of the raw readings
-  #   triplex-ukf  three IMUs, voting plus filter-backed isolation (survives two faults)
-  # Default duplex. The number of `devices` must match (1, 2, 3, 3).
-  mode: duplex
-
-  # One entry per IMU, in IMU order (the first is IMU 1). Required unless
-  # `ftimud --simulate` is used, which supplies virtual devices.
+  mode: duplex                # single | duplex | triplex | triplex-ukf: single: one IMU, no fault
+                              # tolerance; duplex: two IMUs, the paper's UKF-based detection and
+                              # isolation; triplex: three IMUs, hardware (majority) voting of the
+                              # raw readings; triplex-ukf: three IMUs, voting plus filter-backed
+                              # isolation (survives two faults). The number of devices must match
+                              # (1, 2, 3, 3).
+  # One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud --simulate` is
+  # used, which supplies virtual devices.
   devices:
-    - path: /dev/serial/by-id/usb-ftimu_imu1-if00  # string, required: the serial device;
-                                                    # prefer /dev/serial/by-id/ names, which
-                                                    # survive re-plugging and re-enumeration
-      protocol: mavlink  # mavlink | native, default mavlink: MAVLink 1/2 IMU messages or the
-                         # ftimu native COBS frame (docs/PROTOCOL.md)
-      baud: 921600       # bit/s, [50, 12000000], default 921600: UART speed (USB CDC-ACM
-                         # links and pseudo-terminals ignore it)
-      sysid: -1          # MAVLink system id to accept, 0..255, or -1 = any (default)
-      compid: -1         # MAVLink component id to accept, 0..255, or -1 = any (default)
+    - path: /dev/serial/by-id/usb-ftimu_imu1-if00  # required: the serial device; prefer
+                                                   # /dev/serial/by-id/ names, which survive
+                                                   # re-plugging and re-enumeration.
+      protocol: mavlink       # mavlink | native: MAVLink 1/2 IMU messages or the ftimu native COBS
+                              # frame (docs/PROTOCOL.md).
+      baud: 921600            # bit/s, [50, 12000000]: UART speed (USB CDC-ACM links and
+                              # pseudo-terminals ignore it).
+      sysid: -1               # [-1, 255]: MAVLink system id to accept, 0..255; -1 = any.
+      compid: -1              # [-1, 255]: MAVLink component id to accept, 0..255; -1 = any.
       messages: [highres, scaled, scaled2, scaled3]  # MAVLink IMU messages to accept, any of
-                         # highres (HIGHRES_IMU), scaled (SCALED_IMU), scaled2, scaled3;
-                         # default all. Pick one when a board sends several IMUs.
+                                                     # highres (HIGHRES_IMU), scaled (SCALED_IMU),
+                                                     # scaled2, scaled3; pick one when a board sends
+                                                     # several IMUs.
     - path: /dev/serial/by-id/usb-ftimu_imu2-if00
       protocol: mavlink
       baud: 921600
       sysid: -1
       compid: -1
       messages: [highres, scaled, scaled2, scaled3]
-
-  # Where the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample)
-  # goes. Default: one endpoint, 127.0.0.1:14660.
+  # UDP destinations of the output datagram (docs/PROTOCOL.md).
   outputs:
-    - address: 127.0.0.1          # IPv4 unicast address or multicast group (224.0.0.0/4)
-      port: 14660                 # UDP port, 1..65535, default 14660
-      multicast_interface: 0.0.0.0  # IPv4 address of the interface multicast leaves by;
-                                    # 0.0.0.0 = the kernel's choice (default)
-      multicast_ttl: 1            # hops, 0..255, default 1 (multicast only): 1 stays on the LAN
-      multicast_loopback: true    # bool, default true (multicast only): also deliver to
-                                  # subscribers on this host
-
-  sample_rate: 200.0          # Hz, [1, 10000], default 200: nominal IMU rate, set it to the
-                              # boards' rate: pairing's tolerance and wait are in its periods.
-                              # The voter wakes at least twice per period, so a set waiting for
-                              # a silent IMU is released by pairing.max_wait_periods and output
-                              # stays at full rate.
-  link_timeout: 0.1           # s, [0.001, 10], default 0.1: an IMU with no good frame for this
-                              # long is reported not healthy (and logged as silent); the link
-                              # automaton (fdir.link) decides the fault itself
-  idle_output_period: 0.1     # s, [0.001, 10], default 0.1: with no voted sample at all (every
-                              # IMU silent) for this long, a "no valid output" datagram is sent
-                              # at this period, so the controller sees the loss
-  reopen_backoff_min: 0.1     # s, [0.001, 60], default 0.1: first retry after a device is lost
-                              # or cannot be opened
-  reopen_backoff_max: 2.0     # s, [0.001, 600] and >= reopen_backoff_min, default 2: retries
-                              # double their wait up to this
-  # Scheduling of the daemon's threads. `priority`: SCHED_FIFO priority, [0, 99],
-  # 0 = normal scheduling (default). Needs RLIMIT_RTPRIO >= priority
-  # (ftimud.service sets LimitRTPRIO=90, so at most 90 there) or CAP_SYS_NICE;
-  # under RT group scheduling the cgroup also needs an RT budget (cpu.rt_runtime_us). `cpus`: the CPUs the thread may run on, e.g.
-  # [3] (a core kept free with isolcpus=3); [] = any (default). Where the system
-  # refuses either, one warning says why and what to change, and the daemon runs on.
-  # A sensible flight setting on a 4-core computer: readers 80 on [2, 3], voter 79
-  # on [2, 3], housekeeping 0 on [0, 1]. None of these change on a reload.
+    - address: 127.0.0.1      # IPv4 unicast address or multicast group (224.0.0.0/4).
+      port: 14660             # [1, 65535]: UDP port.
+      multicast_interface: 0.0.0.0  # IPv4 address of the interface multicast leaves by; 0.0.0.0 =
+                                    # the kernel's choice.
+      multicast_ttl: 1        # hops, [0, 255]: multicast only: 1 stays on the LAN.
+      multicast_loopback: true  # true | false: multicast only: also deliver to subscribers on this
+                                # host.
+  sample_rate: 200.0          # Hz, [1, 10000]: nominal IMU rate, set it to the boards' rate:
+                              # pairing's tolerance and wait are in its periods. The voter wakes at
+                              # least twice per period, so a set waiting for a silent IMU is
+                              # released by pairing.max_wait_periods and output stays at full rate.
+  link_timeout: 0.1           # s, [0.001, 10]: an IMU with no good frame for this long is reported
+                              # not healthy (datagram, status, readiness); at least
+                              # fdir.link.timeout, the voter's own stall fault.
+  idle_output_period: 0.1     # s, [0.001, 10]: with no voted sample at all (every IMU silent) for
+                              # this long, a "no valid output" datagram is sent at this period, so
+                              # the controller sees the loss.
+  reopen_backoff_min: 0.1     # s, [0.001, 60], <= daemon.reopen_backoff_max: first retry after a
+                              # device is lost or cannot be opened.
+  reopen_backoff_max: 2.0     # s, [0.001, 600]: retries double their wait up to this.
+  # Scheduling of the daemon's threads. Where the system refuses a priority or an affinity, one
+  # warning says why and what to change, and the daemon runs on.
   threads:
-    readers:                  # the reader thread of every IMU: serial bytes -> UKF
-      priority: 0
-      cpus: []
-    voter:                    # automata, voter and the UDP output
-      priority: 0
-      cpus: []
-    housekeeping:             # log text, counters, systemd notifications and watchdog
-      priority: 0
-      cpus: []
-  lock_memory: false          # bool, default false: mlockall() at start-up so that no page
-                              # faults later (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK;
-                              # ftimud.service sets LimitMEMLOCK=infinity)
-  stats_period: 10.0          # s, [0, 86400], default 10: log the frame/error/datagram counters
-                              # this often; 0 = never
-  log_level: info             # trace | debug | info | warn | error | off, default info
-  simulate_scenario: ""       # path, default "" (the paper profile): simulator scenario YAML
-                              # (docs/SIMULATOR.md) that `ftimud --simulate` plays
-
-  # Optional MAVLink view of the voted attitude (docs/PROTOCOL.md, section 4), for
-  # QGroundControl, MAVSDK or mavlink-router, beside the native datagram.
+    # The reader thread of every IMU: serial bytes -> UKF.
+    readers:
+      priority: 0             # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
+                              # Needs RLIMIT_RTPRIO >= priority (ftimud.service sets LimitRTPRIO=90)
+                              # or CAP_SYS_NICE; under RT group scheduling the cgroup also needs an
+                              # RT budget (cpu.rt_runtime_us).
+      cpus: []                # [0, 1023]: CPUs the thread may run on (affinity), e.g. [3] for a
+                              # core kept free with isolcpus=3; [] = any.
+    # Automata, voter and the UDP output.
+    voter:
+      priority: 0             # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
+                              # Needs RLIMIT_RTPRIO >= priority (ftimud.service sets LimitRTPRIO=90)
+                              # or CAP_SYS_NICE; under RT group scheduling the cgroup also needs an
+                              # RT budget (cpu.rt_runtime_us).
+      cpus: []                # [0, 1023]: CPUs the thread may run on (affinity), e.g. [3] for a
+                              # core kept free with isolcpus=3; [] = any.
+    # Log text, counters, systemd notifications and watchdog.
+    housekeeping:
+      priority: 0             # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
+                              # Needs RLIMIT_RTPRIO >= priority (ftimud.service sets LimitRTPRIO=90)
+                              # or CAP_SYS_NICE; under RT group scheduling the cgroup also needs an
+                              # RT budget (cpu.rt_runtime_us).
+      cpus: []                # [0, 1023]: CPUs the thread may run on (affinity), e.g. [3] for a
+                              # core kept free with isolcpus=3; [] = any.
+  lock_memory: false          # true | false: mlockall() at start-up so that no page faults later
+                              # (needs CAP_IPC_LOCK or a high RLIMIT_MEMLOCK; ftimud.service sets
+                              # LimitMEMLOCK=infinity).
+  stats_period: 10.0          # s, [0, 86400]: log the frame/error/datagram counters this often; 0 =
+                              # never.
+  log_level: info             # trace | debug | info | warn | error | off.
+  simulate_scenario: ""       # simulator scenario YAML (docs/SIMULATOR.md) that `ftimud --simulate`
+                              # plays; "" = the paper profile.
+  # Optional MAVLink view of the voted attitude (docs/PROTOCOL.md, section 4), for QGroundControl,
+  # MAVSDK or mavlink-router, beside the native datagram.
   mavlink:
-    enabled: false            # bool, default false: send ATTITUDE_QUATERNION and HEARTBEAT
-    address: 127.0.0.1        # IPv4 destination, default 127.0.0.1 (a multicast group works too,
-                              # with TTL 1)
-    port: 14550               # UDP port, 1..65535, default 14550 (where QGroundControl listens);
-                              # must differ from the native outputs' endpoints
-    rate: 50.0                # Hz, (0, 1000], default 50: ATTITUDE_QUATERNION rate, by sample
-                              # time; never more than one per voted sample (so at most
-                              # sample_rate), none while there is no valid output
-    heartbeat_rate: 1.0       # Hz, (0, 10], default 1: HEARTBEAT rate (MAVLink expects 1);
-                              # system_status tells ACTIVE / CRITICAL / EMERGENCY
-    sysid: 1                  # MAVLink system id we send as, 1..255, default 1
-    compid: 1                 # component id, 1..255, default 1 (MAV_COMP_ID_AUTOPILOT1: ground
-                              # stations show attitude only from an autopilot component)
-    version: 2                # MAVLink framing, 1 or 2, default 2 (1: no repr_offset_q field)
+    enabled: false            # true | false: send ATTITUDE_QUATERNION and HEARTBEAT.
+    address: 127.0.0.1        # IPv4 destination (a multicast group works too, with TTL 1).
+    port: 14550               # [1, 65535]: UDP port (14550: where QGroundControl listens); must
+                              # differ from the native outputs' endpoints.
+    rate: 50.0                # Hz, (0, 1000]: ATTITUDE_QUATERNION rate, by sample time; never more
+                              # than one per voted sample (so at most sample_rate), none while there
+                              # is no valid output.
+    heartbeat_rate: 1.0       # Hz, (0, 10]: HEARTBEAT rate (MAVLink expects 1); system_status tells
+                              # ACTIVE / CRITICAL / EMERGENCY.
+    sysid: 1                  # [1, 255]: MAVLink system id we send as.
+    compid: 1                 # [1, 255]: component id (1 = MAV_COMP_ID_AUTOPILOT1: ground stations
+                              # show attitude only from an autopilot component).
+    version: 2                # [1, 2]: MAVLink framing, 1 or 2 (1: no repr_offset_q field).
