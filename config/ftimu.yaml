@@ -93,8 +93,9 @@ fdir:
     probation: 2.0            # s, >= 0: Fault -> Normal (eq. 33, k_A4): the IMUs agree again within
                               # clear_threshold and their attitudes within output.readmit_attitude
                               # this long.
-    stuck_window: 0.1         # s, >= 0: an axis repeating bit for bit this long is frozen or zero;
-                              # 0 = off.
+    stuck_window: 0.1         # s, >= 0: an axis repeating bit for bit this long is frozen or zero
+                              # (a part with noise below one LSB needs the longer run it learned by
+                              # chance); 0 = off.
     relative_threshold: 0.05  # 1, [0, 0.25]: alert/clear thresholds of two IMUs grow by this times
                               # |f - f0| (f0: the specific force where their offset was learned):
                               # scale factor, cross-axis and mounting of two parts; 0 = fixed
@@ -115,8 +116,9 @@ fdir:
     recover_threshold: 0.015  # |M_E|, > 0, <= fdir.gyro.fault_threshold: delta_G4 <= delta_G3: the
                               # bound under which the other IMU looks healthy.
     probation: 2.0            # s, >= 0: Fault -> Normal (eq. 35, k_G4): agreement again this long.
-    stuck_window: 0.1         # s, >= 0: an axis repeating bit for bit this long is frozen or zero;
-                              # 0 = off.
+    stuck_window: 0.1         # s, >= 0: an axis repeating bit for bit this long is frozen or zero
+                              # (a part with noise below one LSB needs the longer run it learned by
+                              # chance); 0 = off.
     relative_threshold: 0.05  # 1, [0, 0.25]: alert/clear thresholds grow by this times |w - w0| (w0
                               # ~ 0: the rate where the offset was learned).
   # Magnetometer automaton M: units |M_E|.
@@ -133,8 +135,9 @@ fdir:
     recover_threshold: 0.04   # |M_E|, > 0, <= fdir.mag.fault_threshold: delta_M4 <= delta_M3: the
                               # bound under which the other IMU looks healthy.
     probation: 2.0            # s, >= 0: Fault -> Normal (eq. 31, k_M4): agreement again this long.
-    stuck_window: 0.15        # s, >= 0: an axis repeating bit for bit this long is frozen or zero;
-                              # 0 = off.
+    stuck_window: 0.15        # s, >= 0: an axis repeating bit for bit this long is frozen or zero
+                              # (a part with noise below one LSB needs the longer run it learned by
+                              # chance); 0 = off.
     relative_threshold: 0.08  # 1, [0, 0.25]: as for accel/gyro, times |m - m0| in |M_E| (m0: the
                               # field where the offset was learned): soft iron and the motor-current
                               # field, which follows thrust.
@@ -202,7 +205,7 @@ daemon:
   # One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud --simulate` is
   # used, which supplies virtual devices.
   devices: []
-  # UDP destinations of the output datagram (docs/PROTOCOL.md).
+  # UDP destinations of the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample).
   outputs:
     - address: 127.0.0.1      # IPv4 unicast address or multicast group (224.0.0.0/4).
       port: 14660             # [1, 65535]: UDP port.
@@ -225,7 +228,8 @@ daemon:
                               # device is lost or cannot be opened.
   reopen_backoff_max: 2.0     # s, [0.001, 600]: retries double their wait up to this.
   # Scheduling of the daemon's threads. Where the system refuses a priority or an affinity, one
-  # warning says why and what to change, and the daemon runs on.
+  # warning says why and what to change, and the daemon runs on. A sensible flight setting on a
+  # 4-core computer: readers 80 on [2, 3], voter 79 on [2, 3], housekeeping 0 on [0, 1].
   threads:
     # The reader thread of every IMU: serial bytes -> UKF.
     readers:

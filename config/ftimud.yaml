@@ -47,7 +47,7 @@ daemon:
       sysid: -1
       compid: -1
       messages: [highres, scaled, scaled2, scaled3]
-  # UDP destinations of the output datagram (docs/PROTOCOL.md).
+  # UDP destinations of the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample).
   outputs:
     - address: 127.0.0.1      # IPv4 unicast address or multicast group (224.0.0.0/4).
       port: 14660             # [1, 65535]: UDP port.
@@ -70,7 +70,8 @@ daemon:
                               # device is lost or cannot be opened.
   reopen_backoff_max: 2.0     # s, [0.001, 600]: retries double their wait up to this.
   # Scheduling of the daemon's threads. Where the system refuses a priority or an affinity, one
-  # warning says why and what to change, and the daemon runs on.
+  # warning says why and what to change, and the daemon runs on. A sensible flight setting on a
+  # 4-core computer: readers 80 on [2, 3], voter 79 on [2, 3], housekeeping 0 on [0, 1].
   threads:
     # The reader thread of every IMU: serial bytes -> UKF.
     readers:

@@ -122,10 +122,11 @@ std::string config_markdown() {
   rules("fdir.", fdir_rules());
   rules("daemon.", daemon_rules());
   rules("", config_rules());
-  out += "\nBeside these, `daemon_config.cpp` checks what no row can express: IPv4 addresses,\n"
-         "the number of devices for the mode, duplicate device paths, output endpoints and CPU\n"
-         "numbers, the MAVLink message names, the log level, and that the MAVLink output has an\n"
-         "endpoint of its own.\n";
+  out +=
+      "\nBeside these, `daemon_config.cpp` checks what no row can express: IPv4 addresses,\n"
+      "the number of devices for the mode, duplicate device paths, output endpoints and CPU\n"
+      "numbers, the MAVLink message names, the log level, and that the MAVLink output has an\n"
+      "endpoint of its own.\n";
   return out;
 }
 

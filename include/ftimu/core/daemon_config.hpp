@@ -127,7 +127,8 @@ constexpr std::span<const SettingChoice<DaemonMode>> setting_choices(DaemonMode)
     "One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud "               \
     "--simulate` is used, which supplies virtual devices.")                                        \
   X(std::vector<DaemonEndpointConfig>, outputs, "", kAnyValue, kRestart,                           \
-    "UDP destinations of the output datagram (docs/PROTOCOL.md).", {DaemonEndpointConfig{}})       \
+    "UDP destinations of the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample).",     \
+    {DaemonEndpointConfig{}})                                                                      \
   X(double, sample_rate, "Hz", in_closed(1.0, 10000.0), kRestart,                                  \
     "nominal IMU rate, set it to the boards' rate: pairing's tolerance and wait are in its "       \
     "periods. The voter wakes at least twice per period, so a set waiting for a silent IMU "       \
@@ -144,7 +145,9 @@ constexpr std::span<const SettingChoice<DaemonMode>> setting_choices(DaemonMode)
     "retries double their wait up to this", 2.0)                                                   \
   X(DaemonThreadsConfig, threads, "", kAnyValue, kRestart,                                         \
     "Scheduling of the daemon's threads. Where the system refuses a priority or an "               \
-    "affinity, one warning says why and what to change, and the daemon runs on.")                  \
+    "affinity, one warning says why and what to change, and the daemon runs on. A sensible "       \
+    "flight setting on a 4-core computer: readers 80 on [2, 3], voter 79 on [2, 3], "              \
+    "housekeeping 0 on [0, 1].")                                                                   \
   X(bool, lock_memory, "", kAnyValue, kRestart,                                                    \
     "mlockall() at start-up so that no page faults later (needs CAP_IPC_LOCK or a high "           \
     "RLIMIT_MEMLOCK; ftimud.service sets LimitMEMLOCK=infinity)", false)                           \

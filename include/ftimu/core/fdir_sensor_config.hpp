@@ -37,7 +37,8 @@ namespace ftimu {
     "Fault -> Normal (eq. 33, k_A4): the IMUs agree again within clear_threshold and their "       \
     "attitudes within output.readmit_attitude this long", 2.0)                                     \
   X(double, stuck_window, "s", kNonNegative, kLive,                                                \
-    "an axis repeating bit for bit this long is frozen or zero; 0 = off", 0.1)                     \
+    "an axis repeating bit for bit this long is frozen or zero (a part with noise "                \
+    "below one LSB needs the longer run it learned by chance); 0 = off", 0.1)                      \
   X(double, relative_threshold, "1", in_closed(0.0, 0.25), kLive,                                  \
     "alert/clear thresholds of two IMUs grow by this times |f - f0| (f0: the specific force "      \
     "where their offset was learned): scale factor, cross-axis and mounting of two parts; "        \
@@ -61,7 +62,8 @@ namespace ftimu {
   X(double, probation, "s", kNonNegative, kLive,                                                   \
     "Fault -> Normal (eq. 35, k_G4): agreement again this long", 2.0)                              \
   X(double, stuck_window, "s", kNonNegative, kLive,                                                \
-    "an axis repeating bit for bit this long is frozen or zero; 0 = off", 0.1)                     \
+    "an axis repeating bit for bit this long is frozen or zero (a part with noise "                \
+    "below one LSB needs the longer run it learned by chance); 0 = off", 0.1)                      \
   X(double, relative_threshold, "1", in_closed(0.0, 0.25), kLive,                                  \
     "alert/clear thresholds grow by this times |w - w0| (w0 ~ 0: the rate where the offset "       \
     "was learned)", 0.05)
@@ -84,7 +86,8 @@ namespace ftimu {
     "Fault -> Normal (eq. 31, k_M4): agreement again this long", 2.0)                              \
   /* The magnetometer runs slower: fewer samples per second. */                                    \
   X(double, stuck_window, "s", kNonNegative, kLive,                                                \
-    "an axis repeating bit for bit this long is frozen or zero; 0 = off", 0.15)                    \
+    "an axis repeating bit for bit this long is frozen or zero (a part with noise "                \
+    "below one LSB needs the longer run it learned by chance); 0 = off", 0.15)                     \
   X(double, relative_threshold, "1", in_closed(0.0, 0.25), kLive,                                  \
     "as for accel/gyro, times |m - m0| in |M_E| (m0: the field where the offset was "              \
     "learned): soft iron and the motor-current field, which follows thrust", 0.08)

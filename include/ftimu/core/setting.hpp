@@ -126,7 +126,7 @@ constexpr void visit_setting(V&& v, const SettingInfo& info, F& first, Rest&... 
 }  // namespace ftimu
 
 // A struct's field from its row.
-#define FTIMU_SETTING_FIELD(type, name, unit, range, flags, meaning, ...)                          \
+#define FTIMU_SETTING_FIELD(type, name, unit, range, flags, meaning, ...) \
   type name __VA_OPT__(= __VA_ARGS__);
 // A field of a part struct whose defaults depend on where it is used (the three
 // sensor automata of FdirConfig share SensorFdirConfig).
@@ -134,13 +134,13 @@ constexpr void visit_setting(V&& v, const SettingInfo& info, F& first, Rest&... 
 // Sets a part's field to its row's default (`part` is the object being filled).
 #define FTIMU_SETTING_DEFAULT(type, name, unit, range, flags, meaning, ...) part.name = __VA_ARGS__;
 // One row of visit_settings (`v` the visitor, `s...` the objects).
-#define FTIMU_SETTING_VISIT(type, name, unit, range, flags, meaning, ...)                          \
+#define FTIMU_SETTING_VISIT(type, name, unit, range, flags, meaning, ...) \
   ::ftimu::visit_setting(v, ::ftimu::SettingInfo{#name, unit, range, flags, meaning}, s.name...);
 
 // visit_settings(v, objects...) for `Struct`, from its rows.
-#define FTIMU_SETTINGS(Struct, LIST)                                                               \
-  template <class V, class... S>                                                                   \
-  requires(std::is_same_v<std::remove_const_t<S>, Struct> && ...) constexpr void visit_settings(   \
-      V&& v, S&... s) {                                                                            \
-    LIST(FTIMU_SETTING_VISIT)                                                                      \
+#define FTIMU_SETTINGS(Struct, LIST)                                                             \
+  template <class V, class... S>                                                                 \
+  requires(std::is_same_v<std::remove_const_t<S>, Struct> && ...) constexpr void visit_settings( \
+      V&& v, S&... s) {                                                                          \
+    LIST(FTIMU_SETTING_VISIT)                                                                    \
   }
