@@ -56,6 +56,22 @@ filter:
                               # "true rate = 0", and (times rest_window) the turn of gravity or
                               # field allowed between two still windows.
   gravity: 9.80665            # m/s^2, [9.7, 9.9]: local gravity magnitude.
+  # Ingress checks (sample_gate.hpp): each sample judged before the filter sees it; a refused one is
+  # counted by reason and the filter predicts through it.
+  ingress:
+    accel_range: 313.8        # m/s^2, > 0: largest accelerometer reading per axis; beyond it the
+                              # sample is refused (32 g: no part of the class reads more).
+    gyro_range: 69.8          # rad/s, > 0: largest gyro reading per axis; beyond it the sample is
+                              # refused (4000 deg/s).
+    mag_range: 100000.0       # log unit, > 0: largest magnetometer reading per axis; beyond it only
+                              # the magnetometer is dropped (above any part in uT, gauss or mG).
+    max_angular_accel: 2000.0  # rad/s^2, > 0: the gyro's change since the last accepted sample may
+                               # be this times the time between them (twice the largest of the real
+                               # recordings).
+    min_gyro_step: 10.0       # rad/s, > 0: the gyro's change per sample is refused only beyond
+                              # this, at any rate.
+    max_step_rejects: 2       # samples, [0, 100]: gyro steps refused in a row before the new level
+                              # is taken (a step that stays is the fault monitor's to judge).
 
 # Time pairing of the IMUs' frames (struct PairingConfig): frames closer than the tolerance form one
 # set; a set waits at most max_wait for a late IMU. Both in sample periods, so they hold at any IMU

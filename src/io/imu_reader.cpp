@@ -32,7 +32,8 @@ ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel&
       wake_voter_(wake_voter),
       stop_(stop),
       mavlink_(mavlink_filter(setup.device)),
-      filter_(setup.filter) {
+      filter_(setup.filter),
+      gate_(setup.filter.ingress) {
   frame_.imu = static_cast<std::uint8_t>(setup.index);
 }
 
@@ -50,6 +51,7 @@ void ImuReader::beat() {
   ReaderTuning t;
   if (!take_newest(tunings_, t)) return;
   filter_.set_config(t.filter);  // state kept; new tunings from the next sample
+  gate_.set_config(t.filter.ingress);
   setup_.filter = t.filter;
   health_.tuning_generation.store(t.generation, std::memory_order_release);
   log_.post(RtLogCode::kTuningApplied, RtLogLevel::kDebug, frame_.imu,

@@ -50,7 +50,7 @@ std::vector<std::vector<int>> imu_sets(int imus, int size) {
 SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const Config& config) {
   const int n = static_cast<int>(run.members.size());
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
-  std::vector<SampleGate> gates(static_cast<std::size_t>(n));
+  std::vector<SampleGate> gates(static_cast<std::size_t>(n), SampleGate(config.filter.ingress));
   FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
   FaultTolerantVoter voter(n, n == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf, config.fdir);
   std::vector<sim::FaultInjector> injectors;

@@ -96,7 +96,7 @@ ReplaySummary replay_single(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   AttitudeFilter filter(o.config.filter);
-  SampleGate gate;
+  SampleGate gate(o.config.filter.ingress);
   ReplaySummary summary;
   StatusTimeline timeline(summary);
   ImuSample s;
@@ -210,7 +210,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(o.config.filter));
-  std::vector<SampleGate> gates(static_cast<std::size_t>(n));
+  std::vector<SampleGate> gates(static_cast<std::size_t>(n), SampleGate(o.config.filter.ingress));
   // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
   const double period = median_sample_period(o.imu_paths.front());
   FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair

@@ -238,7 +238,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
     }
   sim::RecordedUnit copy(sim::ImuParams{}, rate, field > 0.0 ? field : 1.0, 7);
   AttitudeFilter f1(config.filter), f2(config.filter), fs(config.filter);
-  SampleGate g1, g2;
+  SampleGate g1(config.filter.ingress), g2(config.filter.ingress);
   FramePairer pairer(2, config.pairing, 1.0 / rate);
   FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
   FaultTolerantVoter single(1, VoteMode::kSingle, config.fdir);

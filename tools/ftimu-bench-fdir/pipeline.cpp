@@ -15,7 +15,9 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
                      Reference* record, Trace* trace, const Reference* ideal) {
   sim::Flight flight(spec.scenario);
   const int n = flight.imu_count();
-  std::array<SampleGate, kMaxImus> gates{};
+  std::array<SampleGate, kMaxImus> gates{SampleGate(config.filter.ingress),
+                                         SampleGate(config.filter.ingress),
+                                         SampleGate(config.filter.ingress)};
   std::array<AttitudeFilter, kMaxImus> filters{
       AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
   FramePairer pairer(n, config.pairing, 1.0 / spec.scenario.rate);

@@ -56,7 +56,7 @@ double core_pairs_per_second(const std::vector<Pair>& flight, const ftimu::Confi
                              double& sink) {
   using namespace ftimu;
   AttitudeFilter filters[2] = {AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  SampleGate gates[2];
+  SampleGate gates[2] = {SampleGate(config.filter.ingress), SampleGate(config.filter.ingress)};
   // The flight's own period: the simulator's default rate, as make_flight uses it.
   FramePairer pairer(2, config.pairing, 1.0 / ftimu::sim::Scenario{}.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftimu/core/sample_gate.hpp"
 #include "ftimu/core/setting.hpp"
 
 namespace ftimu {
@@ -103,7 +104,10 @@ namespace ftimu {
     "rest_window) the turn of gravity or field allowed between two still windows", 0.005)          \
   /* Surface gravity spans 9.78 (equator) to 9.83 (poles); outside [9.7, 9.9] the value is         \
      a unit mistake (g instead of m/s^2) or a typo, not a location. */                             \
-  X(double, gravity, "m/s^2", in_closed(9.7, 9.9), kLive, "local gravity magnitude", 9.80665)
+  X(double, gravity, "m/s^2", in_closed(9.7, 9.9), kLive, "local gravity magnitude", 9.80665)  \
+  X(IngressConfig, ingress, "", kAnyValue, kLive,                                                  \
+    "Ingress checks (sample_gate.hpp): each sample judged before the filter sees it; a "          \
+    "refused one is counted by reason and the filter predicts through it.")
 // clang-format on
 
 struct UnscentedConfig {

@@ -28,17 +28,35 @@
 #include <cstdint>
 
 #include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/setting.hpp"
 
 namespace ftimu {
 
+// clang-format off
+#define FTIMU_INGRESS_SETTINGS(X)                                                                  \
+  X(double, accel_range, "m/s^2", kPositive, kLive,                                                \
+    "largest accelerometer reading per axis; beyond it the sample is refused (32 g: no part "      \
+    "of the class reads more)", 313.8)                                                             \
+  X(double, gyro_range, "rad/s", kPositive, kLive,                                                 \
+    "largest gyro reading per axis; beyond it the sample is refused (4000 deg/s)", 69.8)           \
+  X(double, mag_range, "log unit", kPositive, kLive,                                               \
+    "largest magnetometer reading per axis; beyond it only the magnetometer is dropped (above "    \
+    "any part in uT, gauss or mG)", 1e5)                                                           \
+  X(double, max_angular_accel, "rad/s^2", kPositive, kLive,                                        \
+    "the gyro's change since the last accepted sample may be this times the time between "         \
+    "them (twice the largest of the real recordings)", 2000.0)                                     \
+  X(double, min_gyro_step, "rad/s", kPositive, kLive,                                              \
+    "the gyro's change per sample is refused only beyond this, at any rate", 10.0)                 \
+  X(int, max_step_rejects, "samples", in_closed(0, 100), kLive,                                    \
+    "gyro steps refused in a row before the new level is taken (a step that stays is the "         \
+    "fault monitor's to judge)", 2)
+// clang-format on
+
 struct IngressConfig {
-  double accel_range = 313.8;         // m/s² per axis (32 g)
-  double gyro_range = 69.8;           // rad/s per axis (4000 °/s)
-  double mag_range = 1e5;             // per axis, in the log's unit
-  double max_angular_accel = 2000.0;  // rad/s²: the gyro's step bound per second
-  double min_gyro_step = 10.0;        // rad/s: the step bound at any rate
-  int max_step_rejects = 2;           // rejections in a row before a new level is taken
+  FTIMU_INGRESS_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const IngressConfig&) const = default;
 };
+FTIMU_SETTINGS(IngressConfig, FTIMU_INGRESS_SETTINGS)
 
 enum class SampleVerdict : std::uint8_t {
   kAccepted = 0,
