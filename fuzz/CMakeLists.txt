@@ -18,7 +18,7 @@ ftimu_fuzz_lib(ftimu_fuzz_frames ${src}/core/mavlink.cpp ${src}/core/native_fram
 # The configuration: YAML binding plus every section's validate().
 file(GLOB config_sources ${src}/core/*config.cpp)
 ftimu_fuzz_lib(ftimu_fuzz_config ${src}/io/config_loader.cpp ${src}/io/yaml_config.cpp
-               ${src}/core/range_check.cpp ${config_sources})
+               ${src}/core/setting_checks.cpp ${config_sources})
 target_link_libraries(ftimu_fuzz_config PUBLIC yaml-cpp)
 ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim_scenario.cpp ${src}/sim/scenario.cpp
                ${src}/sim/fault.cpp ${src}/sim/profile.cpp)
