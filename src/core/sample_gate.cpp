@@ -5,7 +5,7 @@
 namespace ftimu {
 namespace {
 
-// Written as "!(inside)" so that NaN is never inside.
+// Finite and within ±range on every axis (NaN compares false, so it is never within).
 bool within(const Vec3& v, double range) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= range;
 }
