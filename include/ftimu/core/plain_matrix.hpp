@@ -10,16 +10,20 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 
 namespace ftimu {
 
 // A bool copied in from a file may hold any byte, and only 0 and 1 are values of it;
-// its bytes are read, not the bool (reading a bool of another byte is undefined).
+// its byte is copied out and judged, never the bool loaded (a load of a bool holding
+// another byte is undefined, and UBSan stops on it; std::bit_cast loads it).
 inline bool plain_bool(const bool& b) {
-  return std::bit_cast<unsigned char>(b) <= 1;
+  unsigned char byte;
+  static_assert(sizeof b == sizeof byte);
+  std::memcpy(&byte, &b, sizeof byte);
+  return byte <= 1;
 }
 
 template <std::size_t K>
