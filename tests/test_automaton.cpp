@@ -39,7 +39,7 @@ TEST_CASE("automaton A: Normal -> Alert -> Fault on the IMU whose residual moved
   const double t0 = h.t();
   const VotedAttitude& v = h.run(0.2, [](VoterHarness& x) { x.frame(0).sample.accel.x() += 2.0; });
   const MonitorEvent* alert = h.find(Sensor::kAccel, MonitorState::kAlert);
-  const MonitorEvent* fault = h.find(Sensor::kAccel, MonitorState::kFaultImu1);
+  const MonitorEvent* fault = h.find_fault(Sensor::kAccel, 1);
   REQUIRE(alert);
   REQUIRE(fault);
   CHECK(alert->imu == 0);
@@ -48,9 +48,9 @@ TEST_CASE("automaton A: Normal -> Alert -> Fault on the IMU whose residual moved
   // k_A1 = 20 ms, then k_A3 = 30 ms after the low-passed residual crosses δ_A3.
   CHECK(ns_to_seconds(alert->t_ns) - t0 == Approx(0.02).margin(0.006));
   CHECK(ns_to_seconds(fault->t_ns) - t0 < 0.12);
-  CHECK(v.faulty_mask == 1);
+  CHECK(v.faulty.bits() == 1);
   CHECK(v.source == OutputSource::kImu2);
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu2) == nullptr);
+  CHECK(h.find_fault(Sensor::kAccel, 2) == nullptr);
 }
 
 TEST_CASE("automaton A: Alert -> Normal when the disagreement clears (hysteresis)", "[automaton]") {
@@ -75,7 +75,7 @@ TEST_CASE("automaton A: Alert -> Normal when the disagreement clears (hysteresis
   const MonitorEvent* normal = h.find(Sensor::kAccel, MonitorState::kNormal);
   REQUIRE(normal);
   CHECK(normal->from == MonitorState::kAlert);
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  CHECK(h.find_fault(Sensor::kAccel, 1) == nullptr);
 }
 
 TEST_CASE("automaton A: Alert -> Undecidable when isolation cannot decide", "[automaton]") {
@@ -88,7 +88,7 @@ TEST_CASE("automaton A: Alert -> Undecidable when isolation cannot decide", "[au
     });
     REQUIRE(h.find(Sensor::kAccel, MonitorState::kUndecidable));
     CHECK(v.status == OutputStatus::kDegraded);
-    CHECK(v.faulty_mask == 0);
+    CHECK(v.faulty.bits() == 0);
   }
   SECTION("an alert that neither clears nor isolates times out") {
     VoterHarness h(2, VoteMode::kDuplex);
@@ -120,8 +120,8 @@ TEST_CASE("automaton A: in a banked manoeuvre the healthy IMU still vouches (rig
     x.frame(1).estimate.accel_predicted.y() += turned;
     x.frame(1).sample.accel.y() += 2.0;
   });
-  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  REQUIRE(h.find_fault(Sensor::kAccel, 2));
+  CHECK(h.find_fault(Sensor::kAccel, 1) == nullptr);
   CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
 }
 
@@ -156,16 +156,16 @@ TEST_CASE(
     }
     drift(x);
   });
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu2) == nullptr);
+  CHECK(h.find_fault(Sensor::kAccel, 1) == nullptr);
+  CHECK(h.find_fault(Sensor::kAccel, 2) == nullptr);
   // Level and unaccelerated again: the healthy IMU's plain gravity residual is back to
   // ≈ 0 and vouches, although both baselines still hold the pitch of the moment they parted.
   h.run(0.5, [&](VoterHarness& x) {
     ++k;
     drift(x);
   });
-  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  REQUIRE(h.find_fault(Sensor::kAccel, 2));
+  CHECK(h.find_fault(Sensor::kAccel, 1) == nullptr);
 }
 
 TEST_CASE(
@@ -195,8 +195,8 @@ TEST_CASE(
     }
     drift(x);
   });
-  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  REQUIRE(h.find_fault(Sensor::kAccel, 2));
+  CHECK(h.find_fault(Sensor::kAccel, 1) == nullptr);
 }
 
 TEST_CASE("automaton M: a step of the static difference below δ_M1 is learned, not frozen",
@@ -260,7 +260,7 @@ TEST_CASE("automaton: one IMU that leaves rest alone is a fault, not a take-off"
           x.frame(last).sample.accel.y() += 0.4 * 9.80665;
           if (missed && ++k == 4) x.drop(last);
         });
-        const MonitorEvent* f = h.find(Sensor::kAccel, fault_on(last));
+        const MonitorEvent* f = h.find_fault(Sensor::kAccel, last + 1);
         INFO("log of " << h.log().size() << " transitions");
         CHECK(f != nullptr);
       }
@@ -272,14 +272,14 @@ TEST_CASE("automaton A: Fault -> Normal after the probation once the fault clear
   VoterHarness h(2, VoteMode::kDuplex);
   h.run(kWarm);
   h.run(0.3, [](VoterHarness& x) { x.frame(1).sample.accel.y() -= 2.0; });
-  REQUIRE(h.find(Sensor::kAccel, MonitorState::kFaultImu2));
+  REQUIRE(h.find_fault(Sensor::kAccel, 2));
   h.run(1.9);  // probation is 2 s
   CHECK(h.find(Sensor::kAccel, MonitorState::kNormal) == nullptr);
   const VotedAttitude& v = h.run(0.2);
   const MonitorEvent* back = h.find(Sensor::kAccel, MonitorState::kNormal);
   REQUIRE(back);
-  CHECK(back->from == MonitorState::kFaultImu2);
-  CHECK(v.faulty_mask == 0);
+  CHECK(back->from == MonitorState::kFault);
+  CHECK(v.faulty.bits() == 0);
   CHECK(v.source == OutputSource::kBlend);
 }
 
@@ -288,11 +288,11 @@ TEST_CASE("automaton G: a gyro fault is isolated through its own magnetometer", 
   h.run(kWarm);
   const VotedAttitude& v = h.run(0.4, [](VoterHarness& x) { x.frame(1).sample.gyro.x() += 0.5; });
   REQUIRE(h.find(Sensor::kGyro, MonitorState::kAlert));
-  const MonitorEvent* f = h.find(Sensor::kGyro, MonitorState::kFaultImu2);
+  const MonitorEvent* f = h.find_fault(Sensor::kGyro, 2);
   REQUIRE(f);
   CHECK(f->imu == 2);
-  CHECK(v.faulty_mask == 2);
-  CHECK(h.find(Sensor::kGyro, MonitorState::kFaultImu1) == nullptr);
+  CHECK(v.faulty.bits() == 2);
+  CHECK(h.find_fault(Sensor::kGyro, 1) == nullptr);
 }
 
 TEST_CASE(
@@ -334,7 +334,7 @@ TEST_CASE(
       std::uint8_t faulty_mask;
     };
     return Outcome{h.find(Sensor::kGyro, MonitorState::kUndecidable) != nullptr,
-                   h.find(Sensor::kGyro, MonitorState::kFaultImu3) != nullptr, v.faulty_mask};
+                   h.find_fault(Sensor::kGyro, 3) != nullptr, v.faulty.bits()};
   };
   const auto retried = run(1.0);
   CHECK(retried.undecidable);
@@ -351,8 +351,8 @@ TEST_CASE("automaton M: bias and field norm (eqs. 28, 30) isolate the magnetomet
   h.run(kWarm);
   const VotedAttitude& v =
       h.run(0.3, [](VoterHarness& x) { x.frame(0).sample.mag.x() += 0.3 * 48.0; });
-  REQUIRE(h.find(Sensor::kMag, MonitorState::kFaultImu1));
-  CHECK(v.faulty_mask == 1);
+  REQUIRE(h.find_fault(Sensor::kMag, 1));
+  CHECK(v.faulty.bits() == 1);
 }
 
 TEST_CASE("automaton M: the blame never moves to the last magnetometer on its field norm alone",
@@ -366,14 +366,14 @@ TEST_CASE("automaton M: the blame never moves to the last magnetometer on its fi
   h.run(kWarm);
   const Vec3 bias(0.3 * 48.0, 0.0, 0.0);
   h.run(0.5, [&](VoterHarness& x) { x.frame(1).sample.mag += bias; });
-  REQUIRE(h.find(Sensor::kMag, MonitorState::kFaultImu2));
+  REQUIRE(h.find_fault(Sensor::kMag, 2));
   const VotedAttitude& v = h.run(3.0, [&](VoterHarness& x) {
     x.frame(1).sample.mag += bias;
     x.frame(0).sample.mag *= 1.3;
     x.frame(1).sample.mag *= 1.3;
   });
-  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu1) == nullptr);
-  CHECK(v.faulty_mask == 0x2);
+  CHECK(h.find_fault(Sensor::kMag, 1) == nullptr);
+  CHECK(v.faulty.bits() == 0x2);
   for (const MonitorEvent& e : h.log())
     if (e.sensor == Sensor::kMag) CHECK(e.imu != 1);
 }
@@ -388,8 +388,8 @@ TEST_CASE("automaton M: a field-norm anomaly that every magnetometer sees isolat
     x.frame(0).sample.mag *= 1.3;
     x.frame(1).sample.mag *= 1.3;
   });
-  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu1) == nullptr);
-  CHECK(h.find(Sensor::kMag, MonitorState::kFaultImu2) == nullptr);
+  CHECK(h.find_fault(Sensor::kMag, 1) == nullptr);
+  CHECK(h.find_fault(Sensor::kMag, 2) == nullptr);
 }
 
 TEST_CASE("automaton: a frozen sensor is isolated on its own IMU", "[automaton]") {
@@ -397,9 +397,9 @@ TEST_CASE("automaton: a frozen sensor is isolated on its own IMU", "[automaton]"
   h.run(kWarm);
   const Vec3 held = h.frame(1).sample.gyro;
   const VotedAttitude& v = h.run(0.3, [&](VoterHarness& x) { x.frame(1).sample.gyro = held; });
-  const MonitorEvent* f = h.find(Sensor::kGyro, MonitorState::kFaultImu2);
+  const MonitorEvent* f = h.find_fault(Sensor::kGyro, 2);
   REQUIRE(f);
-  CHECK(v.faulty_mask == 2);
+  CHECK(v.faulty.bits() == 2);
 }
 
 TEST_CASE("automaton link: missed samples, stall, re-admission", "[automaton]") {
@@ -412,23 +412,23 @@ TEST_CASE("automaton link: missed samples, stall, re-admission", "[automaton]") 
   REQUIRE(h.find(Sensor::kLink, MonitorState::kAlert));
   h.run(0.1);
   REQUIRE(h.find(Sensor::kLink, MonitorState::kNormal));
-  CHECK(h.find(Sensor::kLink, MonitorState::kFaultImu2) == nullptr);
+  CHECK(h.find_fault(Sensor::kLink, 2) == nullptr);
   // A stall beyond the timeout: fault of that IMU, output from the other.
   const VotedAttitude& v = h.run(0.2, [](VoterHarness& x) { x.drop(1); });
-  const MonitorEvent* f = h.find(Sensor::kLink, MonitorState::kFaultImu2);
+  const MonitorEvent* f = h.find_fault(Sensor::kLink, 2);
   REQUIRE(f);
   CHECK(f->unit == 2);
-  CHECK(v.faulty_mask == 2);
+  CHECK(v.faulty.bits() == 2);
   CHECK(v.source == OutputSource::kImu1);
   // Back after a probation of continuous samples.
   // The missed-sample average decays below half its limit (~0.6 s), then 1 s of probation.
   const VotedAttitude& back = h.run(2.0);
   const MonitorEvent* normal = nullptr;
   for (const MonitorEvent& e : h.log())
-    if (e.sensor == Sensor::kLink && e.from == MonitorState::kFaultImu2) normal = &e;
+    if (e.sensor == Sensor::kLink && e.from == MonitorState::kFault && e.unit == 2) normal = &e;
   REQUIRE(normal);
   CHECK(normal->to == MonitorState::kNormal);
-  CHECK(back.faulty_mask == 0);
+  CHECK(back.faulty.bits() == 0);
 }
 
 TEST_CASE("fdir config: the shipped file holds the struct defaults", "[automaton][config]") {

@@ -187,18 +187,23 @@ void one_bad_gyro_sample(double value, const char* reason) {
   // datagram), nobody declared faulty.
   CHECK(largest_step_deg(h, rx) < 1.0);
   // The set without the refused sample is voted from IMU 1 alone: degraded for that
-  // datagram (one IMU left, docs/PROTOCOL.md), never "no valid output".
+  // datagram (one IMU left, docs/PROTOCOL.md), never "no valid output". A set that
+  // misses a frame shows it in the link state (Alert): the refused sample's, and on a
+  // loaded machine a late frame's, which the pairer leaves out alike. Degraded for any
+  // other reason would be the refused sample's harm.
   bool faulty = false;
-  int degraded = 0, no_output = 0;
+  int degraded_otherwise = 0, no_output = 0;
   for (std::size_t i = 0; i < rx.size(); ++i) {
-    const std::int64_t k = h.step_of(rx[i].d);
+    const Datagram& d = rx[i].d;
+    const std::int64_t k = h.step_of(d);
     if (k < 50 || k > 780) continue;
-    faulty = faulty || rx[i].d.faulty_mask != 0;
-    degraded += rx[i].d.status == Datagram::SystemStatus::degraded;
-    no_output += rx[i].d.status == Datagram::SystemStatus::no_valid_output;
+    faulty = faulty || d.faulty_mask != 0;
+    degraded_otherwise += d.status == Datagram::SystemStatus::degraded &&
+                          d.link_state != Datagram::AutomatonState::alert;
+    no_output += d.status == Datagram::SystemStatus::no_valid_output;
   }
   CHECK_FALSE(faulty);
-  CHECK(degraded <= 3);
+  CHECK(degraded_otherwise == 0);
   CHECK(no_output == 0);
   // Counted in the health record and named in the log, with the device.
   CHECK(rx.back().d.imu[1].rejected == 1);

@@ -24,7 +24,7 @@ TEST_CASE("duplex: Normal publishes the mean of the two filters", "[duplex]") {
   CHECK(v.status == OutputStatus::kOk);
   CHECK(v.source == OutputSource::kBlend);
   CHECK(angle_between(v.q, Quat::Identity()) < 1e-6);
-  CHECK(v.faulty_mask == 0);
+  CHECK(v.faulty.bits() == 0);
 }
 
 TEST_CASE("duplex: a switch of source is bumpless and keeps the blend's frame", "[duplex]") {
@@ -41,7 +41,7 @@ TEST_CASE("duplex: a switch of source is bumpless and keeps the blend's frame", 
     max_step = std::max(max_step, angle_between(prev, v->q));
     prev = v->q;
   }
-  REQUIRE(v->faulty_mask == 1);
+  REQUIRE(v->faulty.bits() == 1);
   CHECK(v->source == OutputSource::kImu2);
   CHECK(v->status == OutputStatus::kDegraded);  // redundancy lost
   CHECK(max_step < 1e-3);                       // no step at the switch
@@ -79,7 +79,7 @@ TEST_CASE("duplex: both IMUs faulted -> no valid output, reported", "[duplex]") 
     x.frame(0).sample.accel.x() += 2.0;  // accelerometer of IMU 1
     x.frame(1).sample.gyro = held;       // frozen gyro of IMU 2
   });
-  CHECK(v.faulty_mask == 3);
+  CHECK(v.faulty.bits() == 3);
   CHECK(v.status == OutputStatus::kNoValidOutput);
   CHECK(v.source == OutputSource::kNone);
 }
@@ -98,13 +98,13 @@ TEST_CASE("duplex: magnetometers frozen alike stay Undecidable, without an event
     x.frame(0).sample.mag = held;
     x.frame(1).sample.mag = held;
   });
-  CHECK(v.states[2] == MonitorState::kUndecidable);
+  CHECK(v.automata[2].state == MonitorState::kUndecidable);
   CHECK(v.status == OutputStatus::kDegraded);
-  CHECK(v.faulty_mask == 0);
+  CHECK(v.faulty.bits() == 0);
   CHECK(h.log().size() - before == 2);  // Normal → Alert → Undecidable, once
   // Live again: back to Normal once they agree for the clear window.
   const VotedAttitude& w = h.run(1.0);
-  CHECK(w.states[2] == MonitorState::kNormal);
+  CHECK(w.automata[2].state == MonitorState::kNormal);
 }
 
 TEST_CASE("duplex: Alert leans on the IMU whose own filter stays consistent", "[duplex]") {
@@ -113,9 +113,9 @@ TEST_CASE("duplex: Alert leans on the IMU whose own filter stays consistent", "[
   VoterHarness h(2, VoteMode::kDuplex, cfg);
   h.run(3.0);
   const VotedAttitude& v = h.run(0.3, [](VoterHarness& x) { x.frame(1).sample.accel.z() += 2.0; });
-  REQUIRE(v.states[0] == MonitorState::kAlert);
+  REQUIRE(v.automata[0].state == MonitorState::kAlert);
   CHECK(v.source == OutputSource::kImu1);
-  CHECK(v.faulty_mask == 0);
+  CHECK(v.faulty.bits() == 0);
 }
 
 TEST_CASE("single: pass-through of the one filter plus its link automaton", "[duplex]") {
@@ -126,7 +126,7 @@ TEST_CASE("single: pass-through of the one filter plus its link automaton", "[du
   CHECK(angle_between(v.q, kPlus) < 1e-9);
   const VotedAttitude& w = h.run(0.2, [](VoterHarness& x) { x.drop(0); });
   CHECK(w.status == OutputStatus::kNoValidOutput);
-  CHECK(w.faulty_mask == 1);
+  CHECK(w.faulty.bits() == 1);
 }
 
 TEST_CASE("duplex: step allocates nothing", "[duplex][alloc]") {
@@ -195,7 +195,7 @@ TEST_CASE("duplex: a set without the healthy IMU's frame holds the output until 
   h.run(3.0);
   auto imu2_faulty = [](VoterHarness& x) { x.frame(1).sample.accel.x() += 2.0; };
   const VotedAttitude& isolated = h.run(2.0, imu2_faulty);
-  REQUIRE(isolated.faulty_mask == 2);
+  REQUIRE(isolated.faulty.bits() == 2);
   REQUIRE(isolated.source == OutputSource::kImu1);
   const bool empty = GENERATE(false, true);  // IMU 2's frame in the set, or none at all
   CAPTURE(empty);
@@ -211,7 +211,7 @@ TEST_CASE("duplex: a set without the healthy IMU's frame holds the output until 
     INFO("set " << k);
     CHECK(v.status == OutputStatus::kDegraded);
     CHECK(v.source == OutputSource::kImu1);
-    CHECK(v.states[3] == MonitorState::kAlert);
+    CHECK(v.automata[3].state == MonitorState::kAlert);
     CHECK(angle_between(v.q, before) < 1e-9);
     CHECK(v.reset_counter == resets);
   }

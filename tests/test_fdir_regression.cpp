@@ -46,10 +46,11 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
     while (pairer.pop(step.truth.t_ns, set)) {
       const VotedAttitude& v = voter.step(set);
       bool und = false;
-      for (MonitorState st : v.states) und = und || st == MonitorState::kUndecidable;
-      if ((v.faulty_mask || und) && !o.alarm) {
+      for (const AutomatonReport& a : v.automata)
+        und = und || a.state == MonitorState::kUndecidable;
+      if ((v.faulty.bits() || und) && !o.alarm) {
         o.alarm = true;
-        o.first_faulty = v.faulty_mask;
+        o.first_faulty = v.faulty.bits();
         o.t_isolated = ns_to_seconds(v.t_ns);
       }
     }

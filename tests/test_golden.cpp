@@ -68,22 +68,28 @@ std::string record(const std::string& title, const io::RecordedFlight& flight,
   double next_row = -1e300;
   char buf[256];
   io::SetRun run = base;
+  // States are written as their wire codes (docs/PROTOCOL.md), the record's contract
+  // whatever the internal state type: a transition's "from" code needs the IMUs its
+  // automaton had isolated before it, which its previous transition left.
+  std::array<ImuSet, kSensorCount*(kMaxImus + 1)> isolated{};
   run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter& fv) {
     const double t = ns_to_seconds(v.t_ns);
     for (const MonitorEvent& e : fv.events()) {
+      ImuSet& before = isolated[static_cast<std::size_t>(e.sensor) * (kMaxImus + 1) + e.unit];
       std::snprintf(buf, sizeof buf, "e %.6f %d %d %d %d %d\n", ns_to_seconds(e.t_ns),
-                    static_cast<int>(e.sensor), static_cast<int>(e.from), static_cast<int>(e.to),
-                    e.imu, e.unit);
+                    static_cast<int>(e.sensor), state_code(e.from, before),
+                    state_code(e.to, e.faulty), e.imu, e.unit);
+      before = e.faulty;
       out << buf;
     }
     if (t < next_row) return;
     next_row = (next_row < -1e299 ? t : next_row) + kRowPeriod;
     std::snprintf(buf, sizeof buf,
                   "o %.6f %d %d %d %d%d%d%d %u %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", t,
-                  static_cast<int>(v.status), static_cast<int>(v.source), v.faulty_mask,
-                  static_cast<int>(v.states[0]), static_cast<int>(v.states[1]),
-                  static_cast<int>(v.states[2]), static_cast<int>(v.states[3]), v.reset_counter,
-                  v.q.w(), v.q.x(), v.q.y(), v.q.z(), v.rate.x(), v.rate.y(), v.rate.z());
+                  static_cast<int>(v.status), static_cast<int>(v.source), v.faulty.bits(),
+                  state_code(v.automata[0]), state_code(v.automata[1]), state_code(v.automata[2]),
+                  state_code(v.automata[3]), v.reset_counter, v.q.w(), v.q.x(), v.q.y(), v.q.z(),
+                  v.rate.x(), v.rate.y(), v.rate.z());
     out << buf;
   };
   const io::SetOutcome o = io::run_recorded_set(flight, run, Config{});

@@ -65,8 +65,13 @@ TEST_CASE("rt log: the housekeeping text names what happened", "[rt_log]") {
   r.code = RtLogCode::kTransition;
   r.imu = 2;
   r.a = 1;
-  r.b = (1 << 8) | 3;
-  CHECK(format(r) == "automaton gyro: alert -> fault_on_imu_2 (imu 2)");
+  r.b = (1 << 8) | 2;
+  CHECK(format(r) == "automaton gyro: alert -> fault (imu 2)");
+  // A link automaton names the IMU whose link it watches.
+  r.a = 3 | 2 << 8;
+  r.b = 0 << 8 | 1;
+  r.imu = 0;
+  CHECK(format(r) == "automaton link of imu 2: normal -> alert");
   r.code = RtLogCode::kLinkOpenFailed;
   r.imu = 0;
   r.a = 2;

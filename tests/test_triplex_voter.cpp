@@ -15,10 +15,10 @@ TEST_CASE("triplex: the far reading is flagged after the persistence time", "[tr
   REQUIRE(h.log().empty());
   const double t0 = h.t();
   const VotedAttitude& v = h.run(0.2, [](VoterHarness& x) { x.frame(2).sample.accel.y() += 2.0; });
-  const MonitorEvent* f = h.find(Sensor::kAccel, MonitorState::kFaultImu3);
+  const MonitorEvent* f = h.find_fault(Sensor::kAccel, 3);
   REQUIRE(f);
   CHECK(ns_to_seconds(f->t_ns) - t0 == Approx(0.05).margin(0.011));
-  CHECK(v.faulty_mask == 4);
+  CHECK(v.faulty.bits() == 4);
   // Two healthy IMUs remain: the output is valid but redundancy is reduced.
   CHECK(v.status == OutputStatus::kDegraded);
   // A blip shorter than the persistence is not flagged.
@@ -26,7 +26,7 @@ TEST_CASE("triplex: the far reading is flagged after the persistence time", "[tr
   g.run(3.0);
   g.run(0.02, [](VoterHarness& x) { x.frame(0).sample.accel.y() += 2.0; });
   g.run(0.2);
-  CHECK(g.find(Sensor::kAccel, MonitorState::kFaultImu1) == nullptr);
+  CHECK(g.find_fault(Sensor::kAccel, 1) == nullptr);
 }
 
 TEST_CASE("triplex: one IMU of three isolated reports degraded, as duplex does", "[triplex]") {
@@ -35,12 +35,12 @@ TEST_CASE("triplex: one IMU of three isolated reports degraded, as duplex does",
     VoterHarness h(3, m);
     CHECK(h.run(3.0).status == OutputStatus::kOk);
     const VotedAttitude& v = h.run(0.5, [](VoterHarness& x) { x.frame(1).sample.gyro.z() += 0.5; });
-    CHECK(v.faulty_mask == 2);
+    CHECK(v.faulty.bits() == 2);
     CHECK(v.status == OutputStatus::kDegraded);  // redundancy reduced: two of three left
     CHECK(v.source == OutputSource::kBlend);     // the output still comes from IMUs 1 and 3
     // Once the IMU is re-admitted the status is ok again.
     const VotedAttitude& w = h.run(5.0);
-    CHECK(w.faulty_mask == 0);
+    CHECK(w.faulty.bits() == 0);
     CHECK(w.status == OutputStatus::kOk);
   }
 }
@@ -65,10 +65,10 @@ TEST_CASE("triplex: an accelerometer fault leaves the gyro vote untouched", "[tr
       biased(x);
       x.frame(2).sample.accel.x() += 2.0;  // accelerometer fault on IMU 3
     });
-    CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu3));
+    CHECK(h.find_fault(Sensor::kAccel, 3));
     for (const MonitorEvent& e : h.log()) CHECK(e.sensor != Sensor::kGyro);
-    CHECK(v.states[static_cast<int>(Sensor::kGyro)] == MonitorState::kNormal);
-    CHECK(v.faulty_mask == 4);
+    CHECK(v.automata[static_cast<int>(Sensor::kGyro)].state == MonitorState::kNormal);
+    CHECK(v.faulty.bits() == 4);
   }
 }
 
@@ -79,7 +79,7 @@ TEST_CASE("triplex: two IMUs failing alike outvote the healthy one", "[triplex]"
     x.frame(0).sample.accel.x() += 2.0;
     x.frame(1).sample.accel.x() += 2.0;
   });
-  CHECK(v.faulty_mask == 4);  // the healthy IMU 3 is the odd one out
+  CHECK(v.faulty.bits() == 4);  // the healthy IMU 3 is the odd one out
 }
 
 TEST_CASE("triplex-ukf: a simultaneous double fault leaves the healthy IMU in charge",
@@ -90,7 +90,7 @@ TEST_CASE("triplex-ukf: a simultaneous double fault leaves the healthy IMU in ch
     x.frame(0).sample.accel.x() += 2.0;
     x.frame(1).sample.accel.x() += 2.0;
   });
-  CHECK(v.faulty_mask == 3);
+  CHECK(v.faulty.bits() == 3);
   CHECK(v.source == OutputSource::kImu3);
   CHECK(v.status == OutputStatus::kDegraded);
 }
@@ -107,8 +107,8 @@ TEST_CASE("triplex-ukf: Alert leaves the suspect IMU out of the blend", "[triple
     x.frame(0).sample.accel.x() += 2.0;
     x.frame(0).estimate.q = pulled;
   });
-  REQUIRE(v.states[0] == MonitorState::kAlert);
-  CHECK(v.faulty_mask == 0);
+  REQUIRE(v.automata[0].state == MonitorState::kAlert);
+  CHECK(v.faulty.bits() == 0);
   CHECK(v.source == OutputSource::kBlend);  // IMUs 2 and 3
   CHECK(angle_between(v.q, Quat::Identity()) < 0.01);
 }
@@ -124,8 +124,8 @@ TEST_CASE("triplex-ukf: a double fault still undecided leaves the consistent IMU
     x.frame(1).sample.accel.x() += 2.0;
     x.frame(2).sample.accel.x() += 0.6;
   });
-  REQUIRE(v.states[0] == MonitorState::kUndecidable);
-  CHECK(v.faulty_mask == 0);
+  REQUIRE(v.automata[0].state == MonitorState::kUndecidable);
+  CHECK(v.faulty.bits() == 0);
   CHECK(v.status == OutputStatus::kDegraded);
   CHECK(v.source == OutputSource::kImu3);
 }
@@ -155,7 +155,7 @@ TEST_CASE("triplex-ukf: the restart of an undecided test keeps the output on the
     always_imu3 = always_imu3 && v.source == OutputSource::kImu3 && v.reset_counter == resets;
   }
   CHECK(always_imu3);
-  CHECK(h.find(Sensor::kAccel, MonitorState::kFaultImu1));
+  CHECK(h.find_fault(Sensor::kAccel, 1));
 }
 
 TEST_CASE("triplex-ukf: double faults on different sensors", "[triplex]") {
@@ -165,7 +165,7 @@ TEST_CASE("triplex-ukf: double faults on different sensors", "[triplex]") {
     x.frame(0).sample.gyro.y() += 0.5;
     x.frame(2).sample.mag.z() += 0.3 * 48.0;
   });
-  CHECK(v.faulty_mask == 5);
+  CHECK(v.faulty.bits() == 5);
   CHECK(v.source == OutputSource::kImu2);
 }
 

@@ -82,6 +82,12 @@ class VoterHarness {
       if (e.sensor == s && e.to == to) return &e;
     return nullptr;
   }
+  // The first transition of automaton `s` into Fault with 1-based `imu` isolated.
+  const MonitorEvent* find_fault(Sensor s, int imu) const {
+    for (const MonitorEvent& e : log_)
+      if (e.sensor == s && e.to == MonitorState::kFault && e.faulty.contains(imu - 1)) return &e;
+    return nullptr;
+  }
 
  private:
   Vec3 noise(double sigma) {

@@ -3,33 +3,25 @@
 // same enter().
 #include "ftimu/core/fdir_automaton.hpp"
 
-#include <bit>
 #include <cassert>
 
 namespace ftimu::detail {
 namespace {
 
-bool has(std::uint8_t mask, int i) {
-  return (mask >> i & 1) != 0;
-}
-int lowest(std::uint8_t mask) {
-  return std::countr_zero(static_cast<unsigned>(mask));
-}
-
 // Fault: an isolated IMU back in (eqs. 31, 33, 35) once its guard held for the
-// probation; the state then names the next isolated IMU, or Normal.
+// probation; the automaton stays in Fault on the others, or goes back to Normal.
 void readmit(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg, Decision& d,
              std::int64_t t) {
   for (int i = 0; i < e.imu_count; ++i) {
-    if (!has(m.faulty, i)) continue;
+    if (!m.faulty.contains(i)) continue;
     auto& probation = m.recover[static_cast<std::size_t>(i)];
     // Without a new sample the probation runs on, on its last verdict.
-    const bool ok = has(e.readmit, i) && (!has(e.stale, i) || probation.holding());
+    const bool ok = e.readmit.contains(i) && (!e.stale.contains(i) || probation.holding());
     if (!probation.update(ok, t, cfg.probation)) continue;
-    m.faulty &= static_cast<std::uint8_t>(~(1u << i));
+    m.faulty.erase(i);
     probation.reset();
     settle(m, d, t);
-    if (!m.faulty) {
+    if (m.faulty.empty()) {
       m.alert.reset();
       m.clear.reset();
     }
@@ -39,23 +31,22 @@ void readmit(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg,
 // Rows 1-3 of the table: the IMUs isolated in this step (direct evidence on some
 // candidates, or isolation evidence that held for fault_window), and Undecidable where
 // direct evidence convicts every candidate.
-std::uint8_t convictions(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg,
-                         Decision& d, std::int64_t t) {
-  const int n_active = std::popcount(static_cast<unsigned>(e.active));
+ImuSet convictions(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg, Decision& d,
+                   std::int64_t t) {
+  const int n_active = e.active.size();
   // Isolation evidence counts in Alert and Undecidable, and with IMUs already out
   // while the rest still disagree (the second fault of a double fault).
   const bool isolating = m.state == MonitorState::kAlert || m.state == MonitorState::kUndecidable ||
-                         (m.faulty != 0 && n_active >= 2);
-  std::uint8_t newly = 0;
+                         (!m.faulty.empty() && n_active >= 2);
+  ImuSet newly;
   for (int i = 0; i < e.imu_count; ++i) {
-    const bool ev = isolating && has(e.vouched, i) && (m.faulty == 0 || e.exceed);
-    if (m.isolate[static_cast<std::size_t>(i)].update(ev, t, cfg.fault_window))
-      newly |= static_cast<std::uint8_t>(1u << i);
+    const bool ev = isolating && e.vouched.contains(i) && (m.faulty.empty() || e.exceed);
+    if (m.isolate[static_cast<std::size_t>(i)].update(ev, t, cfg.fault_window)) newly.insert(i);
   }
-  const std::uint8_t convicted = e.direct & e.active;
-  if (convicted == 0 || convicted != e.active || n_active < 2) return newly | convicted;
+  const ImuSet convicted = e.direct & e.active;
+  if (convicted.empty() || convicted != e.active || n_active < 2) return newly | convicted;
   // Every candidate shows it: which IMU is at fault is not known.
-  if (m.state != MonitorState::kUndecidable && !m.faulty) {
+  if (m.state != MonitorState::kUndecidable && m.faulty.empty()) {
     if (m.state == MonitorState::kNormal) enter(m, d, MonitorState::kAlert, 0, t);
     enter(m, d, MonitorState::kUndecidable, 0, t);
     m.clear.reset();
@@ -63,17 +54,15 @@ std::uint8_t convictions(AutomatonMemory& m, const Evidence& e, const SensorFdir
   return newly;
 }
 
-// Fault on each IMU of `newly` (through Alert from Normal); the state names the
-// lowest isolated IMU.
-void isolate(AutomatonMemory& m, const Evidence& e, std::uint8_t newly, Decision& d,
-             std::int64_t t) {
+// Fault on each IMU of `newly` (through Alert from Normal), one transition each.
+void isolate(AutomatonMemory& m, const Evidence& e, ImuSet newly, Decision& d, std::int64_t t) {
   if (m.state == MonitorState::kNormal) enter(m, d, MonitorState::kAlert, 0, t);
   for (int i = 0; i < e.imu_count; ++i) {
-    if (!has(newly, i)) continue;
-    m.faulty |= static_cast<std::uint8_t>(1u << i);
+    if (!newly.contains(i)) continue;
+    m.faulty.insert(i);
     m.isolate[static_cast<std::size_t>(i)].reset();
     m.recover[static_cast<std::size_t>(i)].reset();
-    enter(m, d, fault_on(lowest(m.faulty)), i + 1, t);
+    enter(m, d, MonitorState::kFault, i + 1, t);
   }
   m.alert.reset();
   m.clear.reset();
@@ -94,7 +83,7 @@ bool Persistence::update(bool cond, std::int64_t t_ns, double window_s) {
 void enter(AutomatonMemory& m, Decision& d, MonitorState to, int imu, std::int64_t t_ns) {
   assert(d.count < Decision::kMax);
   if (d.count < Decision::kMax)
-    d.transitions[static_cast<std::size_t>(d.count++)] = {m.state, to, imu};
+    d.transitions[static_cast<std::size_t>(d.count++)] = {m.state, to, imu, m.faulty};
   m.state = to;
   if (to == MonitorState::kAlert) m.alert_since_ns = t_ns;
   if (to == MonitorState::kUndecidable) m.retry_ns = t_ns;
@@ -102,20 +91,20 @@ void enter(AutomatonMemory& m, Decision& d, MonitorState to, int imu, std::int64
 
 // The table, row by row (δ_Z1 alert, δ_Z2 clear, δ_Z3 fault, δ_Z4 recover thresholds):
 //   from          guard                                                  to
-//   any           direct evidence on some, not all, candidates          Fault on them
+//   any           direct evidence on some, not all, candidates          Fault, them isolated
 //   any but Und.  direct evidence on every candidate (≥ 2), none out    Undecidable (ours)
-//   Alert, Und.,  isolation evidence on i (32-35) for fault_window      Fault on i
+//   Alert, Und.,  isolation evidence on i (32-35) for fault_window      Fault, i isolated
 //   or isolated   (with IMUs out: while the rest still exceed δ_Z1)
 //   Normal        disagreement > δ_Z1 for alert_window (24-29)          Alert
 //   Alert, Und.   disagreement ≤ δ_Z2 for clear_window, no direct ev.   Normal
 //   Alert         every candidate unexplained for fault_window, or
 //                 undecidable_after in Alert                             Undecidable (ours)
 //   Undecidable   undecidable_retry since the last test                  (a fresh test window)
-//   Fault         re-admission guard for probation (31, 33, 35)          Normal, or Fault on
-//                                                                        the others
+//   Fault         re-admission guard on i for probation (31, 33, 35)     i back: Normal, or
+//                                                                        Fault on the others
 void settle(AutomatonMemory& m, Decision& d, std::int64_t t_ns) {
-  if (m.faulty)
-    enter(m, d, fault_on(lowest(m.faulty)), lowest(m.faulty) + 1, t_ns);
+  if (!m.faulty.empty())
+    enter(m, d, MonitorState::kFault, m.faulty.lowest() + 1, t_ns);
   else
     enter(m, d, MonitorState::kNormal, 0, t_ns);
 }
@@ -123,12 +112,12 @@ void settle(AutomatonMemory& m, Decision& d, std::int64_t t_ns) {
 Decision next(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg,
               const AutomatonTiming& timing, std::int64_t t) {
   Decision d;
-  const std::uint8_t newly = convictions(m, e, cfg, d, t);
-  if (newly) {
+  const ImuSet newly = convictions(m, e, cfg, d, t);
+  if (!newly.empty()) {
     isolate(m, e, newly, d, t);
     return d;
   }
-  const bool convicted = (e.direct & e.active) != 0;
+  const bool convicted = !(e.direct & e.active).empty();
   switch (m.state) {
     case MonitorState::kNormal:
       if (m.alert.update(e.exceed, t, cfg.alert_window)) {
@@ -155,7 +144,7 @@ Decision next(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg
         m.retry_ns = t;
       }
       break;
-    default:
+    case MonitorState::kFault:
       readmit(m, e, cfg, d, t);
       break;
   }

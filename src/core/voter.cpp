@@ -12,8 +12,6 @@ namespace ftimu {
 FaultTolerantVoter::FaultTolerantVoter(int imu_count, VoteMode mode, const FdirConfig& config)
     : imu_count_(std::clamp(imu_count, 1, kMaxImus)), mode_(mode), config_(config) {
   if (imu_count_ == 1) mode_ = VoteMode::kSingle;
-  out_.states = {MonitorState::kNormal, MonitorState::kNormal, MonitorState::kNormal,
-                 MonitorState::kNormal};
 }
 
 void FaultTolerantVoter::set_config(const FdirConfig& config) {
@@ -24,7 +22,8 @@ std::span<const MonitorEvent> FaultTolerantVoter::events() const {
   return {events_.data(), static_cast<std::size_t>(event_count_)};
 }
 
-void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu, int unit) {
+void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu, ImuSet faulty,
+                              int unit) {
   if (event_count_ >= detail::kMaxEventsPerStep) {
     ++events_dropped_;
     return;
@@ -37,40 +36,40 @@ void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int 
   e.to = to;
   e.imu = static_cast<std::uint8_t>(imu);
   e.unit = static_cast<std::uint8_t>(unit);
+  e.faulty = faulty;
 }
 
 void FaultTolerantVoter::emit(Sensor s, const detail::Decision& d) {
   for (int k = 0; k < d.count; ++k) {
     const detail::Decision::Transition& x = d.transitions[static_cast<std::size_t>(k)];
-    emit(s, x.from, x.to, x.imu);
+    emit(s, x.from, x.to, x.imu, x.faulty);
   }
 }
 
-std::uint8_t FaultTolerantVoter::usable_mask() const {
-  std::uint8_t m = 0;
+ImuSet FaultTolerantVoter::usable_imus() const {
+  ImuSet m;
   for (int i = 0; i < imu_count_; ++i) {
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    if (c.present && c.usable) m |= static_cast<std::uint8_t>(1u << i);
+    if (c.present && c.usable) m.insert(i);
   }
   return m;
 }
 
 // Link Normal or Alert (not stalled, not lossy).
-std::uint8_t FaultTolerantVoter::link_healthy_mask() const {
-  std::uint8_t m = 0;
+ImuSet FaultTolerantVoter::link_healthy_imus() const {
+  ImuSet m;
   for (int i = 0; i < imu_count_; ++i) {
     const MonitorState st = links_[static_cast<std::size_t>(i)].state;
-    if (st == MonitorState::kNormal || st == MonitorState::kAlert)
-      m |= static_cast<std::uint8_t>(1u << i);
+    if (st == MonitorState::kNormal || st == MonitorState::kAlert) m.insert(i);
   }
   return m;
 }
 
 // Not isolated by any automaton, link included.
-std::uint8_t FaultTolerantVoter::healthy_mask() const {
-  std::uint8_t faulty = 0;
+ImuSet FaultTolerantVoter::healthy_imus() const {
+  ImuSet faulty;
   for (const auto& a : automata_) faulty |= a.faulty;
-  return link_healthy_mask() & static_cast<std::uint8_t>(~faulty);
+  return link_healthy_imus() - faulty;
 }
 
 // A recovered IMU rejoins only when its filter's tilt (the direction of gravity in
@@ -82,10 +81,10 @@ std::uint8_t FaultTolerantVoter::healthy_mask() const {
 bool FaultTolerantVoter::readmittable(int i) const {
   const detail::ImuChannel& ci = ch_[static_cast<std::size_t>(i)];
   if (!ci.present || !ci.usable) return false;
-  const std::uint8_t h = healthy_mask() & usable_mask();
+  const ImuSet h = healthy_imus() & usable_imus();
   const Vec3 down_i = earth_to_body(ci.frame.estimate.q) * Vec3::UnitZ();
   for (int j = 0; j < imu_count_; ++j) {
-    if (j == i || !(h >> j & 1)) continue;
+    if (j == i || !h.contains(j)) continue;
     const Vec3 down_j =
         earth_to_body(ch_[static_cast<std::size_t>(j)].frame.estimate.q) * Vec3::UnitZ();
     const double tilt = angle_between(down_i, down_j);
@@ -115,7 +114,7 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
         break;
       case MonitorState::kAlert:
         if (timed_out || lossy)
-          to = fault_on(i);
+          to = MonitorState::kFault;
         else if (present && k.missed_avg < 0.5 * L.missed_fraction)
           to = MonitorState::kNormal;
         break;
@@ -131,9 +130,8 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
         // is there to prefer proven IMUs, not to leave the controller without
         // attitude. Found by the unplug tests: IMU 2 unplugged while IMU 1 was
         // still on probation gave "no valid output" until IMU 1's probation ended.
-        const std::uint8_t others =
-            healthy_mask() & usable_mask() & static_cast<std::uint8_t>(~(1u << i));
-        const bool alone = others == 0 && present && ch_[static_cast<std::size_t>(i)].usable;
+        const ImuSet others = (healthy_imus() & usable_imus()) - ImuSet::of(i);
+        const bool alone = others.empty() && present && ch_[static_cast<std::size_t>(i)].usable;
         if (alone || k.recover.update(ok, t_ns_, L.probation)) {
           to = MonitorState::kNormal;
           k.recover.reset();
@@ -144,7 +142,8 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
     }
     if (to != from) {
       k.state = to;
-      emit(Sensor::kLink, from, to, (to == fault_on(i)) ? i + 1 : 0, i + 1);
+      const bool fault = to == MonitorState::kFault;
+      emit(Sensor::kLink, from, to, fault ? i + 1 : 0, fault ? ImuSet::of(i) : ImuSet{}, i + 1);
     }
   }
 }
@@ -158,7 +157,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   t_ns_ = frames.t_ns;
   for (int i = 0; i < imu_count_; ++i)
     update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
-  if (started_ns_ < 0 && std::popcount(usable_mask()) == imu_count_) started_ns_ = t_ns_;
+  if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
   update_links(frames);
   if (mode_ != VoteMode::kSingle) {
     for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {

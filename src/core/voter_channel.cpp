@@ -49,12 +49,15 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     c.align_valid = false;
   }
   const ImuSample& s = f->sample;
-  const SensorFdirConfig& A = config_.accel;
-  const SensorFdirConfig& G = config_.gyro;
   const MagFdirConfig& M = config_.mag;
-  c.accel_stuck = c.stuck_accel.update(s.accel, s.t_ns, A.stuck_window);
-  c.gyro_stuck = c.stuck_gyro.update(s.gyro, s.t_ns, G.stuck_window);
-  if (s.mag_valid) c.mag_stuck = c.stuck_mag.update(s.mag, s.t_ns, M.stuck_window);
+  const auto stuck = [&](Sensor z, const Vec3& reading) {
+    detail::SensorTrack& k = c.track(z);
+    k.stuck =
+        k.stuck_detector.update(reading, s.t_ns, detail::sensor_config(config_, z).stuck_window);
+  };
+  stuck(Sensor::kAccel, s.accel);
+  stuck(Sensor::kGyro, s.gyro);
+  if (s.mag_valid) stuck(Sensor::kMag, s.mag);
   if (!c.usable) return;
 
   c.field_norm = e.mag_reference.norm();
@@ -148,52 +151,46 @@ void FaultTolerantVoter::update_biases() {
 // footing as the others' (otherwise an accelerometer fault on one IMU would shift
 // the gyro offsets of the others against its own).
 void FaultTolerantVoter::update_offsets() {
-  const std::uint8_t base = usable_mask() & link_healthy_mask();
+  const ImuSet base = usable_imus() & link_healthy_imus();
   for (int z = 0; z < 3; ++z) {
     const Sensor s = static_cast<Sensor>(z);
     const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
     if (a.state != MonitorState::kNormal) continue;
-    const std::uint8_t m = base & static_cast<std::uint8_t>(~a.faulty);
+    const ImuSet m = base - a.faulty;
     int n = 0;
     Vec3 mean = Vec3::Zero();
     bool complete = true;
     for (int i = 0; i < imu_count_; ++i) {
-      if (!(m >> i & 1)) continue;
+      if (!m.contains(i)) continue;
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      if (s == Sensor::kAccel) {
-        mean += c.frame.sample.accel;
-      } else if (s == Sensor::kGyro) {
-        mean += c.frame.sample.gyro;
-      } else if (c.frame.sample.mag_valid && c.field_norm > 0.0) {
-        mean += c.frame.sample.mag / c.field_norm;
-      } else {
+      Vec3 reading;
+      // The magnetometer's offsets learn only from sets where every one is new.
+      if ((s != Sensor::kMag || c.frame.sample.mag_valid) &&
+          detail::comparable_reading(c, s, reading))
+        mean += reading;
+      else
         complete = false;
-      }
       ++n;
     }
     if (n < 2 || !complete) continue;
     mean /= n;
     for (int i = 0; i < imu_count_; ++i) {
-      if (!(m >> i & 1)) continue;
+      if (!m.contains(i)) continue;
       detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       const double g = std::min(
           1.0, c.dt / std::min(config_.offset_time_constant, std::max(c.offset_age + c.dt, c.dt)));
-      if (s == Sensor::kAccel) {
-        c.accel_offset += g * ((c.frame.sample.accel - mean) - c.accel_offset);
-        c.accel_op += g * (c.frame.sample.accel - c.accel_op);
-      } else if (s == Sensor::kGyro) {
-        c.gyro_offset += g * ((c.frame.sample.gyro - mean) - c.gyro_offset);
-        c.gyro_op += g * (c.frame.sample.gyro - c.gyro_op);
-      } else {
-        const Vec3 mi = c.frame.sample.mag / c.field_norm;
-        if (c.mag_op.isZero()) c.mag_op = mi;  // the magnetometer may start later
-        c.mag_offset += g * ((mi - mean) - c.mag_offset);
-        c.mag_op += g * (mi - c.mag_op);
-      }
+      Vec3 reading = Vec3::Zero();
+      detail::comparable_reading(c, s, reading);  // every one has it: `complete` above
+      detail::SensorTrack& k = c.track(s);
+      // The magnetometer may start later than the offsets' learning: its operating
+      // point starts at its first reading, not at zero.
+      if (s == Sensor::kMag && k.op.isZero()) k.op = reading;
+      k.offset += g * ((reading - mean) - k.offset);
+      k.op += g * (reading - k.op);
     }
   }
   for (int i = 0; i < imu_count_; ++i)
-    if (base >> i & 1)
+    if (base.contains(i))
       ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
 }
 
@@ -209,18 +206,18 @@ void FaultTolerantVoter::update_offsets() {
 // accelerometer bias said "moving") restarted the offsets: the bias went into IMU 3's
 // offset in one step and was never isolated (the daemon e2e test, once in ~10 TSan runs).
 void FaultTolerantVoter::restart_offsets_on_motion() {
-  const std::uint8_t usable = usable_mask();
-  std::uint8_t streaming = 0;  // filters running on links that are up, sample or not
+  const ImuSet usable = usable_imus();
+  ImuSet streaming;  // filters running on links that are up, sample or not
   for (int i = 0; i < imu_count_; ++i)
-    if (ch_[static_cast<std::size_t>(i)].usable) streaming |= static_cast<std::uint8_t>(1u << i);
-  streaming &= link_healthy_mask();
-  if (usable == 0 || usable != streaming) return;
+    if (ch_[static_cast<std::size_t>(i)].usable) streaming.insert(i);
+  streaming &= link_healthy_imus();
+  if (usable.empty() || usable != streaming) return;
   int moving = 0;
   for (int i = 0; i < imu_count_; ++i)
-    if ((usable >> i & 1) && !ch_[static_cast<std::size_t>(i)].frame.estimate.at_rest) ++moving;
+    if (usable.contains(i) && !ch_[static_cast<std::size_t>(i)].frame.estimate.at_rest) ++moving;
   if (moving == 0) {
     at_rest_ = true;
-  } else if (at_rest_ && 2 * moving > std::popcount(usable)) {
+  } else if (at_rest_ && 2 * moving > usable.size()) {
     for (int i = 0; i < imu_count_; ++i) ch_[static_cast<std::size_t>(i)].offset_age = 0.0;
     at_rest_ = false;
   }
@@ -228,16 +225,8 @@ void FaultTolerantVoter::restart_offsets_on_motion() {
 
 double FaultTolerantVoter::departure(Sensor s, int i) const {
   const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-  switch (s) {
-    case Sensor::kAccel:
-      return (c.frame.sample.accel - c.accel_op).norm();
-    case Sensor::kGyro:
-      return (c.frame.sample.gyro - c.gyro_op).norm();
-    case Sensor::kMag:
-      return c.field_norm > 0.0 ? (c.frame.sample.mag / c.field_norm - c.mag_op).norm() : 0.0;
-    case Sensor::kLink:
-      break;
-  }
+  Vec3 z;
+  if (detail::comparable_reading(c, s, z)) return (z - c.track(s).op).norm();
   return 0.0;
 }
 
@@ -248,12 +237,12 @@ double FaultTolerantVoter::relative_threshold(Sensor s) const {
 // The pairwise differences of `s` (eqs. 24-29) and their low-pass, for every pair of
 // usable IMUs (a recovering one included: its re-admission is judged on them too).
 // The magnetometer's only when both IMUs have a new sample.
-void FaultTolerantVoter::update_pairs(Sensor s, std::uint8_t usable) {
+void FaultTolerantVoter::update_pairs(Sensor s, ImuSet usable) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const double tau = config_.spread.slow_time_constant;
   for (int i = 0; i < imu_count_; ++i) {
     for (int j = i + 1; j < imu_count_; ++j) {
-      if (!(usable >> i & 1) || !(usable >> j & 1)) continue;
+      if (!usable.contains(i) || !usable.contains(j)) continue;
       if (s == Sensor::kMag && !(ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid &&
                                  ch_[static_cast<std::size_t>(j)].frame.sample.mag_valid))
         continue;
@@ -271,14 +260,14 @@ void FaultTolerantVoter::update_pairs(Sensor s, std::uint8_t usable) {
 // The healthy spread of each compared pair is learned at start-up and while the
 // automaton is Normal and that pair within its alert threshold: never from a
 // difference that is being judged as a fault.
-void FaultTolerantVoter::learn_pair_spreads(Sensor s, std::uint8_t active) {
+void FaultTolerantVoter::learn_pair_spreads(Sensor s, ImuSet active) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   const bool startup = in_startup();
   if (!startup && a.state != MonitorState::kNormal) return;
   for (int i = 0; i < imu_count_; ++i) {
     for (int j = i + 1; j < imu_count_; ++j) {
-      if (!(active >> i & 1) || !(active >> j & 1)) continue;
+      if (!active.contains(i) || !active.contains(j)) continue;
       detail::PairState& p = a.pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
       if (p.last_ns != t_ns_) continue;  // no new difference in this step
       if (!startup && pair_disagreement(s, i, j) > cfg.alert_threshold) continue;
@@ -293,12 +282,12 @@ void FaultTolerantVoter::learn_pair_spreads(Sensor s, std::uint8_t active) {
 // agrees (the same moments its baselines follow): each IMU's residual against the mean
 // of the others', so that the motion all of them share stays out. Its variance holds the
 // others' noise too: scaled by 1/√(1 + 1/(n−1)) to one unit's share (equal noise).
-void FaultTolerantVoter::learn_residual_spreads(Sensor s, std::uint8_t imus) {
-  const int n = std::popcount(imus);
+void FaultTolerantVoter::learn_residual_spreads(Sensor s, ImuSet imus) {
+  const int n = imus.size();
   if (n < 2) return;
   bool fresh = true;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(imus >> i & 1)) continue;
+    if (!imus.contains(i)) continue;
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     fresh = fresh && c.res_valid;
     if (s != Sensor::kAccel)
@@ -310,10 +299,10 @@ void FaultTolerantVoter::learn_residual_spreads(Sensor s, std::uint8_t imus) {
   for (int p = 0; p < detail::kPaths; ++p) {
     Vec3 sum = Vec3::Zero();
     for (int i = 0; i < imu_count_; ++i)
-      if (imus >> i & 1)
+      if (imus.contains(i))
         sum += residual_of(ch_[static_cast<std::size_t>(i)].res[static_cast<std::size_t>(p)], s);
     for (int i = 0; i < imu_count_; ++i) {
-      if (!(imus >> i & 1)) continue;
+      if (!imus.contains(i)) continue;
       detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
       const Vec3 own = residual_of(r, s);
@@ -372,24 +361,15 @@ double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {
   return std::max(0.0, d - rel * std::min(departure(s, i), departure(s, j)));
 }
 
+// Eq. 26 for the gyro: Ĝ_i = G̃_i + b̂_0i (the paper's sign; here measured = true + b).
+// Only the difference b̂_01 − b̂_02 matters to the comparison, and it is estimated here
+// from the gyros themselves (their learned mean difference, the gyro's offset) rather
+// than from the filters, whose bias takes ~10 s to converge after start-up.
 Vec3 FaultTolerantVoter::sensor_reading(Sensor s, int i) const {
   const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-  switch (s) {
-    case Sensor::kAccel:
-      return c.frame.sample.accel - c.accel_offset;
-    case Sensor::kGyro:
-      // Eq. 26: Ĝ_i = G̃_i + b̂_0i (the paper's sign; here measured = true + b). Only
-      // the difference b̂_01 − b̂_02 matters to the comparison, and it is estimated
-      // here from the gyros themselves (their learned mean difference) rather than
-      // from the filters, whose bias takes ~10 s to converge after start-up.
-      return c.frame.sample.gyro - c.gyro_offset;
-    case Sensor::kMag:
-      return c.field_norm > 0.0 ? Vec3(c.frame.sample.mag / c.field_norm - c.mag_offset)
-                                : Vec3::Zero();
-    case Sensor::kLink:
-      break;
-  }
-  return Vec3::Zero();
+  Vec3 z;
+  if (!detail::comparable_reading(c, s, z)) return Vec3::Zero();
+  return z - c.track(s).offset;
 }
 
 }  // namespace ftimu

@@ -2,28 +2,19 @@
 // triplex-ukf, where isolation against each IMU's own UKF lets a double fault,
 // even a simultaneous one, leave the healthy IMU in charge.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 
 #include "ftimu/core/voter.hpp"
 
 namespace ftimu {
-namespace {
-
-int lowest_bit(std::uint8_t m) {
-  return m ? std::countr_zero(static_cast<unsigned>(m)) : -1;
-}
-
-}  // namespace
 
 // With two candidates, each one's change along the direction in which the two part;
 // with more, each one's own change (eqs. 32-35).
 std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
-    const std::array<Vec3, kMaxImus>& delta, std::uint8_t active) const {
+    const std::array<Vec3, kMaxImus>& delta, ImuSet active) const {
   std::array<double, kMaxImus> st{};
-  if (std::popcount(active) == 2) {
-    const int i0 = lowest_bit(active),
-              i1 = lowest_bit(static_cast<std::uint8_t>(active & (active - 1)));
+  if (active.size() == 2) {
+    const int i0 = active.lowest(), i1 = (active - ImuSet::of(i0)).lowest();
     const Vec3 apart = delta[static_cast<std::size_t>(i0)] - delta[static_cast<std::size_t>(i1)];
     const double n = apart.norm();
     for (int i : {i0, i1})
@@ -32,7 +23,7 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
                     : delta[static_cast<std::size_t>(i)].norm();
   } else {
     for (int i = 0; i < imu_count_; ++i)
-      if (active >> i & 1)
+      if (active.contains(i))
         st[static_cast<std::size_t>(i)] = delta[static_cast<std::size_t>(i)].norm();
   }
   return st;
@@ -40,9 +31,9 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
 
 // The residual baselines of `s` move to the current residuals of `imus`, at both time
 // scales (the gyro's: its accelerometer witness).
-void FaultTolerantVoter::follow_baselines(Sensor s, std::uint8_t imus) {
+void FaultTolerantVoter::follow_baselines(Sensor s, ImuSet imus) {
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(imus >> i & 1)) continue;
+    if (!imus.contains(i)) continue;
     for (detail::ResidualPath& r : ch_[static_cast<std::size_t>(i)].res) {
       if (s == Sensor::kAccel) r.accel_base = r.accel, r.raw_base = r.raw;
       if (s == Sensor::kMag) r.mag_base = r.mag;
@@ -54,11 +45,11 @@ void FaultTolerantVoter::follow_baselines(Sensor s, std::uint8_t imus) {
 // The isolation test of `s` starts afresh for `imus` from their current readings: the
 // baselines follow them, and the gyro's open-loop magnetometer prediction starts from
 // the measured field (low-passed, as the fast residual is).
-void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
+void FaultTolerantVoter::restart_isolation(Sensor s, ImuSet imus) {
   follow_baselines(s, imus);
   if (s != Sensor::kGyro) return;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(imus >> i & 1)) continue;
+    if (!imus.contains(i)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     c.gyro_mag_pred += c.res[0].gyro;
     for (detail::ResidualPath& r : c.res) r.gyro.setZero();
@@ -71,7 +62,7 @@ void FaultTolerantVoter::restart_isolation(Sensor s, std::uint8_t imus) {
 // disturbance) counts against neither. Each in units of the IMU's own healthy spread
 // (healthy_spread.hpp): it counts against the thresholds only beyond spread.factor
 // healthy σ of that residual over a test window, so vibration never isolates a unit.
-int FaultTolerantVoter::path_statistics(Sensor s, std::uint8_t active, int path,
+int FaultTolerantVoter::path_statistics(Sensor s, ImuSet active, int path,
                                         ModelStatistics& by_model) const {
   const auto p = static_cast<std::size_t>(path);
   auto residual = [&](int i) -> const detail::ResidualPath& {
@@ -125,12 +116,12 @@ int FaultTolerantVoter::path_statistics(Sensor s, std::uint8_t active, int path,
 // parting as the two filters' tilts part). The larger of the two counts. Not used
 // beside a magnetometer: in a multirotor's manoeuvre the gravity residual carries the
 // linear acceleration, which the magnetometer's earth-fixed field does not.
-void FaultTolerantVoter::add_tilt_witness(std::uint8_t active, int path,
+void FaultTolerantVoter::add_tilt_witness(ImuSet active, int path,
                                           std::array<double, kMaxImus>& gyro) const {
   bool without_mag = false;  // a candidate whose gyro has no magnetometer witness
   for (int i = 0; i < imu_count_; ++i)
     without_mag =
-        without_mag || ((active >> i & 1) && !ch_[static_cast<std::size_t>(i)].gyro_pred_valid);
+        without_mag || (active.contains(i) && !ch_[static_cast<std::size_t>(i)].gyro_pred_valid);
   if (!without_mag) return;
   std::array<Vec3, kMaxImus> tilt;
   tilt.fill(Vec3::Zero());
@@ -151,32 +142,30 @@ void FaultTolerantVoter::add_tilt_witness(std::uint8_t active, int path,
 // Per-IMU evidence that needs no second IMU: exact repeats (frozen, zero) and, for
 // the magnetometer, the field norm (eq. 30). `fresh`: every candidate has a new
 // sample of `s` (the magnetometer's is slower).
-std::uint8_t FaultTolerantVoter::direct_evidence(Sensor s, std::uint8_t usable, std::uint8_t active,
-                                                 bool& fresh) const {
+ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet active,
+                                           bool& fresh) const {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  std::uint8_t stuck = 0, norm = 0;
+  ImuSet stuck, norm;
   fresh = true;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(usable >> i & 1)) continue;
+    if (!usable.contains(i)) continue;
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    const bool repeats = s == Sensor::kAccel  ? c.accel_stuck
-                         : s == Sensor::kGyro ? c.gyro_stuck
-                                              : c.mag_stuck;
+    const bool repeats = c.track(s).stuck;
     // Eq. 30 only once the magnetometers disagree (not in Normal): a field-norm
     // change that both IMUs see alike (motor currents, a nearby magnet) never
     // isolates one of them.
     const bool norm_bad =
         s == Sensor::kMag && a.state != MonitorState::kNormal && c.mag_norm_bad.since_ns >= 0 &&
         t_ns_ - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
-    if (repeats) stuck |= static_cast<std::uint8_t>(1u << i);
-    if (norm_bad) norm |= static_cast<std::uint8_t>(1u << i);
-    if (s == Sensor::kMag && (active >> i & 1) && !c.frame.sample.mag_valid) fresh = false;
+    if (repeats) stuck.insert(i);
+    if (norm_bad) norm.insert(i);
+    if (s == Sensor::kMag && active.contains(i) && !c.frame.sample.mag_valid) fresh = false;
   }
   // The field norm convicts a candidate only beside another whose norm is right: an
   // anomaly that every remaining magnetometer sees (flying past steel) says nothing
   // about which one is wrong. Without this, with IMU 2 out, a common anomaly isolated
   // IMU 1 too and the blame moved from one unit to the other (issue 18, item 7).
-  if ((active & static_cast<std::uint8_t>(~norm)) == 0) norm &= static_cast<std::uint8_t>(~active);
+  if ((active - norm).empty()) norm -= active;
   return stuck | norm;
 }
 
@@ -186,14 +175,13 @@ std::uint8_t FaultTolerantVoter::direct_evidence(Sensor s, std::uint8_t usable, 
 // counting: a fault shows in either, a healthy IMU is quiet in both. a.statistic: the
 // smallest over the models, so an IMU counts against itself only as far as no model
 // explains its reading. Returns the number of models.
-int FaultTolerantVoter::update_statistics(Sensor s, std::uint8_t active,
-                                          ModelStatistics& by_model) {
+int FaultTolerantVoter::update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   by_model = {};
   const int models = path_statistics(s, active, 0, by_model);
   bool vibrating = false;  // the spread weighs some candidate's fast residual down
   for (int i = 0; i < imu_count_; ++i)
-    if (active >> i & 1)
+    if (active.contains(i))
       vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0 ||
                   (s == Sensor::kGyro && tilt_weights(i, 0).minCoeff() < 1.0);
   if (vibrating) {
@@ -222,22 +210,21 @@ int FaultTolerantVoter::update_statistics(Sensor s, std::uint8_t active,
 // sustained pitch made the faulty IMU look explained and the healthy one was isolated
 // (the rigid-body model had the faulty one 2 m/s² worse). The unaccelerated model (2)
 // explains but never speaks against: it fails in every manoeuvre by design.
-std::uint8_t FaultTolerantVoter::vouched(Sensor s, std::uint8_t active,
-                                         const ModelStatistics& by_model, int models,
-                                         bool& all_high) const {
+ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistics& by_model,
+                                   int models, bool& all_high) const {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
-  std::uint8_t evidence = 0;
-  all_high = std::popcount(active) >= 2;
+  ImuSet evidence;
+  all_high = active.size() >= 2;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(active >> i & 1)) continue;
+    if (!active.contains(i)) continue;
     const auto ki = static_cast<std::size_t>(i);
     const bool unexplained = a.statistic[ki] > cfg.fault_threshold;
     if (!unexplained) all_high = false;
     bool vouching = false;
     for (int j = 0; j < imu_count_ && unexplained && !vouching; ++j) {
       const auto kj = static_cast<std::size_t>(j);
-      if (j == i || !(active >> j & 1) || a.statistic[kj] > cfg.recover_threshold) continue;
+      if (j == i || !active.contains(j) || a.statistic[kj] > cfg.recover_threshold) continue;
       bool none_against = true;
       for (int m = 0; m < std::min(models, 2); ++m) {
         const auto& sm = by_model[static_cast<std::size_t>(m)];
@@ -245,7 +232,7 @@ std::uint8_t FaultTolerantVoter::vouched(Sensor s, std::uint8_t active,
       }
       vouching = none_against;
     }
-    if (vouching) evidence |= static_cast<std::uint8_t>(1u << i);
+    if (vouching) evidence.insert(i);
   }
   return evidence;
 }
@@ -254,26 +241,24 @@ std::uint8_t FaultTolerantVoter::vouched(Sensor s, std::uint8_t active,
 // usable frame without direct evidence, its attitude back beside the healthy ones,
 // its reading within δ_Z2 of every candidate (and, for the magnetometer, its field
 // norm back). `stale`: a magnetometer without a new sample.
-void FaultTolerantVoter::readmission_guards(Sensor s, std::uint8_t usable,
-                                            detail::Evidence& e) const {
+void FaultTolerantVoter::readmission_guards(Sensor s, ImuSet usable, detail::Evidence& e) const {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(a.faulty >> i & 1)) continue;
+    if (!a.faulty.contains(i)) continue;
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    bool ok = (usable >> i & 1) && !(e.direct >> i & 1) && readmittable(i);
+    bool ok = usable.contains(i) && !e.direct.contains(i) && readmittable(i);
     if (s == Sensor::kMag) ok = ok && c.mag_norm_ok;
     double di = 0.0;
     int others = 0;
     for (int j = 0; j < imu_count_; ++j) {
-      if (j == i || !(e.active >> j & 1)) continue;
+      if (j == i || !e.active.contains(j)) continue;
       di = std::max(di, pair_disagreement(s, i, j));
       ++others;
     }
     if (others > 0) ok = ok && di <= cfg.clear_threshold;
-    if (ok) e.readmit |= static_cast<std::uint8_t>(1u << i);
-    if (s == Sensor::kMag && !c.frame.sample.mag_valid)
-      e.stale |= static_cast<std::uint8_t>(1u << i);
+    if (ok) e.readmit.insert(i);
+    if (s == Sensor::kMag && !c.frame.sample.mag_valid) e.stale.insert(i);
   }
 }
 
@@ -281,8 +266,8 @@ void FaultTolerantVoter::readmission_guards(Sensor s, std::uint8_t usable,
 // spreads learn from the same moments (healthy_spread.hpp).
 void FaultTolerantVoter::learn_while_agreeing(Sensor s, const detail::Evidence& e) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  a.agreeing =
-      in_startup() || (e.within && (a.state == MonitorState::kNormal || (a.faulty && !e.exceed)));
+  a.agreeing = in_startup() ||
+               (e.within && (a.state == MonitorState::kNormal || (!a.faulty.empty() && !e.exceed)));
   if (a.agreeing) {
     follow_baselines(s, e.active);
     learn_residual_spreads(s, e.active);
@@ -295,11 +280,11 @@ void FaultTolerantVoter::learn_while_agreeing(Sensor s, const detail::Evidence& 
 void FaultTolerantVoter::step_duplex_like(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
-  const std::uint8_t usable = usable_mask();
+  const ImuSet usable = usable_imus();
   detail::Evidence e;
   e.imu_count = imu_count_;
-  e.active = usable & static_cast<std::uint8_t>(~a.faulty);
-  const int n_active = std::popcount(e.active);
+  e.active = usable - a.faulty;
+  const int n_active = e.active.size();
   bool fresh = true;
   e.direct = direct_evidence(s, usable, e.active, fresh);
 
@@ -310,7 +295,8 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     double d = 0.0;
     for (int i = 0; i < imu_count_; ++i)
       for (int j = i + 1; j < imu_count_; ++j)
-        if ((e.active >> i & 1) && (e.active >> j & 1)) d = std::max(d, pair_disagreement(s, i, j));
+        if (e.active.contains(i) && e.active.contains(j))
+          d = std::max(d, pair_disagreement(s, i, j));
     a.disagreement = d;
   }
   e.exceed = n_active >= 2 && a.disagreement > cfg.alert_threshold;

@@ -46,9 +46,9 @@ Quat weighted_mean(const std::array<Quat, kMaxImus>& q, const std::array<double,
 }  // namespace
 
 void FaultTolerantVoter::learn_alignment() {
-  const std::uint8_t u = usable_mask();
-  const std::uint8_t h = healthy_mask() & u;
-  if (std::popcount(h) < 2 || h != u) return;
+  const ImuSet u = usable_imus();
+  const ImuSet h = healthy_imus() & u;
+  if (h.size() < 2 || h != u) return;
   for (const auto& a : automata_)
     if (a.state != MonitorState::kNormal) return;
   std::array<Quat, kMaxImus> q;
@@ -56,11 +56,11 @@ void FaultTolerantVoter::learn_alignment() {
   std::array<double, kMaxImus> w{};
   for (int i = 0; i < imu_count_; ++i) {
     q[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.estimate.q;
-    w[static_cast<std::size_t>(i)] = (h >> i & 1) ? 1.0 : 0.0;
+    w[static_cast<std::size_t>(i)] = h.contains(i) ? 1.0 : 0.0;
   }
   const Quat mean = weighted_mean(q, w, imu_count_);
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(h >> i & 1)) continue;
+    if (!h.contains(i)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     const Quat target = (c.frame.estimate.q.conjugate() * mean).normalized();
     if (!c.align_valid) {
@@ -86,33 +86,31 @@ void FaultTolerantVoter::learn_alignment() {
 void FaultTolerantVoter::update_suspects(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
-  const std::uint8_t active = usable_mask() & static_cast<std::uint8_t>(~a.faulty);
+  const ImuSet active = usable_imus() - a.faulty;
   a.suspects &= active;
   // Normal, or an IMU isolated and the rest agreeing: nobody is suspected. With an IMU
   // isolated and the rest still apart (the second of a double fault), the suspects stay.
   const bool undecided = a.state == MonitorState::kAlert || a.state == MonitorState::kUndecidable;
-  if (a.state == MonitorState::kNormal || std::popcount(active) < 2 ||
+  if (a.state == MonitorState::kNormal || active.size() < 2 ||
       (!undecided && a.disagreement <= cfg.clear_threshold)) {
-    a.suspects = 0;
+    a.suspects = {};
     return;
   }
   double lo = std::numeric_limits<double>::infinity();
   for (int i = 0; i < imu_count_; ++i)
-    if (active >> i & 1) lo = std::min(lo, a.statistic[static_cast<std::size_t>(i)]);
-  std::uint8_t now = 0;
+    if (active.contains(i)) lo = std::min(lo, a.statistic[static_cast<std::size_t>(i)]);
+  ImuSet now;
   for (int i = 0; i < imu_count_; ++i) {
     const double si = a.statistic[static_cast<std::size_t>(i)];
-    if ((active >> i & 1) && si > cfg.recover_threshold && lo < 0.5 * si)
-      now |= static_cast<std::uint8_t>(1u << i);
+    if (active.contains(i) && si > cfg.recover_threshold && lo < 0.5 * si) now.insert(i);
   }
-  if (!now) return;
+  if (now.empty()) return;
   // A suspect leaves only as the smallest statistic of a separation (below half of
   // another's): one drifting IMU past the bound before the other after a restart must
   // not take the other back in.
   a.suspects |= now;
   for (int i = 0; i < imu_count_; ++i)
-    if ((active >> i & 1) && a.statistic[static_cast<std::size_t>(i)] == lo)
-      a.suspects &= static_cast<std::uint8_t>(~(1u << i));
+    if (active.contains(i) && a.statistic[static_cast<std::size_t>(i)] == lo) a.suspects.erase(i);
 }
 
 // The IMUs the output is made of: the healthy ones with a usable frame now.
@@ -122,14 +120,14 @@ void FaultTolerantVoter::update_suspects(Sensor s) {
 // last frame younger than link.timeout (update_channel), instead of "no valid
 // output" between two good sets. With a healthy IMU in the set the missing one is
 // left out, as always.
-std::uint8_t FaultTolerantVoter::output_set() const {
-  std::uint8_t h = healthy_mask() & usable_mask();
-  if (h == 0) {
+ImuSet FaultTolerantVoter::output_set() const {
+  ImuSet h = healthy_imus() & usable_imus();
+  if (h.empty()) {
     for (int i = 0; i < imu_count_; ++i) {
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      if (!c.present && c.usable) h |= static_cast<std::uint8_t>(1u << i);
+      if (!c.present && c.usable) h.insert(i);
     }
-    h &= healthy_mask();
+    h &= healthy_imus();
   }
   return h;
 }
@@ -137,35 +135,36 @@ std::uint8_t FaultTolerantVoter::output_set() const {
 // Weight 1 per IMU of `h`, every automaton's suspects left out (update_suspects; none
 // in triplex and single, which have no isolation statistic). Automata that suspect
 // different IMUs so that none is left: the blend.
-std::array<double, kMaxImus> FaultTolerantVoter::output_weights(std::uint8_t h) const {
-  std::uint8_t keep = h;
-  if (std::popcount(h) >= 2) {
-    for (const auto& a : automata_) keep &= static_cast<std::uint8_t>(~a.suspects);
-    if (!keep) keep = h;
+std::array<double, kMaxImus> FaultTolerantVoter::output_weights(ImuSet h) const {
+  ImuSet keep = h;
+  if (h.size() >= 2) {
+    for (const auto& a : automata_) keep -= a.suspects;
+    if (keep.empty()) keep = h;
   }
   std::array<double, kMaxImus> w{};
-  for (int i = 0; i < imu_count_; ++i) w[static_cast<std::size_t>(i)] = (keep >> i & 1) ? 1.0 : 0.0;
+  for (int i = 0; i < imu_count_; ++i)
+    w[static_cast<std::size_t>(i)] = keep.contains(i) ? 1.0 : 0.0;
   return w;
 }
 
-// The automata's states as the datagram reports them: A, G, M as they are; for the
-// links, the worst of them (a lost link before one in Alert before Normal).
+// The automata as the datagram reports them: A, G, M as they are; the link automata
+// as one, the worst of them (a lost link before one in Alert before Normal), the
+// lost links its faulty set.
 void FaultTolerantVoter::report_states() {
   VotedAttitude& o = out_;
-  for (int z = 0; z < 3; ++z)
-    o.states[static_cast<std::size_t>(z)] = automata_[static_cast<std::size_t>(z)].state;
-  MonitorState link = MonitorState::kNormal;
+  for (int z = 0; z < 3; ++z) {
+    const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
+    o.automata[static_cast<std::size_t>(z)] = {a.state, a.faulty};
+  }
+  AutomatonReport link;
   for (int i = 0; i < imu_count_; ++i) {
     const MonitorState st = links_[static_cast<std::size_t>(i)].state;
-    if (st != MonitorState::kNormal && st != MonitorState::kAlert) {
-      if (link == MonitorState::kNormal || link == MonitorState::kAlert) link = st;
-    } else if (st == MonitorState::kAlert && link == MonitorState::kNormal) {
-      link = st;
-    }
+    if (st == MonitorState::kFault) link.faulty.insert(i);
+    if (st == MonitorState::kAlert && link.state == MonitorState::kNormal) link.state = st;
   }
-  o.states[3] = link;
-  const std::uint8_t all = static_cast<std::uint8_t>((1u << imu_count_) - 1u);
-  o.faulty_mask = all & static_cast<std::uint8_t>(~healthy_mask());
+  if (!link.faulty.empty()) link.state = MonitorState::kFault;
+  o.automata[3] = link;
+  o.faulty = ImuSet::first(imu_count_) - healthy_imus();
 }
 
 // The published attitude follows `target` without a step when the weights `w` change
@@ -215,8 +214,8 @@ Quat FaultTolerantVoter::bumpless(const Quat& target, const std::array<double, k
 }
 
 void FaultTolerantVoter::publish() {
-  const std::uint8_t h = output_set();
-  const int nh = std::popcount(h);
+  const ImuSet h = output_set();
+  const int nh = h.size();
   const std::array<double, kMaxImus> w = output_weights(h);
   VotedAttitude& o = out_;
   o.t_ns = t_ns_;
@@ -235,7 +234,7 @@ void FaultTolerantVoter::publish() {
   // Degraded (docs/PROTOCOL.md: "a fault is isolated or suspected, output still
   // valid"): any automaton Undecidable, any IMU isolated (redundancy reduced, in
   // every mode: one of two in duplex, one of three in triplex), or one IMU left.
-  o.status = undecidable || o.faulty_mask != 0 || (imu_count_ > 1 && nh == 1)
+  o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1)
                  ? OutputStatus::kDegraded
                  : OutputStatus::kOk;
 

@@ -3,7 +3,6 @@
 // persistence time, is declared faulty. No filter is consulted, so two IMUs that
 // fail alike outvote the healthy one — what triplex-ukf is there to prevent.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 
 #include "ftimu/core/voter.hpp"
@@ -22,12 +21,12 @@ double vote_threshold(const TriplexFdirConfig& cfg, Sensor s) {
 
 void FaultTolerantVoter::step_triplex(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  const std::uint8_t usable = usable_mask();
-  const std::uint8_t active = usable & static_cast<std::uint8_t>(~a.faulty);
+  const ImuSet usable = usable_imus();
+  const ImuSet active = usable - a.faulty;
   std::array<int, kMaxImus> idx{};
   int n = 0;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(active >> i & 1)) continue;
+    if (!active.contains(i)) continue;
     if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid)
       return;  // vote on fresh samples
     idx[static_cast<std::size_t>(n++)] = i;
@@ -70,10 +69,10 @@ void FaultTolerantVoter::vote_of_three(Sensor s, const std::array<int, kMaxImus>
     if (i != far) a.isolate[static_cast<std::size_t>(i)].reset();
   if (exceed && a.state == MonitorState::kNormal) detail::enter(a, d, MonitorState::kAlert, 0, t);
   if (a.isolate[static_cast<std::size_t>(far)].update(exceed, t, cfg.persistence)) {
-    a.faulty |= static_cast<std::uint8_t>(1u << far);
+    a.faulty.insert(far);
     a.isolate[static_cast<std::size_t>(far)].reset();
-    detail::enter(a, d, fault_on(std::countr_zero(static_cast<unsigned>(a.faulty))), far + 1, t);
-  } else if (!exceed && a.state == MonitorState::kAlert && a.faulty == 0) {
+    detail::enter(a, d, MonitorState::kFault, far + 1, t);
+  } else if (!exceed && a.state == MonitorState::kAlert && a.faulty.empty()) {
     detail::enter(a, d, MonitorState::kNormal, 0, t);
   }
 }
@@ -95,18 +94,18 @@ void FaultTolerantVoter::vote_of_two(Sensor s, const std::array<int, kMaxImus>& 
 
 // Re-admission: the flagged IMU back within half the threshold of the vote of the
 // `n` others `idx` for the probation time.
-void FaultTolerantVoter::triplex_readmission(Sensor s, std::uint8_t usable,
+void FaultTolerantVoter::triplex_readmission(Sensor s, ImuSet usable,
                                              const std::array<int, kMaxImus>& idx, int n,
                                              detail::Decision& d) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const double thr = vote_threshold(config_.triplex, s);
   for (int i = 0; i < imu_count_; ++i) {
-    if (!(a.faulty >> i & 1)) continue;
+    if (!a.faulty.contains(i)) continue;
     if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid) continue;
     Vec3 ref = Vec3::Zero();
     int m = 0;
     for (int k = 0; k < n; ++k) ref += sensor_reading(s, idx[static_cast<std::size_t>(k)]), ++m;
-    bool ok = m > 0 && (usable >> i & 1) && readmittable(i);
+    bool ok = m > 0 && usable.contains(i) && readmittable(i);
     if (ok) {
       double dep = departure(s, i);
       for (int k = 0; k < n; ++k)
@@ -115,7 +114,7 @@ void FaultTolerantVoter::triplex_readmission(Sensor s, std::uint8_t usable,
     }
     const SensorFdirConfig& zc = detail::sensor_config(config_, s);
     if (a.recover[static_cast<std::size_t>(i)].update(ok, t_ns_, zc.probation)) {
-      a.faulty &= static_cast<std::uint8_t>(~(1u << i));
+      a.faulty.erase(i);
       a.recover[static_cast<std::size_t>(i)].reset();
       detail::settle(a, d, t_ns_);
     }

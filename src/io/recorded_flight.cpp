@@ -54,9 +54,8 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
   FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
   FaultTolerantVoter voter(n, n == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf, config.fdir);
   std::vector<sim::FaultInjector> injectors;
-  std::uint8_t faulty_bits = 0;
-  for (const sim::FaultSpec& f : run.faults)
-    faulty_bits |= static_cast<std::uint8_t>(1u << (f.imu - 1));
+  ImuSet injected;
+  for (const sim::FaultSpec& f : run.faults) injected.insert(f.imu - 1);
   for (int m = 0; m < n; ++m)
     injectors.emplace_back(run.faults, m, 7 + static_cast<std::uint64_t>(m), kStandardGravity, 1.0,
                            fl.rate_hz, 0.0, 0.0, 0.0);
@@ -73,16 +72,15 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
         if (t >= 0.0 && o.t_alert < 0.0 && e.from == MonitorState::kNormal &&
             e.sensor != Sensor::kLink)
           o.t_alert = t;
-        const bool to_fault = e.to == MonitorState::kFaultImu1 ||
-                              e.to == MonitorState::kFaultImu2 || e.to == MonitorState::kFaultImu3;
-        if (to_fault && e.imu > 0 && !(faulty_bits >> (e.imu - 1) & 1)) ++o.false_faults;
+        if (e.to == MonitorState::kFault && e.imu > 0 && !injected.contains(e.imu - 1))
+          ++o.false_faults;
       }
       started = started || v.status != OutputStatus::kNoValidOutput;
       if (!started) continue;
       ++o.samples;
       if (v.status == OutputStatus::kNoValidOutput) ++o.no_output;
-      if ((v.faulty_mask & ~faulty_bits) && !o.wrong) o.wrong = true, o.t_wrong = t;
-      if (faulty_bits && o.t_isolated < 0.0 && t >= 0.0 && (v.faulty_mask & faulty_bits))
+      if (!(v.faulty - injected).empty() && !o.wrong) o.wrong = true, o.t_wrong = t;
+      if (!injected.empty() && o.t_isolated < 0.0 && t >= 0.0 && !(v.faulty & injected).empty())
         o.t_isolated = t;
     }
   };

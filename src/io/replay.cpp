@@ -156,26 +156,13 @@ const char* sensor_name(Sensor s) {
   return "?";
 }
 
-const char* state_name(MonitorState s) {
-  switch (s) {
-    case MonitorState::kNormal:
-      return "normal";
-    case MonitorState::kAlert:
-      return "alert";
-    case MonitorState::kUndecidable:
-      return "undecidable";
-    default:
-      return "fault";
-  }
-}
-
 std::string event_json(const MonitorEvent& e) {
   char buf[160];
   const std::string t = format_seconds(e.t_ns);
-  int len =
-      std::snprintf(buf, sizeof buf,
-                    "{\"t\": %s, \"sensor\": \"%s\", \"from\": \"%s\", \"to\": \"%s\", \"imu\": %d",
-                    t.c_str(), sensor_name(e.sensor), state_name(e.from), state_name(e.to), e.imu);
+  int len = std::snprintf(
+      buf, sizeof buf,
+      "{\"t\": %s, \"sensor\": \"%s\", \"from\": \"%s\", \"to\": \"%s\", \"imu\": %d", t.c_str(),
+      sensor_name(e.sensor), state_name(e.from).data(), state_name(e.to).data(), e.imu);
   if (e.sensor == Sensor::kLink)
     len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", \"unit\": %d",
                          e.unit);
@@ -235,7 +222,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
         if (events) events->line(event_json(e));
         if (e.to == MonitorState::kUndecidable)
           ++summary.undecidable;
-        else if (e.imu != 0 && e.to == fault_on(e.imu - 1))
+        else if (e.to == MonitorState::kFault && e.imu != 0 && e.faulty.lowest() == e.imu - 1)
           summary.isolations.push_back(e);
       }
       timeline.add(v.t_ns, v.status);
@@ -248,14 +235,10 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
         std::snprintf(buf, sizeof buf, ",%.9g", x);
         line += buf;
       }
-      const int codes[] = {v.faulty_mask,
-                           static_cast<int>(v.status),
-                           static_cast<int>(v.source),
-                           static_cast<int>(v.states[0]),
-                           static_cast<int>(v.states[1]),
-                           static_cast<int>(v.states[2]),
-                           static_cast<int>(v.states[3]),
-                           static_cast<int>(v.reset_counter)};
+      const int codes[] = {
+          v.faulty.bits(),           static_cast<int>(v.status),       static_cast<int>(v.source),
+          state_code(v.automata[0]), state_code(v.automata[1]),        state_code(v.automata[2]),
+          state_code(v.automata[3]), static_cast<int>(v.reset_counter)};
       for (int c : codes) {
         std::snprintf(buf, sizeof buf, ",%d", c);
         line += buf;

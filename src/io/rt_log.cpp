@@ -24,10 +24,10 @@ const char* sensor_name(std::int64_t s) {
   }
 }
 
-const char* state_name(std::int64_t s) {
-  static const char* kNames[] = {"normal",         "alert",          "fault_on_imu_1",
-                                 "fault_on_imu_2", "fault_on_imu_3", "undecidable"};
-  return s >= 0 && s < 6 ? kNames[s] : "?";
+std::string state_text(std::int64_t s) {
+  return s >= 0 && s < static_cast<std::int64_t>(kMonitorStateNames.size())
+             ? std::string(kMonitorStateNames[static_cast<std::size_t>(s)])
+             : "?";
 }
 
 std::string err(std::int64_t e) {
@@ -67,9 +67,14 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
       return imu + " several frames in one read: time stamps spread (" + a + " so far)";
     case RtLogCode::kFilterReset:
       return imu + " attitude filter (re)initialised (" + a + " times so far)";
-    case RtLogCode::kTransition:
-      return std::string("automaton ") + sensor_name(r.a) + ": " + state_name(r.b >> 8) + " -> " +
-             state_name(r.b & 0xFF) + (r.imu ? " (imu " + std::to_string(r.imu) + ")" : "");
+    case RtLogCode::kTransition: {
+      // a: the sensor, and for a link automaton the IMU whose link it watches (<< 8).
+      const std::int64_t unit = r.a >> 8;
+      std::string who = std::string("automaton ") + sensor_name(r.a & 0xFF);
+      if (unit != 0) who += " of imu " + std::to_string(unit);
+      return who + ": " + state_text(r.b >> 8) + " -> " + state_text(r.b & 0xFF) +
+             (r.imu ? " (imu " + std::to_string(r.imu) + ")" : "");
+    }
     case RtLogCode::kUdpDropped:
       return "udp output " + a + ": socket buffer full, " + std::to_string(r.b) +
              " datagrams dropped so far";

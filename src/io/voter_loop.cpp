@@ -14,6 +14,24 @@ namespace {
 bool is_normal_or_alert(MonitorState s) {
   return s == MonitorState::kNormal || s == MonitorState::kAlert;
 }
+
+// The wire mirrors the core's state codes (monitor_state.hpp, docs/PROTOCOL.md).
+using Wire = Datagram::AutomatonState;
+static_assert(static_cast<std::uint8_t>(Wire::normal) == state_code(MonitorState::kNormal, {}));
+static_assert(static_cast<std::uint8_t>(Wire::alert) == state_code(MonitorState::kAlert, {}));
+static_assert(static_cast<std::uint8_t>(Wire::fault_on_imu_1) ==
+              state_code(MonitorState::kFault, ImuSet::of(0)));
+static_assert(static_cast<std::uint8_t>(Wire::fault_on_imu_2) ==
+              state_code(MonitorState::kFault, ImuSet::of(1) | ImuSet::of(2)));  // the lowest
+static_assert(static_cast<std::uint8_t>(Wire::fault_on_imu_3) ==
+              state_code(MonitorState::kFault, ImuSet::of(2)));
+static_assert(static_cast<std::uint8_t>(Wire::undecidable) ==
+              state_code(MonitorState::kUndecidable, {}));
+static_assert(Datagram::kMaxImus == static_cast<std::size_t>(kMaxImus));
+
+Wire wire_state(const AutomatonReport& r) {
+  return static_cast<Wire>(state_code(r));
+}
 }  // namespace
 
 VoteMode vote_mode(DaemonMode mode) {
@@ -72,16 +90,16 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   if (v != nullptr) {
     d.status = static_cast<Datagram::SystemStatus>(v->status);
     d.source = static_cast<Datagram::Source>(v->source);
-    d.faulty_mask = static_cast<std::uint8_t>(v->faulty_mask & 0x07);
+    d.faulty_mask = v->faulty.bits();
     d.sample_time_ns = v->t_ns;
     d.q = {v->q.w(), v->q.x(), v->q.y(), v->q.z()};
     d.euler = {v->euler.x(), v->euler.y(), v->euler.z()};
     d.rates = {v->rate.x(), v->rate.y(), v->rate.z()};
     d.specific_force = {v->specific_force.x(), v->specific_force.y(), v->specific_force.z()};
-    d.accel_state = static_cast<Datagram::AutomatonState>(v->states[0]);
-    d.gyro_state = static_cast<Datagram::AutomatonState>(v->states[1]);
-    d.mag_state = static_cast<Datagram::AutomatonState>(v->states[2]);
-    d.link_state = static_cast<Datagram::AutomatonState>(v->states[3]);
+    d.accel_state = wire_state(v->automata[0]);
+    d.gyro_state = wire_state(v->automata[1]);
+    d.mag_state = wire_state(v->automata[2]);
+    d.link_state = wire_state(v->automata[3]);
     d.reset_counter = v->reset_counter;
     d.delta_q_reset = {v->delta_q_reset.w(), v->delta_q_reset.x(), v->delta_q_reset.y(),
                        v->delta_q_reset.z()};
@@ -195,7 +213,7 @@ void VoterLoop::run() {
         const bool routine =
             e.sensor == Sensor::kLink && is_normal_or_alert(e.from) && is_normal_or_alert(e.to);
         log_.post(RtLogCode::kTransition, routine ? RtLogLevel::kDebug : RtLogLevel::kWarn, e.imu,
-                  static_cast<std::int64_t>(e.sensor),
+                  static_cast<std::int64_t>(e.sensor) | static_cast<std::int64_t>(e.unit) << 8,
                   (static_cast<std::int64_t>(e.from) << 8) | static_cast<std::int64_t>(e.to));
       }
       if (voter_.events_dropped() != events_dropped_) {

@@ -256,7 +256,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
     one.t_ns = s.t_ns;
     one.frame[0] = &c;
     const VotedAttitude& vs = single.step(one);
-    single_alarm = single_alarm || vs.faulty_mask != 0;
+    single_alarm = single_alarm || vs.faulty.bits() != 0;
     pairer.push(a);
     if (have_b) pairer.push(b);
     AlignedFrames set;
@@ -276,14 +276,14 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
         if (e.to != MonitorState::kNormal && e.to != MonitorState::kAlert && out.first.empty()) {
           char desc[96];
           std::snprintf(desc, sizeof desc, "%s %s imu %d at %.2f s", sensor_text(e.sensor),
-                        e.to == MonitorState::kUndecidable ? "undecidable" : "fault", e.imu,
-                        ns_to_seconds(e.t_ns));
+                        state_name(e.to).data(), e.imu, ns_to_seconds(e.t_ns));
           out.first = desc;
         }
       }
       bool und = false;
-      for (MonitorState st : v.states) und = und || st == MonitorState::kUndecidable;
-      dup_alarm = dup_alarm || v.faulty_mask != 0 || und;
+      for (const AutomatonReport& r : v.automata)
+        und = und || r.state == MonitorState::kUndecidable;
+      dup_alarm = dup_alarm || v.faulty.bits() != 0 || und;
     }
   }
   out.single_alarms = single_alarm;

@@ -76,14 +76,15 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           }
         }
         bool any_state = false;
-        for (MonitorState st : v.states) any_state = any_state || st != MonitorState::kNormal;
+        for (const AutomatonReport& a : v.automata)
+          any_state = any_state || a.state != MonitorState::kNormal;
         if (after && any_state && !mr.alerted) mr.alerted = true, mr.t_alert = t - spec.t_fault;
-        if (v.faulty_mask & ~faulty) mr.wrong = true;
-        if (!after && (v.faulty_mask || v.status != OutputStatus::kOk)) mr.early = true;
-        for (MonitorState st : v.states)
-          mr.undecidable = mr.undecidable || st == MonitorState::kUndecidable;
+        if (v.faulty.bits() & ~faulty) mr.wrong = true;
+        if (!after && (v.faulty.bits() || v.status != OutputStatus::kOk)) mr.early = true;
+        for (const AutomatonReport& a : v.automata)
+          mr.undecidable = mr.undecidable || a.state == MonitorState::kUndecidable;
         if (t > warmup && v.status == OutputStatus::kNoValidOutput) mr.no_output = true;
-        if (after && faulty && mr.t_isolated < 0.0 && (v.faulty_mask & faulty) == faulty)
+        if (after && faulty && mr.t_isolated < 0.0 && (v.faulty.bits() & faulty) == faulty)
           mr.t_isolated = t - spec.t_fault;
         mr.final_source = static_cast<int>(v.source);
         if (record) (*record)[static_cast<std::size_t>(m)].push_back(v.euler);

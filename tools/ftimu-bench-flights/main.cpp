@@ -120,9 +120,9 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
       const double t = ns_to_seconds(v.t_ns) - r.t_fault;
       if (voter.events().empty() && !(t > -0.3 && t < 2.0 && t - last_print >= 0.05)) return;
       last_print = t;
-      std::fprintf(stderr, "t %7.3f states %d%d%d%d faulty %d |", t, static_cast<int>(v.states[0]),
-                   static_cast<int>(v.states[1]), static_cast<int>(v.states[2]),
-                   static_cast<int>(v.states[3]), v.faulty_mask);
+      std::fprintf(stderr, "t %7.3f states %d%d%d%d faulty %d |", t, state_code(v.automata[0]),
+                   state_code(v.automata[1]), state_code(v.automata[2]), state_code(v.automata[3]),
+                   v.faulty.bits());
       for (Sensor z : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag})
         std::fprintf(stderr, " %c d=%.3f st=%.3f,%.3f,%.3f", "AGM"[static_cast<int>(z)],
                      voter.disagreement(z), voter.isolation_statistic(z, 0),

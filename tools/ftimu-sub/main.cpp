@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <csignal>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "ftimu/client.hpp"
+#include "ftimu/core/monitor_state.hpp"
 #include "ftimu/io/cli.hpp"
 
 namespace {
@@ -39,10 +41,20 @@ void on_signal(int) {
 
 constexpr double kDeg = 57.29577951308232;
 
+// The state names of the core's one table (monitor_state.hpp), a fault with the IMU
+// its wire code names: "fault (imu 2)", as the daemon's log writes it.
 const char* state_name(ftimu::Datagram::AutomatonState s) {
-  static const char* kNames[] = {"normal",     "alert",      "fault imu1",
-                                 "fault imu2", "fault imu3", "undecidable"};
-  return kNames[static_cast<int>(s)];
+  static const auto kNames = [] {
+    std::array<std::string, ftimu::kUndecidableCode + 1> names;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const auto d = ftimu::decode_state_code(static_cast<std::uint8_t>(c));
+      names[c] = std::string(ftimu::state_name(d->state));
+      if (d->imu >= 0) names[c] += " (imu " + std::to_string(d->imu + 1) + ")";
+    }
+    return names;
+  }();
+  const auto c = static_cast<std::size_t>(s);
+  return c < kNames.size() ? kNames[c].c_str() : "?";
 }
 const char* status_name(ftimu::Datagram::SystemStatus s) {
   static const char* kNames[] = {"OK", "DEGRADED", "NO VALID OUTPUT"};
@@ -132,7 +144,7 @@ void draw(const ftimu::Datagram& d, double rate, const ftimu::client::Subscriber
   std::snprintf(buf, sizeof buf, "q     [%.4f %.4f %.4f %.4f]   resets %u\n\n", d.q[0], d.q[1],
                 d.q[2], d.q[3], d.reset_counter);
   s += buf;
-  std::snprintf(buf, sizeof buf, "automata  accel %-11s gyro %-11s mag %-11s link %-11s\n\n",
+  std::snprintf(buf, sizeof buf, "automata  accel %-13s gyro %-13s mag %-13s link %-13s\n\n",
                 state_name(d.accel_state), state_name(d.gyro_state), state_name(d.mag_state),
                 state_name(d.link_state));
   s += buf;

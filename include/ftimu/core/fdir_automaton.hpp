@@ -25,7 +25,7 @@ struct Persistence {
 // isolated, and the persistence of each guard.
 struct AutomatonMemory {
   MonitorState state = MonitorState::kNormal;
-  std::uint8_t faulty = 0;  // bit i: IMU i isolated by this automaton
+  ImuSet faulty;  // the IMUs this automaton isolated (non-empty exactly in Fault)
   Persistence alert, clear;
   std::array<Persistence, kMaxImus> isolate{};
   Persistence both;  // isolation evidence against every candidate at once
@@ -35,17 +35,16 @@ struct AutomatonMemory {
 };
 
 // One step's evidence for one automaton, gathered before anything is decided.
-// Masks: bit i is IMU i.
 struct Evidence {
   int imu_count = 0;
-  std::uint8_t active = 0;   // candidates: a usable frame now, not isolated by this automaton
-  bool exceed = false;       // ≥ 2 candidates and disagreement > δ_Z1 (eqs. 24-29)
-  bool within = true;        // < 2 candidates or disagreement ≤ δ_Z2
-  std::uint8_t direct = 0;   // usable IMUs that convict themselves: frozen, zero, eq. 30
-  std::uint8_t vouched = 0;  // candidates no model explains while another vouches (32-35)
-  bool all_high = false;     // every one of ≥ 2 candidates unexplained
-  std::uint8_t readmit = 0;  // isolated IMUs whose re-admission guard holds (31, 33, 35)
-  std::uint8_t stale = 0;    // isolated IMUs without a new sample: probation keeps its verdict
+  ImuSet active;          // candidates: a usable frame now, not isolated by this automaton
+  bool exceed = false;    // ≥ 2 candidates and disagreement > δ_Z1 (eqs. 24-29)
+  bool within = true;     // < 2 candidates or disagreement ≤ δ_Z2
+  ImuSet direct;          // usable IMUs that convict themselves: frozen, zero, eq. 30
+  ImuSet vouched;         // candidates no model explains while another vouches (32-35)
+  bool all_high = false;  // every one of ≥ 2 candidates unexplained
+  ImuSet readmit;         // isolated IMUs whose re-admission guard holds (31, 33, 35)
+  ImuSet stale;           // isolated IMUs without a new sample: probation keeps its verdict
 };
 
 // The transitions of one step, in order, and what the caller must do besides.
@@ -53,7 +52,8 @@ struct Decision {
   struct Transition {
     MonitorState from = MonitorState::kNormal;
     MonitorState to = MonitorState::kNormal;
-    int imu = 0;  // 1-based IMU that `to` names (0: none)
+    int imu = 0;    // 1-based IMU the transition names: isolated, or left isolated (0: none)
+    ImuSet faulty;  // the automaton's isolated IMUs after it
   };
   static constexpr int kMax = 6;  // Normal → Alert, then one fault per IMU
   std::array<Transition, kMax> transitions{};
@@ -66,11 +66,12 @@ struct AutomatonTiming {
   double undecidable_retry = 0.0;  // s between fresh isolation tests in Undecidable
 };
 
-// Moves `m` to `to` (naming 1-based `imu`, 0 for none) and records the transition.
+// Moves `m` to `to` (naming 1-based `imu`, 0 for none) and records the transition
+// with the IMUs `m` isolates at that moment.
 void enter(AutomatonMemory& m, Decision& d, MonitorState to, int imu, std::int64_t t_ns);
 
-// Enters the state that names what is still isolated: Fault on the lowest isolated
-// IMU, or Normal (after a re-admission, or an Undecidable that cleared).
+// Enters the state of what is still isolated: Fault (naming the lowest isolated IMU),
+// or Normal (after a re-admission, or an Undecidable that cleared).
 void settle(AutomatonMemory& m, Decision& d, std::int64_t t_ns);
 
 // One step of Fig. 1 for automaton memory `m`, at time `t_ns`.

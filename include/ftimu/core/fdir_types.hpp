@@ -7,11 +7,11 @@
 #include <cstdint>
 
 #include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/imu_set.hpp"
+#include "ftimu/core/monitor_state.hpp"
 #include "ftimu/core/sample_gate.hpp"
 
 namespace ftimu {
-
-inline constexpr int kMaxImus = 3;
 
 // What one IMU contributes for one sample: the raw sample and its own UKF's view
 // (a-priori predicted outputs, innovations, a-posteriori attitude and bias).
@@ -41,29 +41,15 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
 enum class Sensor : std::uint8_t { kAccel = 0, kGyro = 1, kMag = 2, kLink = 3 };
 inline constexpr int kSensorCount = 4;
 
-// States of one automaton (values equal Datagram::AutomatonState).
-enum class MonitorState : std::uint8_t {
-  kNormal = 0,
-  kAlert = 1,
-  kFaultImu1 = 2,
-  kFaultImu2 = 3,
-  kFaultImu3 = 4,
-  kUndecidable =
-      5,  // a fault is certain, which IMU is not (e.g. both of two disagree with their filters)
-};
-
-inline MonitorState fault_on(int imu) {
-  return static_cast<MonitorState>(2 + imu);
-}
-
 // One transition of one automaton (the `--events` JSON Lines of CONVENTIONS.md).
 struct MonitorEvent {
   std::int64_t t_ns = 0;
   Sensor sensor = Sensor::kAccel;
   MonitorState from = MonitorState::kNormal;
   MonitorState to = MonitorState::kNormal;
-  std::uint8_t imu = 0;   // 1-based IMU that `to` names, 0 where it names none
+  std::uint8_t imu = 0;   // 1-based IMU that the transition names, 0 where it names none
   std::uint8_t unit = 0;  // link automaton only: 1-based IMU whose link it watches (0 for A, G, M)
+  ImuSet faulty;          // the IMUs the automaton has isolated after the transition
 };
 
 enum class OutputStatus : std::uint8_t {
@@ -86,10 +72,10 @@ struct VotedAttitude {
   Vec3 euler = Vec3::Zero();           // roll, pitch, yaw of q
   Vec3 rate = Vec3::Zero();            // voted bias-corrected body rates, rad/s
   Vec3 specific_force = Vec3::Zero();  // voted accelerometer, m/s²
-  std::uint8_t faulty_mask = 0;        // bit i: IMU i+1 declared faulty by any automaton
+  ImuSet faulty;                       // IMUs declared faulty by any automaton
   OutputStatus status = OutputStatus::kOk;
   OutputSource source = OutputSource::kNone;
-  std::array<MonitorState, kSensorCount> states{};  // accel, gyro, mag, link
+  std::array<AutomatonReport, kSensorCount> automata{};  // accel, gyro, mag, link
   std::uint32_t reset_counter = 0;  // incremented whenever q steps (as PX4's quat_reset_counter)
   Quat delta_q_reset = Quat::Identity();  // q_after ⊗ q_before⁻¹ of the last step
 };

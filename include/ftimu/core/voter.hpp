@@ -116,13 +116,12 @@ class FaultTolerantVoter {
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
   // The evidence providers of step_duplex_like (voter_duplex.cpp).
-  std::uint8_t direct_evidence(Sensor s, std::uint8_t usable, std::uint8_t active,
-                               bool& fresh) const;
+  ImuSet direct_evidence(Sensor s, ImuSet usable, ImuSet active, bool& fresh) const;
   void learn_while_agreeing(Sensor s, const detail::Evidence& e);
-  void readmission_guards(Sensor s, std::uint8_t usable, detail::Evidence& e) const;
-  void update_pairs(Sensor s, std::uint8_t usable);        // pairwise differences, low-passed
-  void learn_pair_spreads(Sensor s, std::uint8_t active);  // their healthy spread
-  void learn_residual_spreads(Sensor s, std::uint8_t imus);
+  void readmission_guards(Sensor s, ImuSet usable, detail::Evidence& e) const;
+  void update_pairs(Sensor s, ImuSet usable);        // pairwise differences, low-passed
+  void learn_pair_spreads(Sensor s, ImuSet active);  // their healthy spread
+  void learn_residual_spreads(Sensor s, ImuSet imus);
   // Per-axis weights (≤ 1) that bring IMU i's isolation residual of `s` to the footing
   // of the thresholds, from its healthy spread.
   Vec3 isolation_weights(Sensor s, int i, int path) const;
@@ -130,34 +129,34 @@ class FaultTolerantVoter {
   using ModelStatistics = std::array<std::array<double, kMaxImus>, 3>;
   // Each IMU's isolation statistic of `s` under each model at one time scale, in units
   // of its healthy spread; returns the number of models.
-  int path_statistics(Sensor s, std::uint8_t active, int path, ModelStatistics& by_model) const;
-  int update_statistics(Sensor s, std::uint8_t active, ModelStatistics& by_model);
+  int path_statistics(Sensor s, ImuSet active, int path, ModelStatistics& by_model) const;
+  int update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model);
   // The gyro's accelerometer witness, where a candidate has no magnetometer.
-  void add_tilt_witness(std::uint8_t active, int path, std::array<double, kMaxImus>& gyro) const;
-  std::uint8_t vouched(Sensor s, std::uint8_t active, const ModelStatistics& by_model, int models,
-                       bool& all_high) const;
-  void follow_baselines(Sensor s, std::uint8_t imus);   // residual baselines := residuals
-  void restart_isolation(Sensor s, std::uint8_t imus);  // a fresh test window (Undecidable)
+  void add_tilt_witness(ImuSet active, int path, std::array<double, kMaxImus>& gyro) const;
+  ImuSet vouched(Sensor s, ImuSet active, const ModelStatistics& by_model, int models,
+                 bool& all_high) const;
+  void follow_baselines(Sensor s, ImuSet imus);   // residual baselines := residuals
+  void restart_isolation(Sensor s, ImuSet imus);  // a fresh test window (Undecidable)
   std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
-                                                    std::uint8_t active) const;
+                                                    ImuSet active) const;
   void step_triplex(Sensor s);  // hardware voting (voter_triplex.cpp)
   void vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
   void vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
-  void triplex_readmission(Sensor s, std::uint8_t usable, const std::array<int, kMaxImus>& idx,
-                           int n, detail::Decision& d);
+  void triplex_readmission(Sensor s, ImuSet usable, const std::array<int, kMaxImus>& idx, int n,
+                           detail::Decision& d);
   void update_biases();
   void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
   void learn_alignment();
   void publish();
-  std::uint8_t output_set() const;  // the IMUs the output is made of (voter_output.cpp)
-  std::array<double, kMaxImus> output_weights(std::uint8_t h) const;
+  ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)
+  std::array<double, kMaxImus> output_weights(ImuSet h) const;
   void report_states();
   Quat bumpless(const Quat& target, const std::array<double, kMaxImus>& w, bool restarted);
-  std::uint8_t healthy_mask() const;
-  std::uint8_t usable_mask() const;
+  ImuSet healthy_imus() const;
+  ImuSet usable_imus() const;
   // `unit`: the link automaton's IMU (1-based), 0 for A, G, M. Beyond
   // kMaxEventsPerStep in one step an event is counted in events_dropped(), not kept.
-  void emit(Sensor s, MonitorState from, MonitorState to, int imu, int unit = 0);
+  void emit(Sensor s, MonitorState from, MonitorState to, int imu, ImuSet faulty, int unit = 0);
   void emit(Sensor s, const detail::Decision& d);  // every transition of `d`
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
@@ -166,7 +165,7 @@ class FaultTolerantVoter {
   double pair_disagreement(Sensor s, int i, int j) const;
   double departure(Sensor s, int i) const;  // ‖z_i − z̄_i‖, sensor units
   double relative_threshold(Sensor s) const;
-  std::uint8_t link_healthy_mask() const;
+  ImuSet link_healthy_imus() const;
 
   int imu_count_;
   VoteMode mode_;

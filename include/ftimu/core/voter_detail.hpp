@@ -50,6 +50,20 @@ struct ResidualPath {
 };
 inline constexpr int kPaths = 2;  // fast, slow
 
+// What the voter keeps per sensor of one IMU (accelerometer, gyro, magnetometer), in
+// the units it compares them in: m/s², rad/s, and the field as a fraction of |M_E|.
+struct SensorTrack {
+  // Learned static difference of this sensor from the mean of the healthy IMUs',
+  // removed before eqs. 24-29 (the gyro's: b̂_0i − mean b̂_0 of eq. 26, see
+  // sensor_reading()).
+  Vec3 offset = Vec3::Zero();
+  // The reading at which that offset was learned (same low-pass): the part-tolerance
+  // term of eqs. 24-29 grows with the departure from it.
+  Vec3 op = Vec3::Zero();
+  StuckDetector stuck_detector;
+  bool stuck = false;  // frozen or zero (direct evidence)
+};
+
 // What the voter derives from one IMU's frames over time.
 struct ImuChannel {
   bool present = false;  // this IMU has a frame in the current set
@@ -65,17 +79,10 @@ struct ImuChannel {
   bool bias_ref_valid = false;
   double field_norm = 0.0;  // |M_E| of this IMU's filter (magnetometer units)
 
-  // Learned static difference of this IMU from the mean of the healthy IMUs, per
-  // sensor (accel m/s², mag in |M_E|), removed before eqs. 24-29.
-  Vec3 accel_offset = Vec3::Zero();
-  Vec3 mag_offset = Vec3::Zero();
-  Vec3 gyro_offset = Vec3::Zero();  // rad/s: b̂_0i − mean b̂_0 (eq. 26), see sensor_reading()
-  double offset_age = 0.0;          // s of learning (running mean until offset_time_constant)
-  // The reading at which those offsets were learned (same low-pass, same units):
-  // the part-tolerance term of eqs. 24-29 grows with the departure from it.
-  Vec3 accel_op = Vec3::Zero();
-  Vec3 mag_op = Vec3::Zero();
-  Vec3 gyro_op = Vec3::Zero();
+  std::array<SensorTrack, 3> sensors{};  // indexed by Sensor (kAccel, kGyro, kMag)
+  SensorTrack& track(Sensor s) { return sensors[static_cast<std::size_t>(s)]; }
+  const SensorTrack& track(Sensor s) const { return sensors[static_cast<std::size_t>(s)]; }
+  double offset_age = 0.0;  // s of learning the offsets (running mean until offset_time_constant)
 
   // Isolation residuals (eqs. 32-35) at two time scales (ResidualPath), valid once
   // the filter has produced one.
@@ -87,8 +94,6 @@ struct ImuChannel {
   Vec3 gyro_mag_pred = Vec3::Zero();  // fraction of |M_E|, body frame
   bool gyro_pred_valid = false;
 
-  StuckDetector stuck_accel, stuck_gyro, stuck_mag;
-  bool accel_stuck = false, gyro_stuck = false, mag_stuck = false;
   Persistence mag_norm_bad;  // eq. 30
   bool mag_norm_ok = true;   // eq. 31
   double mag_norm_dev = 0.0;
@@ -97,6 +102,25 @@ struct ImuChannel {
   Quat align = Quat::Identity();
   bool align_valid = false;
 };
+
+// Sensor `s` of the channel's latest sample in the units the voter compares it in;
+// false for a magnetometer whose filter does not know |M_E| yet.
+inline bool comparable_reading(const ImuChannel& c, Sensor s, Vec3& z) {
+  switch (s) {
+    case Sensor::kAccel:
+      z = c.frame.sample.accel;
+      return true;
+    case Sensor::kGyro:
+      z = c.frame.sample.gyro;
+      return true;
+    case Sensor::kMag:
+    case Sensor::kLink:
+      break;
+  }
+  if (s != Sensor::kMag || !(c.field_norm > 0.0)) return false;
+  z = c.frame.sample.mag / c.field_norm;
+  return true;
+}
 
 // One pair of IMUs as one automaton compares them (eqs. 24-29): the difference of
 // their offset-free readings low-passed, and the healthy spread of the raw and of the
@@ -120,7 +144,7 @@ struct SensorAutomaton : AutomatonMemory {
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
   // IMUs the output leaves out until this automaton decides (update_suspects).
-  std::uint8_t suspects = 0;
+  ImuSet suspects;
   std::array<PairState, kPairs> pairs{};
 };
 
