@@ -14,6 +14,7 @@
 
 #include "daemon_harness.hpp"  // RealtimeScope
 #include "ftimu/client.hpp"
+#include "ftimu/io/pty.hpp"
 #include "notify_socket.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"
@@ -232,4 +233,45 @@ TEST_CASE("ftimud: a log that cannot be written (disk full) does not stop the ou
   CHECK(w.exit_code == 0);
   CHECK(w.datagrams > 400);
   CHECK(w.longest_gap_ms < 100.0);  // a stall is far longer; this is scheduling
+}
+
+TEST_CASE("ftimud: SIGHUP with an empty or partial file is refused as --check-config refuses it",
+          "[ftimud]") {
+  // Without --simulate the devices are required: a file that lost them (emptied by a
+  // failed copy, or only the thresholds written) must not reset every live setting to
+  // its built-in default, which "applied" once did.
+  ftimu::io::PtyPair imu1, imu2;
+  ftimu::test::TempDir dir;
+  const std::string full = "daemon:\n  mode: duplex\n  devices:\n    - path: " + imu1.path() +
+                           "\n    - path: " + imu2.path() +
+                           "\nfdir:\n  gyro:\n    alert_window: 0.2\n";
+  const std::string cfg = dir.write("ftimud.yaml", full);
+  const pid_t pid =
+      ftimu::test::spawn(ftimu::test::tool_path("ftimud"), {"--config", cfg}, dir.file("out"));
+  std::this_thread::sleep_for(500ms);
+  for (const std::string& text :
+       {std::string(), std::string("fdir:\n  gyro:\n    alert_window: 0.3\n")}) {
+    dir.write("ftimud.yaml", text);
+    REQUIRE(::kill(pid, SIGHUP) == 0);
+    std::this_thread::sleep_for(300ms);
+  }
+  REQUIRE(::kill(pid, SIGTERM) == 0);
+  CHECK(ftimu::test::wait_exit(pid) == 0);
+  const std::string log = ftimu::test::slurp(dir.file("out"));
+  INFO(log);
+  std::size_t refused = 0;
+  for (std::size_t at = log.find("reload refused, running configuration kept: " + cfg +
+                                 ":1:1: daemon.devices: no IMU devices configured");
+       at != std::string::npos;
+       at = log.find("reload refused, running configuration kept: " + cfg + ":1:1: daemon.devices",
+                     at + 1))
+    ++refused;
+  CHECK(refused == 2);
+  CHECK(log.find("applied") == std::string::npos);
+  // --check-config says the same of the file the daemon refused last.
+  const pid_t check = ftimu::test::spawn(ftimu::test::tool_path("ftimud"),
+                                         {"--config", cfg, "--check-config"}, dir.file("check"));
+  CHECK(ftimu::test::wait_exit(check) == 78);
+  CHECK(ftimu::test::slurp(dir.file("check") + ".err")
+            .find("daemon.devices: no IMU devices configured") != std::string::npos);
 }

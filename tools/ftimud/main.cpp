@@ -46,7 +46,10 @@ void reload(const std::string& path, ftimu::io::Daemon& daemon, const ftimu::io:
   sd.reloading();
   spdlog::info("SIGHUP: reloading {}", path);
   try {
-    ftimu::Config next = ftimu::io::load_config(path);
+    // Judged as at start-up and as --check-config judges it: without --simulate an
+    // empty or partial file (no devices) is refused, not applied as "all defaults".
+    ftimu::Config next = ftimu::io::load_config(
+        path, simulate ? ftimu::DeviceRequirement::kOptional : ftimu::DeviceRequirement::kRequired);
     // --simulate supplies the devices: the file's (usually none) are not a change.
     if (simulate) next.daemon.devices = daemon.config().daemon.devices;
     const ftimu::io::ReloadReport r = daemon.reload(next);
