@@ -12,6 +12,13 @@
 # daemon.stats_period change live; every other daemon key needs a restart, and a
 # reload that changes one names it in the log.
 #
+# Unlike the built-in defaults, this file runs the readers and the voter real-time
+# (SCHED_FIFO 50, daemon.threads): on a loaded 2-core computer that was the difference
+# between a 99th-percentile latency of 0.8 ms with every frame voted and of 105 ms with
+# a third of the frame sets lost (docs/BENCHMARKS.md §5). ftimud.service grants it
+# (LimitRTPRIO=90); where it is refused, one warning says why and the daemon runs on
+# at normal priority.
+#
 # Generated from the rows of include/ftimu/core/*_config.hpp by `ftimu-config --write .`:
 # edit the rows, not this file (a test fails when the two disagree). docs/CONFIG.md
 # lists every key with unit, range, reload behaviour and meaning.
@@ -75,7 +82,7 @@ daemon:
   threads:
     # The reader thread of every IMU: serial bytes -> UKF.
     readers:
-      priority: 0             # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
+      priority: 50            # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
                               # Needs RLIMIT_RTPRIO >= priority (ftimud.service sets LimitRTPRIO=90)
                               # or CAP_SYS_NICE; under RT group scheduling the cgroup also needs an
                               # RT budget (cpu.rt_runtime_us).
@@ -83,7 +90,7 @@ daemon:
                               # core kept free with isolcpus=3; [] = any.
     # Automata, voter and the UDP output.
     voter:
-      priority: 0             # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
+      priority: 50            # [0, 99]: SCHED_FIFO priority; 0 = normal scheduling (SCHED_OTHER).
                               # Needs RLIMIT_RTPRIO >= priority (ftimud.service sets LimitRTPRIO=90)
                               # or CAP_SYS_NICE; under RT group scheduling the cgroup also needs an
                               # RT budget (cpu.rt_runtime_us).

@@ -1,10 +1,11 @@
 // The daemon: section — the shipped config/ftimud.yaml loads and states the
-// struct defaults wherever it does not deliberately set a device, and errors
+// struct defaults wherever it does not deliberately set a device or real time, and errors
 // name file, line and key as everywhere else.
 #include <catch2/catch.hpp>
 
 #include "ftimu/core/setting_diff.hpp"
 #include "ftimu/io/config_loader.hpp"
+#include "ftimu/io/config_reference.hpp"
 
 using namespace ftimu;
 using namespace ftimu::io;
@@ -22,11 +23,19 @@ std::string error_text(const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("daemon config: the shipped ftimud.yaml loads and its values are the defaults",
+TEST_CASE("daemon config: the shipped ftimud.yaml loads, real-time, and the rest are defaults",
           "[daemon_config]") {
-  // Key by key from the rows: only the devices are set, the rest states the defaults.
+  // Key by key from the rows: the devices are set, the readers and the voter run
+  // SCHED_FIFO (issue 23: the shipped file was not real-time), the rest states the
+  // defaults.
   const Config c = load_config(kShipped);
-  CHECK(setting_changes(c, Config{}) == std::vector<SettingChange>{{"daemon.devices", false}});
+  CHECK(setting_changes(c, Config{}) ==
+        std::vector<SettingChange>{{"daemon.devices", false},
+                                   {"daemon.threads.readers.priority", false},
+                                   {"daemon.threads.voter.priority", false}});
+  CHECK(c.daemon.threads.readers.priority == kFlightPriority);
+  CHECK(c.daemon.threads.voter.priority == kFlightPriority);
+  CHECK(c.daemon.threads.housekeeping.priority == 0);
   REQUIRE(c.daemon.devices.size() == 2);
   for (const DaemonDeviceConfig& dev : c.daemon.devices) {
     CHECK(dev.path.rfind("/dev/serial/by-id/", 0) == 0);

@@ -51,10 +51,20 @@ constexpr const char* kFtimudHeader =
     "# again; on any error the running settings stay and every error is logged. The\n"
     "# `filter:`, `pairing:` and `fdir:` sections and daemon.log_level and\n"
     "# daemon.stats_period change live; every other daemon key needs a restart, and a\n"
-    "# reload that changes one names it in the log.\n";
+    "# reload that changes one names it in the log.\n"
+    "#\n"
+    "# Unlike the built-in defaults, this file runs the readers and the voter real-time\n"
+    "# (SCHED_FIFO 50, daemon.threads): on a loaded 2-core computer that was the difference\n"
+    "# between a 99th-percentile latency of 0.8 ms with every frame voted and of 105 ms with\n"
+    "# a third of the frame sets lost (docs/BENCHMARKS.md §5). ftimud.service grants it\n"
+    "# (LimitRTPRIO=90); where it is refused, one warning says why and the daemon runs on\n"
+    "# at normal priority.\n";
 
-// The installation config/ftimud.yaml describes: two IMUs on USB, by-id names.
-Config two_usb_imus() {
+// The installation config/ftimud.yaml describes: two IMUs on USB, by-id names, the
+// readers and the voter at SCHED_FIFO 50. The built-in default stays normal
+// scheduling: tools, tests and replays that build a daemon do not ask for real time,
+// the flight computer's service does.
+Config flight_installation() {
   Config c;
   for (const char* path :
        {"/dev/serial/by-id/usb-ftimu_imu1-if00", "/dev/serial/by-id/usb-ftimu_imu2-if00"}) {
@@ -62,6 +72,8 @@ Config two_usb_imus() {
     d.path = path;
     c.daemon.devices.push_back(d);
   }
+  c.daemon.threads.readers.priority = kFlightPriority;
+  c.daemon.threads.voter.priority = kFlightPriority;
   return c;
 }
 
@@ -71,8 +83,8 @@ std::vector<GeneratedFile> generated_config_files() {
   return {
       {"config/ftimu.yaml",
        detail::config_yaml(Config{}, false, std::string(kFtimuHeader) + "#\n" + kGenerated)},
-      {"config/ftimud.yaml",
-       detail::config_yaml(two_usb_imus(), true, std::string(kFtimudHeader) + "#\n" + kGenerated)},
+      {"config/ftimud.yaml", detail::config_yaml(flight_installation(), true,
+                                                 std::string(kFtimudHeader) + "#\n" + kGenerated)},
       {"docs/CONFIG.md", detail::config_markdown()},
   };
 }

@@ -22,6 +22,11 @@ struct GeneratedFile {
 // section of a real two-IMU installation) and docs/CONFIG.md.
 std::vector<GeneratedFile> generated_config_files();
 
+// The SCHED_FIFO priority config/ftimud.yaml gives the readers and the voter (the
+// built-in default is 0, normal scheduling): the priority docs/BENCHMARKS.md §5
+// measured under load.
+inline constexpr int kFlightPriority = 50;
+
 namespace detail {
 // One file each; generated_config_files() assembles them.
 std::string config_yaml(const ftimu::Config& values, bool daemon_only, const std::string& header);
