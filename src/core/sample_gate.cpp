@@ -25,13 +25,23 @@ SampleVerdict SampleGate::check(ImuSample& s) {
     ++counters_.out_of_range;
     return SampleVerdict::kOutOfRange;
   }
-  if (have_last_ && s.t_ns > last_t_ns_) {
-    const double dt = static_cast<double>(s.t_ns - last_t_ns_) * 1e-9;
+  took_step_ = false;
+  // The bound is over the time since the previous sample, refused or not: the level is
+  // the last accepted one's, but a step held over the refused samples is still a step
+  // within one sample period. Over the time since the last accepted sample, two refused
+  // samples widened the bound to 30 rad/s at 200 Hz and let the very step in.
+  const bool compare = have_last_ && s.t_ns > last_t_ns_;
+  const std::int64_t since =
+      last_seen_ns_ < s.t_ns ? std::max(last_t_ns_, last_seen_ns_) : last_t_ns_;
+  const double dt = static_cast<double>(s.t_ns - since) * 1e-9;
+  last_seen_ns_ = std::max(last_seen_ns_, s.t_ns);
+  if (compare) {
     const double bound = std::max(config_.min_gyro_step, config_.max_angular_accel * dt);
-    if (!((s.gyro - last_gyro_).cwiseAbs().maxCoeff() <= bound) &&
-        step_rejects_ < config_.max_step_rejects) {
+    took_step_ = !((s.gyro - last_gyro_).cwiseAbs().maxCoeff() <= bound);
+    if (took_step_ && step_rejects_ < config_.max_step_rejects) {
       ++step_rejects_;
       ++counters_.gyro_step;
+      took_step_ = false;
       return SampleVerdict::kGyroStep;
     }
   }

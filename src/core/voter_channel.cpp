@@ -41,6 +41,7 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   c.filter_reset_now = !first && f->filter_resets != c.filter_resets;
   c.filter_resets = f->filter_resets;
   c.frame = *f;
+  c.gyro_stepped = c.gyro_stepped || f->gyro_step;
   const AttitudeEstimate& e = f->estimate;
   c.usable = e.initialized;
   if (!c.usable || c.filter_reset_now) {

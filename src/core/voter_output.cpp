@@ -85,8 +85,33 @@ void FaultTolerantVoter::learn_alignment() {
 // seed 5008, the faster drift past δ_Z4 first).
 void FaultTolerantVoter::update_suspects(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   const ImuSet active = usable_imus() - a.faulty;
+  update_statistic_suspects(s, active);
+  if (s == Sensor::kGyro) a.stepped = stepped_gyros(active);
+}
+
+// An IMU whose gyro took a step no vehicle makes (SampleGate::took_step: beyond
+// max_angular_accel, and it stayed) while another's did not is left out of the output
+// at once, until the gyros agree again or the automaton has decided: direct evidence,
+// from a physical bound, that needs no alert window. Without it a 0.1 s burst of
+// +30 rad/s on one gyro went into the blend for the 20 ms of the alert window, and the
+// published attitude was 13° off (test_ingress_burst.cpp). Steps on every IMU at once
+// (a hard landing) say nothing about which one is wrong.
+ImuSet FaultTolerantVoter::stepped_gyros(ImuSet active) {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(Sensor::kGyro)];
+  const bool agreeing = a.disagreement <= config_.gyro.clear_threshold;
+  ImuSet stepped;
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (!active.contains(i) || (agreeing && !c.frame.gyro_step)) c.gyro_stepped = false;
+    if (c.gyro_stepped) stepped.insert(i);
+  }
+  return stepped == active ? ImuSet{} : stepped;
+}
+
+void FaultTolerantVoter::update_statistic_suspects(Sensor s, ImuSet active) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   a.suspects &= active;
   // Normal, or an IMU isolated and the rest agreeing: nobody is suspected. With an IMU
   // isolated and the rest still apart (the second of a double fault), the suspects stay.
@@ -138,7 +163,7 @@ ImuSet FaultTolerantVoter::output_set() const {
 std::array<double, kMaxImus> FaultTolerantVoter::output_weights(ImuSet h) const {
   ImuSet keep = h;
   if (h.size() >= 2) {
-    for (const auto& a : automata_) keep -= a.suspects;
+    for (const auto& a : automata_) keep -= a.suspects | a.stepped;
     if (keep.empty()) keep = h;
   }
   std::array<double, kMaxImus> w{};

@@ -21,6 +21,7 @@ struct ImuFrame {
   ImuSample sample;                 // t_ns is this IMU's own receive time
   AttitudeEstimate estimate;        // after the filter's step on `sample`
   std::uint32_t filter_resets = 0;  // AttitudeFilterCounters::initialisations
+  bool gyro_step = false;  // the gate took a gyro step no vehicle makes (SampleGate::took_step)
 };
 
 // One sample through its IMU's ingress checks (sample_gate.hpp) and filter into
@@ -35,6 +36,7 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
   frame.sample = s;
   frame.estimate = filter.step(s);
   frame.filter_resets = filter.counters().initialisations;
+  frame.gyro_step = gate.took_step();
   return true;
 }
 

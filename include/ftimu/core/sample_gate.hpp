@@ -82,16 +82,22 @@ class SampleGate {
   // been dropped: mag_valid false). Anything else: leave it out.
   SampleVerdict check(ImuSample& s);
   const IngressCounters& counters() const { return counters_; }
+  // The last accepted sample is a gyro step beyond the bound that stayed for
+  // max_step_rejects samples: taken (the level may be real), but the fault monitor
+  // is told, as direct evidence against this IMU's gyro (voter_output.cpp).
+  bool took_step() const { return took_step_; }
   // A reopened link: the next sample has no predecessor to be compared with.
-  void restart() { have_last_ = false, step_rejects_ = 0; }
+  void restart() { have_last_ = false, step_rejects_ = 0, took_step_ = false, last_seen_ns_ = 0; }
 
  private:
   IngressConfig config_;
   IngressCounters counters_;
   bool have_last_ = false;
   Vec3 last_gyro_ = Vec3::Zero();
-  std::int64_t last_t_ns_ = 0;
+  std::int64_t last_t_ns_ = 0;     // of the last accepted sample
+  std::int64_t last_seen_ns_ = 0;  // of the last sample the step test saw
   int step_rejects_ = 0;
+  bool took_step_ = false;
 };
 
 }  // namespace ftimu

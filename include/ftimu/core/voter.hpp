@@ -146,6 +146,8 @@ class FaultTolerantVoter {
                            detail::Decision& d);
   void update_biases();
   void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
+  void update_statistic_suspects(Sensor s, ImuSet active);
+  ImuSet stepped_gyros(ImuSet active);
   void learn_alignment();
   void publish();
   ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)

@@ -83,6 +83,10 @@ struct ImuChannel {
   SensorTrack& track(Sensor s) { return sensors[static_cast<std::size_t>(s)]; }
   const SensorTrack& track(Sensor s) const { return sensors[static_cast<std::size_t>(s)]; }
   double offset_age = 0.0;  // s of learning the offsets (running mean until offset_time_constant)
+  // The gyro stepped faster than a vehicle turns (ImuFrame::gyro_step) since the gyros
+  // last agreed: this IMU is left out of the output until they agree again or the gyro
+  // automaton has decided (update_suspects).
+  bool gyro_stepped = false;
 
   // Isolation residuals (eqs. 32-35) at two time scales (ResidualPath), valid once
   // the filter has produced one.
@@ -145,6 +149,7 @@ struct SensorAutomaton : AutomatonMemory {
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
   // IMUs the output leaves out until this automaton decides (update_suspects).
   ImuSet suspects;
+  ImuSet stepped;  // the gyro's only: IMUs left out after a gyro step (stepped_gyros)
   std::array<PairState, kPairs> pairs{};
 };
 
