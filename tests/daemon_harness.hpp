@@ -56,7 +56,7 @@ struct Received {
 
 class DaemonHarness {
  public:
-  DaemonHarness(DaemonMode mode, ImuProtocol protocol, sim::Scenario scenario)
+  DaemonHarness(VoteMode mode, ImuProtocol protocol, sim::Scenario scenario)
       : scenario_(std::move(scenario)),
         sub_(io_, client::SubscriberOptions{"127.0.0.1", 0, "", "0.0.0.0"}) {
     const int n = imu_count(mode);

@@ -19,7 +19,7 @@ TEST_CASE("daemon e2e: a minute of flight allocates nothing on the real-time thr
   s.duration = 60.0;
   s.seed = 11;
   s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=y,type=bias,t=20,value=0.4"));
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   h.config().daemon.mavlink.enabled = true;  // the MAVLink output path too
   h.config().daemon.mavlink.port = 9;        // discard: nobody listens
   std::uint64_t at_start = 0;

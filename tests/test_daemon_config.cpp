@@ -68,6 +68,9 @@ TEST_CASE("daemon config: the mavlink section is off by default and its ranges a
 TEST_CASE("daemon config: devices, outputs and ranges are checked", "[daemon_config]") {
   CHECK(error_text("daemon:\n  mode: triplex\n  devices:\n    - path: /dev/a\n") ==
         "d.yaml:4:5: daemon.devices: the mode needs 3 devices, got 1");
+  CHECK(error_text("daemon:\n  mode: quad\n") ==
+        "d.yaml:2:9: daemon.mode: expected one of single, duplex, triplex, triplex-ukf; got "
+        "string \"quad\"");
   CHECK(
       error_text(
           "daemon:\n  devices:\n    - path: /dev/a\n      protocol: nmea\n    - path: /dev/b\n") ==
@@ -92,7 +95,7 @@ TEST_CASE("daemon config: devices, outputs and ranges are checked", "[daemon_con
 TEST_CASE("daemon config: no daemon section is the defaults", "[daemon_config]") {
   const Config c = load_config_text("filter:\n  gravity: 9.81\n", "f.yaml");
   CHECK(c.daemon.devices.empty());
-  CHECK(c.daemon.mode == DaemonMode::kDuplex);
+  CHECK(c.daemon.mode == VoteMode::kDuplex);
   REQUIRE(c.daemon.outputs.size() == 1);
   CHECK(c.daemon.outputs[0].port == 14660);
 }

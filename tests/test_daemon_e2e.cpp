@@ -38,7 +38,7 @@ double angle_between(const std::array<double, 4>& a, const Quat& b) {
 
 // ftimu-replay on the same samples: the flight written as IMU logs, replayed in
 // `mode`. Returns the voted attitude by log time in µs.
-std::map<std::int64_t, Quat> replay(const DaemonHarness& h, io::ReplayMode mode) {
+std::map<std::int64_t, Quat> replay(const DaemonHarness& h, VoteMode mode) {
   sim::Flight flight(h.scenario());
   std::vector<std::unique_ptr<io::ImuLogWriter>> writers;
   std::vector<std::string> paths;
@@ -121,7 +121,7 @@ std::string timeline(const DaemonHarness& h, const std::vector<Received>& rx) {
 // The daemon's output must match ftimu-replay in the same mode (outside the half
 // second of isolation), name no IMU before the fault, and in the last half second
 // carry the isolation on every datagram (`isolated` says what that looks like).
-void fault_case(DaemonMode mode, ImuProtocol protocol, sim::Scenario s, io::ReplayMode replay_mode,
+void fault_case(VoteMode mode, ImuProtocol protocol, sim::Scenario s,
                 const std::function<bool(const Datagram&)>& isolated) {
   DaemonHarness h(mode, protocol, s);
   const io::EmulatorStats st = h.run(1.0);
@@ -132,7 +132,7 @@ void fault_case(DaemonMode mode, ImuProtocol protocol, sim::Scenario s, io::Repl
   // One datagram per set (UDP on loopback does not lose at this rate).
   CHECK(rx.size() >= 760);  // ~one per set; a loaded machine may merge a few late ones
 
-  const auto ref = replay(h, replay_mode);
+  const auto ref = replay(h, mode);
   const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
   INFO("compared " << c.compared << ", worst " << c.worst_deg << " deg at t = " << c.worst_t
                    << " s");
@@ -163,18 +163,16 @@ TEST_CASE("daemon e2e: duplex matches ftimu-replay and isolates a gyro fault on 
           "[daemon_e2e]") {
   sim::Scenario s = scenario(4.0);
   s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=0.5"));
-  fault_case(DaemonMode::kDuplex, ImuProtocol::kMavlink, s, io::ReplayMode::kDuplex,
-             [](const Datagram& d) {
-               return d.faulty_mask == 0x2 &&
-                      d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
-                      d.source == Datagram::Source::imu1;
-             });
+  fault_case(VoteMode::kDuplex, ImuProtocol::kMavlink, s, [](const Datagram& d) {
+    return d.faulty_mask == 0x2 && d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
+           d.source == Datagram::Source::imu1;
+  });
 }
 
 TEST_CASE(
     "daemon e2e: a closed link is a link fault and output goes on, reopened it is re-admitted",
     "[daemon_e2e]") {
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
   // Unplug IMU 2 at t = 1.5 s, plug it back (a new pty behind the same path) at 2.5 s.
   const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
     if (step.k == 300) h.link(1).unplug();
@@ -217,7 +215,7 @@ namespace {
 
 // Garbage between frames and corrupted frames on IMU 1; IMU 2 clean.
 void garbage_run(ImuProtocol protocol) {
-  DaemonHarness h(DaemonMode::kDuplex, protocol, scenario(2.0));
+  DaemonHarness h(VoteMode::kDuplex, protocol, scenario(2.0));
   // Played at 2x: the frames arrive at 400 Hz, and pairing and timing follow.
   h.config().daemon.sample_rate = 400.0;
   std::mt19937 rng(42);
@@ -282,19 +280,17 @@ TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on 
           "[daemon_e2e]") {
   sim::Scenario s = scenario(4.0, 5);
   s.faults.push_back(sim::parse_fault("imu=3,sensor=accel,axis=y,type=bias,t=2,value=0.4"));
-  fault_case(DaemonMode::kTriplexUkf, ImuProtocol::kNative, s, io::ReplayMode::kTriplexUkf,
-             [](const Datagram& d) {
-               return d.faulty_mask == 0x4 &&
-                      d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
-                      d.source != Datagram::Source::imu3 && !d.imu[2].healthy;
-             });
+  fault_case(VoteMode::kTriplexUkf, ImuProtocol::kNative, s, [](const Datagram& d) {
+    return d.faulty_mask == 0x4 && d.accel_state == Datagram::AutomatonState::fault_on_imu_3 &&
+           d.source != Datagram::Source::imu3 && !d.imu[2].healthy;
+  });
 }
 
 TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate is named",
           "[daemon_e2e]") {
   // A 200 Hz flight played at 2x: the boards stream at 400 Hz under the default
   // daemon.sample_rate (200 Hz), the integrator's mistake that pairs badly.
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(14.0));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(14.0));
   h.run(2.0);
   const std::string log = h.log_text();
   INFO(log);
@@ -315,7 +311,7 @@ TEST_CASE("daemon e2e: a stall with the link open is not taken for a wrong strea
           "[daemon_e2e]") {
   // Both boards silent for 2 s in the first 5 s rate window, their ptys open: the
   // window holds 3 s of frames at the right rate, read before as "120 Hz".
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(6.0));
   h.run(1.0, [](io::EmuStep& step) {
     if (step.k >= 300 && step.k < 700) step.len = {};
   });
@@ -331,7 +327,7 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   // IMU 1's frames reach the daemon in pairs (a USB adapter that batches, a reader
   // woken late): the board's own time stamps tell the two apart. Before, both took
   // the read's time, and the pairer refused every second one as too old.
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
   std::vector<std::uint8_t> held;
   const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
     auto& b = step.bytes[0];

@@ -46,7 +46,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 TEST_CASE("daemon e2e: each IMU unplugged and replugged ten times, output never stalls",
           "[daemon_e2e]") {
   // Every 2 s from t = 1 s: IMU 1 out for 0.5 s, then IMU 2 out for 0.5 s.
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, flight(23.0));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, flight(23.0));
   std::int64_t first_unplug_ns = 0;
   h.run(1.0, [&](io::EmuStep& step) {
     if (step.k < 200 || step.k >= 200 + 10 * 400) return;
@@ -113,7 +113,7 @@ TEST_CASE("daemon e2e: each IMU unplugged and replugged ten times, output never 
 
 TEST_CASE("daemon e2e: both IMUs lost at once, the controller is told and output resumes",
           "[daemon_e2e]") {
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, flight(6.5));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, flight(6.5));
   std::int64_t lost_ns = 0, back_ns = 0;
   h.run(1.0, [&](io::EmuStep& step) {
     if (step.k == 400) {  // 2 s: both cables out for 1 s
@@ -177,7 +177,7 @@ void one_bad_gyro_sample(double value, const char* reason) {
   std::snprintf(fault, sizeof fault, "imu=2,sensor=gyro,axis=y,type=bias,t=2,t_end=2.004,value=%g",
                 value);
   s.faults.push_back(sim::parse_fault(fault));
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   h.run(1.0);
   const std::vector<Received> rx = h.received();
   const std::string log = h.log_text();

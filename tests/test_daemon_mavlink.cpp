@@ -58,7 +58,7 @@ TEST_CASE("daemon e2e: MAVLink output arrives as counted, in sequence, at its ra
   sim::Scenario s;
   s.duration = 3.0;
   s.seed = 5;
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   UdpSink sink;
   MavlinkOutputConfig& m = h.config().daemon.mavlink;
   m.enabled = true;

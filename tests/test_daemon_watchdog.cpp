@@ -31,7 +31,7 @@ void frozen_thread_starves_the_watchdog(int thread, const std::string& name) {
   sim::Scenario s;
   s.duration = 3.5;
   s.seed = 3;
-  DaemonHarness h(DaemonMode::kDuplex, ImuProtocol::kMavlink, s);
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   // WatchdogSec=200ms: pings due every 100 ms.
   h.set_notifier(std::make_shared<io::SdNotifier>(sd.path(), 200'000'000));
   constexpr std::int64_t kFreeze = 1'000'000'000;

@@ -35,7 +35,7 @@ std::vector<ImuSample> flight_samples() {
   scenario.duration = 60.0;
   scenario.profile.kind = sim::ProfileKind::paper;
   sim::FaultSpec disturbed;
-  disturbed.sensor = sim::FaultSensor::mag;
+  disturbed.sensor = Sensor::kMag;
   disturbed.axis = sim::FaultAxis::all;
   disturbed.t_start = 2.0;
   disturbed.t_end = 45.0;

@@ -52,8 +52,7 @@ TEST_CASE("real flight: a frozen gyro axis or a zeroed accelerometer axis is iso
         run.members = {0, 1};
         sim::FaultSpec spec;
         spec.imu = faulty;
-        spec.sensor =
-            type == sim::FaultType::frozen ? sim::FaultSensor::gyro : sim::FaultSensor::accel;
+        spec.sensor = type == sim::FaultType::frozen ? Sensor::kGyro : Sensor::kAccel;
         spec.type = type;
         spec.axis = sim::FaultAxis::y;
         spec.t_start = t_fault;

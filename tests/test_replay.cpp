@@ -279,7 +279,7 @@ TEST_CASE("replay names the magnetometer column that is infinite or alone in bei
 TEST_CASE("replay names the mode whose number of logs does not match", "[replay][errors]") {
   test::TempDir dir;
   auto o = options_for(dir, dir.write("imu1.csv", good_log(3)));
-  o.mode = io::ReplayMode::kDuplex;
+  o.mode = VoteMode::kDuplex;
   CHECK_THROWS_WITH(io::run_replay(o), "mode duplex needs 2 --imu files, got 1");
-  CHECK(std::string(io::replay_mode_name(io::ReplayMode::kTriplexUkf)) == "triplex-ukf");
+  CHECK(std::string(to_string(VoteMode::kTriplexUkf)) == "triplex-ukf");
 }

@@ -23,8 +23,7 @@ using ftimu::test::write_flight;
 
 namespace {
 
-io::ReplayOptions options(const std::vector<std::string>& imus, const TempDir& dir,
-                          io::ReplayMode mode) {
+io::ReplayOptions options(const std::vector<std::string>& imus, const TempDir& dir, VoteMode mode) {
   io::ReplayOptions o;
   o.imu_paths = imus;
   o.out_path = dir.file("out.csv");
@@ -39,7 +38,7 @@ TEST_CASE("replay duplex: contract columns, faulty bitmask and events", "[replay
   TempDir dir;
   const auto imus =
       write_flight(dir, 2, {sim::parse_fault("imu=2,sensor=accel,axis=x,type=bias,t=5,value=0.2")});
-  const auto summary = io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  const auto summary = io::run_replay(options(imus, dir, VoteMode::kDuplex));
   CHECK(summary.rows_out > 1500);
   const std::string out = slurp(dir.file("out.csv"));
   CHECK(out.rfind("t,qw,qx,qy,qz,roll,pitch,yaw,p,q,r,faulty,", 0) == 0);
@@ -70,9 +69,9 @@ TEST_CASE("replay duplex: byte-identical output for the same input", "[replay_mo
   TempDir dir;
   const auto imus =
       write_flight(dir, 2, {sim::parse_fault("imu=1,sensor=gyro,axis=y,type=drift,t=4,value=1.0")});
-  io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  io::run_replay(options(imus, dir, VoteMode::kDuplex));
   const std::string a = slurp(dir.file("out.csv")), ea = slurp(dir.file("events.jsonl"));
-  io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  io::run_replay(options(imus, dir, VoteMode::kDuplex));
   CHECK(a == slurp(dir.file("out.csv")));
   CHECK(ea == slurp(dir.file("events.jsonl")));
   CHECK(ea.find("\"sensor\": \"gyro\", \"from\": \"alert\", \"to\": \"fault\", \"imu\": 1") !=
@@ -83,7 +82,7 @@ TEST_CASE("replay: a row one IMU lacks is a missed sample, a stall is a link fau
           "[replay_modes]") {
   TempDir dir;
   const auto imus = write_flight(dir, 2, {sim::parse_fault("imu=1,type=stall,t=4,t_end=4.5")});
-  io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  io::run_replay(options(imus, dir, VoteMode::kDuplex));
   const std::string ev = slurp(dir.file("events.jsonl"));
   CHECK(ev.find("\"sensor\": \"link\", \"from\": \"normal\", \"to\": \"alert\", \"imu\": 0, "
                 "\"unit\": 1") != std::string::npos);
@@ -95,17 +94,22 @@ TEST_CASE("replay triplex and triplex-ukf: three logs, the far IMU flagged", "[r
   TempDir dir;
   const auto imus =
       write_flight(dir, 3, {sim::parse_fault("imu=3,sensor=mag,axis=y,type=bias,t=5,value=0.3")});
-  for (io::ReplayMode m : {io::ReplayMode::kTriplex, io::ReplayMode::kTriplexUkf}) {
+  for (VoteMode m : {VoteMode::kTriplex, VoteMode::kTriplexUkf}) {
     io::run_replay(options(imus, dir, m));
     const std::string ev = slurp(dir.file("events.jsonl"));
     CHECK(ev.find("\"sensor\": \"mag\"") != std::string::npos);
     CHECK(ev.find("\"to\": \"fault\", \"imu\": 3") != std::string::npos);
     CHECK(ev.find("\"imu\": 1}") == std::string::npos);
   }
-  CHECK(io::default_replay_mode(3) == io::ReplayMode::kTriplexUkf);
-  CHECK(io::parse_replay_mode("triplex") == io::ReplayMode::kTriplex);
+  CHECK(io::default_replay_mode(3) == VoteMode::kTriplexUkf);
+  CHECK(io::parse_replay_mode("triplex") == VoteMode::kTriplex);
+  CHECK_THROWS_WITH(io::parse_replay_mode("quad"),
+                    "unknown mode 'quad' (single, duplex, triplex, triplex-ukf)");
+  // One table names the modes for YAML, --mode and the summaries: each name reads back.
+  for (const SettingChoice<VoteMode>& c : kVoteModeNames)
+    CHECK(choice_value<VoteMode>(to_string(c.value)) == c.value);
   // The mode must match the number of logs.
-  CHECK_THROWS_AS(io::run_replay(options({imus[0], imus[1]}, dir, io::ReplayMode::kTriplex)),
+  CHECK_THROWS_AS(io::run_replay(options({imus[0], imus[1]}, dir, VoteMode::kTriplex)),
                   std::invalid_argument);
 }
 
@@ -122,9 +126,9 @@ TEST_CASE("replay: single and duplex write the same timestamp identically", "[re
     while (std::getline(lines, line)) t.push_back(line.substr(0, line.find(',')));
     return t;
   };
-  io::run_replay(options({imus[0]}, dir, io::ReplayMode::kSingle));
+  io::run_replay(options({imus[0]}, dir, VoteMode::kSingle));
   const std::vector<std::string> single = t_column(slurp(dir.file("out.csv")));
-  io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
+  io::run_replay(options(imus, dir, VoteMode::kDuplex));
   const std::vector<std::string> duplex = t_column(slurp(dir.file("out.csv")));
   REQUIRE(duplex.size() > 100);
   // Duplex starts once the voter has an output; from there on both stamp the same samples.
@@ -166,8 +170,8 @@ TEST_CASE("replay summary: what it read, wrote and isolated, and the time in eac
   TempDir dir;
   const auto imus =
       write_flight(dir, 2, {sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=4,value=1.0")});
-  const io::ReplaySummary s = io::run_replay(options(imus, dir, io::ReplayMode::kDuplex));
-  CHECK(s.mode == io::ReplayMode::kDuplex);
+  const io::ReplaySummary s = io::run_replay(options(imus, dir, VoteMode::kDuplex));
+  CHECK(s.mode == VoteMode::kDuplex);
   CHECK(s.logs == 2);
 
   // Read: every row of both logs, over the logs' time range.

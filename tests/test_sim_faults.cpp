@@ -32,15 +32,15 @@ Scenario base() {
   return s;
 }
 
-Vec3& pick(ImuSample& x, FaultSensor s) {
-  return s == FaultSensor::accel ? x.accel : s == FaultSensor::gyro ? x.gyro : x.mag;
+Vec3& pick(ImuSample& x, Sensor s) {
+  return s == Sensor::kAccel ? x.accel : s == Sensor::kGyro ? x.gyro : x.mag;
 }
 
 // Checks that `faulty` equals `clean` everywhere except unit `unit`, sensor `sensor`,
 // axes in `axes`, rows with t in [t0, t1); there `expect(t, clean_value, faulty_value)`.
 template <typename F>
-void compare(const Run& clean, const Run& faulty, int unit, FaultSensor sensor,
-             std::vector<int> axes, double t0, double t1, F expect) {
+void compare(const Run& clean, const Run& faulty, int unit, Sensor sensor, std::vector<int> axes,
+             double t0, double t1, F expect) {
   REQUIRE(clean.size() == faulty.size());
   int changed_rows = 0;
   for (std::size_t k = 0; k < clean.size(); ++k) {
@@ -48,8 +48,8 @@ void compare(const Run& clean, const Run& faulty, int unit, FaultSensor sensor,
       ImuSample c = *clean[k].imu[static_cast<std::size_t>(u)];
       ImuSample f = *faulty[k].imu[static_cast<std::size_t>(u)];
       const double t = ns_to_seconds(c.t_ns);
-      const bool in = u == unit && t >= t0 && t < t1 && (sensor != FaultSensor::mag || c.mag_valid);
-      for (FaultSensor s : {FaultSensor::accel, FaultSensor::gyro, FaultSensor::mag}) {
+      const bool in = u == unit && t >= t0 && t < t1 && (sensor != Sensor::kMag || c.mag_valid);
+      for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
         for (int i = 0; i < 3; ++i) {
           const bool named =
               in && s == sensor && std::find(axes.begin(), axes.end(), i) != axes.end();
@@ -74,7 +74,7 @@ TEST_CASE("sim fault: bias adds A (accelerometer in g) from t_f on, on the named
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=2,sensor=accel,axis=x,type=bias,t=10,value=0.2"));
-  compare(clean, run(s), 1, FaultSensor::accel, {0}, 10.0, 1e9, [](double, double c, double f) {
+  compare(clean, run(s), 1, Sensor::kAccel, {0}, 10.0, 1e9, [](double, double c, double f) {
     REQUIRE(f - c == Approx(0.2 * kStandardGravity).margin(1e-9));
   });
 }
@@ -83,7 +83,7 @@ TEST_CASE("sim fault: bias with t_end clears at t_end", "[sim][fault]") {
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,sensor=gyro,axis=z,type=bias,t=5,t_end=8,value=1.74"));
-  compare(clean, run(s), 0, FaultSensor::gyro, {2}, 5.0, 8.0,
+  compare(clean, run(s), 0, Sensor::kGyro, {2}, 5.0, 8.0,
           [](double, double c, double f) { REQUIRE(f - c == Approx(1.74).margin(1e-9)); });
 }
 
@@ -91,7 +91,7 @@ TEST_CASE("sim fault: drift adds S·(t − t_f) (gyro in rad/s per s)", "[sim][f
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=3,sensor=gyro,axis=y,type=drift,t=12.5,value=0.2"));
-  compare(clean, run(s), 2, FaultSensor::gyro, {1}, 12.5, 1e9, [](double t, double c, double f) {
+  compare(clean, run(s), 2, Sensor::kGyro, {1}, 12.5, 1e9, [](double t, double c, double f) {
     REQUIRE(f - c == Approx(0.2 * (t - 12.5)).margin(1e-9));
   });
 }
@@ -100,7 +100,7 @@ TEST_CASE("sim fault: sawtooth drift resets every period (magnetometer in |M_E|)
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,sensor=mag,axis=z,type=sawtooth,t=4,value=0.5,period=2"));
-  compare(clean, run(s), 0, FaultSensor::mag, {2}, 4.0, 1e9, [](double t, double c, double f) {
+  compare(clean, run(s), 0, Sensor::kMag, {2}, 4.0, 1e9, [](double t, double c, double f) {
     REQUIRE(f - c == Approx(0.5 * 48.0 * std::fmod(t - 4.0 + 1e-12, 2.0)).margin(1e-6));
   });
 }
@@ -110,7 +110,7 @@ TEST_CASE("sim fault: zero sets the named axes to 0, and axis all names all thre
   Scenario s = base();
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=2,sensor=accel,axis=all,type=zero,t=7"));
-  compare(clean, run(s), 1, FaultSensor::accel, {0, 1, 2}, 7.0, 1e9,
+  compare(clean, run(s), 1, Sensor::kAccel, {0, 1, 2}, 7.0, 1e9,
           [](double, double, double f) { REQUIRE(f == 0.0); });
 }
 
@@ -122,7 +122,7 @@ TEST_CASE("sim fault: frozen holds the value at the fault time", "[sim][fault]")
     if (st.truth.t_ns == seconds_to_ns(15.0)) held = st.imu[0]->gyro.x();
   }
   s.faults.push_back(parse_fault("imu=1,sensor=gyro,axis=x,type=frozen,t=15"));
-  compare(clean, run(s), 0, FaultSensor::gyro, {0}, 15.0, 1e9,
+  compare(clean, run(s), 0, Sensor::kGyro, {0}, 15.0, 1e9,
           [&](double, double, double f) { REQUIRE(f == held); });
 }
 
@@ -136,7 +136,7 @@ TEST_CASE("sim fault: frozen magnetometer holds its last sample and keeps its ow
     if (st.truth.t_ns == seconds_to_ns(15.0)) held = st.imu[1]->mag.y();
   }
   s.faults.push_back(parse_fault("imu=2,sensor=mag,axis=y,type=frozen,t=15.005"));
-  compare(clean, run(s), 1, FaultSensor::mag, {1}, 15.005, 1e9,
+  compare(clean, run(s), 1, Sensor::kMag, {1}, 15.005, 1e9,
           [&](double, double, double f) { REQUIRE(f == held); });
 }
 
@@ -146,7 +146,7 @@ TEST_CASE("sim fault: noise multiplies the white-noise sigma by the value", "[si
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=1,sensor=accel,axis=y,type=noise,t=5,value=3"));
   std::vector<double> d;
-  compare(clean, run(s), 0, FaultSensor::accel, {1}, 5.0, 1e9,
+  compare(clean, run(s), 0, Sensor::kAccel, {1}, 5.0, 1e9,
           [&](double, double c, double f) { d.push_back(f - c); });
   double m = 0.0, q = 0.0;
   for (double x : d) m += x;
@@ -162,7 +162,7 @@ TEST_CASE("sim fault: spikes add ± amplitude at the stated average rate", "[sim
   const Run clean = run(s);
   s.faults.push_back(parse_fault("imu=3,sensor=gyro,axis=z,type=spikes,t=5,value=2,rate=4"));
   int spikes = 0;
-  compare(clean, run(s), 2, FaultSensor::gyro, {2}, 5.0, 1e9, [&](double, double c, double f) {
+  compare(clean, run(s), 2, Sensor::kGyro, {2}, 5.0, 1e9, [&](double, double c, double f) {
     if (f != c) {
       ++spikes;
       REQUIRE(std::abs(f - c) == Approx(2.0).margin(1e-9));
@@ -234,13 +234,17 @@ TEST_CASE("sim fault: two faults at the same instant on two units each act on th
 TEST_CASE("sim fault: fault strings parse, print back and name what is wrong", "[sim][fault]") {
   const FaultSpec f = parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=10,value=1.74");
   CHECK(f.imu == 2);
-  CHECK(f.sensor == FaultSensor::gyro);
+  CHECK(f.sensor == Sensor::kGyro);
   CHECK(f.axis == FaultAxis::x);
   CHECK(f.type == FaultType::bias);
   CHECK(f.t_start == 10.0);
   CHECK(f.value == 1.74);
   CHECK(format_fault(parse_fault(format_fault(f))) == format_fault(f));
   CHECK_THROWS_WITH(parse_fault("imu=2,sensor=gyro,axis=q,type=bias,t=1"), Catch::Contains("axis"));
+  CHECK_THROWS_WITH(parse_fault("imu=2,sensor=baro,axis=x,type=bias,t=1"),
+                    "--fault: sensor must be accel, gyro, mag or link");
+  for (const SettingChoice<Sensor>& c : kSensorNames)
+    CHECK(choice_value<Sensor>(to_string(c.value)) == c.value);
   CHECK_THROWS_WITH(parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=1,colour=red"),
                     Catch::Contains("colour"));
   CHECK_THROWS_WITH(parse_fault("imu=2,sensor=gyro,axis=x,type=bias"), Catch::Contains("t"));

@@ -11,19 +11,6 @@
 
 namespace ftimu {
 
-int imu_count(DaemonMode mode) {
-  switch (mode) {
-    case DaemonMode::kSingle:
-      return 1;
-    case DaemonMode::kDuplex:
-      return 2;
-    case DaemonMode::kTriplex:
-    case DaemonMode::kTriplexUkf:
-      return 3;
-  }
-  return 2;
-}
-
 namespace {
 
 bool is_ipv4(const std::string& s) {

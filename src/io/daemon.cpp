@@ -22,7 +22,7 @@ namespace ftimu::io {
 VoterSetup voter_setup(const Config& c) {
   VoterSetup v;
   v.imu_count = imu_count(c.daemon.mode);
-  v.mode = vote_mode(c.daemon.mode);
+  v.mode = c.daemon.mode;
   v.fdir = c.fdir;
   v.pairing = c.pairing;
   v.sample_rate = c.daemon.sample_rate;

@@ -8,38 +8,19 @@
 #include "ftimu/core/attitude_filter.hpp"
 #include "ftimu/core/voter.hpp"
 #include "ftimu/io/csv.hpp"
+#include "ftimu/io/setting_text.hpp"
 
 namespace ftimu::io {
 
-namespace {
-
-struct ModeName {
-  ReplayMode mode;
-  const char* name;
-};
-constexpr ModeName kModeNames[] = {{ReplayMode::kSingle, "single"},
-                                   {ReplayMode::kDuplex, "duplex"},
-                                   {ReplayMode::kTriplex, "triplex"},
-                                   {ReplayMode::kTriplexUkf, "triplex-ukf"}};
-
-}  // namespace
-
-ReplayMode parse_replay_mode(const std::string& text) {
-  for (const ModeName& m : kModeNames)
-    if (text == m.name) return m.mode;
-  throw std::invalid_argument("unknown mode '" + text + "' (single, duplex, triplex, triplex-ukf)");
+VoteMode parse_replay_mode(const std::string& text) {
+  if (const std::optional<VoteMode> mode = choice_value<VoteMode>(text)) return *mode;
+  throw std::invalid_argument("unknown mode '" + text + "' (" + choice_list<VoteMode>(", ") + ")");
 }
 
-const char* replay_mode_name(ReplayMode mode) {
-  for (const ModeName& m : kModeNames)
-    if (mode == m.mode) return m.name;
-  return "?";
-}
-
-ReplayMode default_replay_mode(std::size_t imu_count) {
-  return imu_count == 1   ? ReplayMode::kSingle
-         : imu_count == 2 ? ReplayMode::kDuplex
-                          : ReplayMode::kTriplexUkf;
+VoteMode default_replay_mode(std::size_t imu_count) {
+  return imu_count == 1   ? VoteMode::kSingle
+         : imu_count == 2 ? VoteMode::kDuplex
+                          : VoteMode::kTriplexUkf;
 }
 
 namespace {
@@ -183,20 +164,6 @@ std::string event_json(const MonitorEvent& e) {
   return buf;
 }
 
-VoteMode vote_mode(ReplayMode m) {
-  switch (m) {
-    case ReplayMode::kSingle:
-      return VoteMode::kSingle;
-    case ReplayMode::kDuplex:
-      return VoteMode::kDuplex;
-    case ReplayMode::kTriplex:
-      return VoteMode::kTriplex;
-    case ReplayMode::kTriplexUkf:
-      return VoteMode::kTriplexUkf;
-  }
-  return VoteMode::kDuplex;
-}
-
 // Duplex and triplex: each IMU's filter steps on its own rows; the frames go
 // through the same FramePairer and FaultTolerantVoter as in the daemon. The logs
 // are merged by time, so the pairer sees the frames in the order they would have
@@ -214,7 +181,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
   const double period = median_sample_period(o.imu_paths.front());
   FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
-  FaultTolerantVoter voter(n, vote_mode(o.mode), o.config.fdir);
+  FaultTolerantVoter voter(n, o.mode, o.config.fdir);
   ReplaySummary summary;
   StatusTimeline timeline(summary);
 
@@ -299,14 +266,12 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
 ReplaySummary run_replay(const ReplayOptions& o) {
   if (o.imu_paths.empty() || o.imu_paths.size() > 3)
     throw std::invalid_argument("need 1 to 3 --imu files");
-  const std::size_t need = o.mode == ReplayMode::kSingle   ? 1
-                           : o.mode == ReplayMode::kDuplex ? 2
-                                                           : 3;
+  const auto need = static_cast<std::size_t>(imu_count(o.mode));
   if (o.imu_paths.size() != need)
-    throw std::invalid_argument(std::string("mode ") + replay_mode_name(o.mode) + " needs " +
+    throw std::invalid_argument(std::string("mode ") + to_string(o.mode) + " needs " +
                                 std::to_string(need) + " --imu file" + (need > 1 ? "s" : "") +
                                 ", got " + std::to_string(o.imu_paths.size()));
-  ReplaySummary summary = o.mode != ReplayMode::kSingle ? replay_voted(o) : replay_single(o);
+  ReplaySummary summary = o.mode != VoteMode::kSingle ? replay_voted(o) : replay_single(o);
   summary.mode = o.mode;
   summary.logs = o.imu_paths.size();
   return summary;
@@ -317,13 +282,13 @@ std::string replay_summary_text(const ReplaySummary& s, const std::string& out_p
   auto seconds = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-9; };
   std::snprintf(buf, sizeof buf,
                 "ftimu-replay: %s, %zu samples in from %zu log%s, %zu rows out to ",
-                replay_mode_name(s.mode), s.rows_in, s.logs, s.logs == 1 ? "" : "s", s.rows_out);
+                to_string(s.mode), s.rows_in, s.logs, s.logs == 1 ? "" : "s", s.rows_out);
   std::string text = buf + out_path;
   if (s.rows_in == 0) return text + "; the logs hold no sample.";
   std::snprintf(buf, sizeof buf, "; %.3f s of flight (t %.3f to %.3f s).",
                 seconds(s.last_t_ns - s.first_t_ns), seconds(s.first_t_ns), seconds(s.last_t_ns));
   text += buf;
-  if (s.mode == ReplayMode::kSingle) {
+  if (s.mode == VoteMode::kSingle) {
     text += " Single IMU: no automata, nothing to isolate.";
   } else if (s.isolations.empty()) {
     text += " No fault isolated.";

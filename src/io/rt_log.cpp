@@ -9,19 +9,9 @@ namespace ftimu::io {
 
 namespace {
 
+// The record carries the Sensor's value; one out of range reads "?".
 const char* sensor_name(std::int64_t s) {
-  switch (s) {
-    case 0:
-      return "accel";
-    case 1:
-      return "gyro";
-    case 2:
-      return "mag";
-    case 3:
-      return "link";
-    default:
-      return "?";
-  }
+  return s >= 0 && s < kSensorCount ? to_string(static_cast<Sensor>(s)) : "?";
 }
 
 const char* state_name(std::int64_t s) {

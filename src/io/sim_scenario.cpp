@@ -311,11 +311,11 @@ class Reader {
         } else if (key == "sensor") {
           have_sensor = true;
           if (read_string(val, p, text)) {
-            auto e = sim::fault_sensor_from_string(text);
+            auto e = choice_value<Sensor>(text);
             if (e)
               f.sensor = *e;
             else
-              error(val.Mark(), p, "'" + text + "' is not accel, gyro, mag or link");
+              error(val.Mark(), p, "'" + text + "' is not " + sim::sensor_choices_text());
           }
         } else if (key == "axis") {
           have_axis = true;
@@ -363,7 +363,7 @@ class Reader {
       if (!have_type) error(n.Mark(), path, "missing key type");
       if (!have_t) error(n.Mark(), path, "missing key t");
       if (have_type && sim::is_link_fault(f.type)) {
-        if (!have_sensor) f.sensor = sim::FaultSensor::link;
+        if (!have_sensor) f.sensor = Sensor::kLink;
       } else if (have_type) {
         if (!have_sensor) error(n.Mark(), path, "missing key sensor");
         if (!have_axis) error(n.Mark(), path, "missing key axis");
@@ -475,7 +475,7 @@ std::string sim_scenario_to_yaml(const sim::Scenario& in) {
   } else {
     o << "faults:  # accel in g, gyro in rad/s, mag in |M_E|; slopes per s\n";
     for (const auto& f : s.faults) {
-      o << "  - {imu: " << f.imu << ", sensor: " << sim::to_string(f.sensor);
+      o << "  - {imu: " << f.imu << ", sensor: " << to_string(f.sensor);
       if (!sim::is_link_fault(f.type)) o << ", axis: " << sim::to_string(f.axis);
       o << ", type: " << sim::to_string(f.type) << ", t: " << num(f.t_start);
       if (std::isfinite(f.t_end)) o << ", t_end: " << num(f.t_end);

@@ -16,20 +16,6 @@ bool is_normal_or_alert(MonitorState s) {
 }
 }  // namespace
 
-VoteMode vote_mode(DaemonMode mode) {
-  switch (mode) {
-    case DaemonMode::kSingle:
-      return VoteMode::kSingle;
-    case DaemonMode::kDuplex:
-      return VoteMode::kDuplex;
-    case DaemonMode::kTriplex:
-      return VoteMode::kTriplex;
-    case DaemonMode::kTriplexUkf:
-      return VoteMode::kTriplexUkf;
-  }
-  return VoteMode::kDuplex;
-}
-
 VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
                      std::span<const ImuLinkStatus* const> links, UdpPublisher& out,
                      RtLogChannel& log, int wake, int stop, UdpPublisher* mavlink_out)

@@ -8,20 +8,6 @@
 
 namespace ftimu::sim {
 
-const char* to_string(FaultSensor s) {
-  switch (s) {
-    case FaultSensor::accel:
-      return "accel";
-    case FaultSensor::gyro:
-      return "gyro";
-    case FaultSensor::mag:
-      return "mag";
-    case FaultSensor::link:
-      return "link";
-  }
-  return "?";
-}
-
 const char* to_string(FaultAxis a) {
   switch (a) {
     case FaultAxis::x:
@@ -70,10 +56,13 @@ std::optional<E> lookup(std::string_view s, const E (&all)[N]) {
 }
 }  // namespace
 
-std::optional<FaultSensor> fault_sensor_from_string(std::string_view s) {
-  static constexpr FaultSensor all[] = {FaultSensor::accel, FaultSensor::gyro, FaultSensor::mag,
-                                        FaultSensor::link};
-  return lookup(s, all);
+std::string sensor_choices_text() {
+  std::string out;
+  for (std::size_t i = 0; i < kSensorNames.size(); ++i) {
+    if (i > 0) out += i + 1 == kSensorNames.size() ? " or " : ", ";
+    out += kSensorNames[i].name;
+  }
+  return out;
 }
 std::optional<FaultAxis> fault_axis_from_string(std::string_view s) {
   static constexpr FaultAxis all[] = {FaultAxis::x, FaultAxis::y, FaultAxis::z, FaultAxis::all};
@@ -96,7 +85,7 @@ std::vector<FieldIssue> validate_fault(const FaultSpec& f, int imu_count) {
   if (f.imu < 1 || f.imu > imu_count) {
     bad("imu", "must be between 1 and " + std::to_string(imu_count) + " (the number of IMUs)");
   }
-  if (is_link_fault(f.type) != (f.sensor == FaultSensor::link)) {
+  if (is_link_fault(f.type) != (f.sensor == Sensor::kLink)) {
     bad("sensor",
         is_link_fault(f.type)
             ? std::string(to_string(f.type)) + " acts on the whole row: sensor must be link"
@@ -165,8 +154,8 @@ FaultSpec parse_fault(std::string_view text) {
       f.imu = static_cast<int>(d);
       have_imu = true;
     } else if (key == "sensor") {
-      auto s = fault_sensor_from_string(v);
-      if (!s) throw std::invalid_argument("--fault: sensor must be accel, gyro, mag or link");
+      auto s = choice_value<Sensor>(v);
+      if (!s) throw std::invalid_argument("--fault: sensor must be " + sensor_choices_text());
       f.sensor = *s;
       have_sensor = true;
     } else if (key == "axis") {
@@ -208,7 +197,7 @@ FaultSpec parse_fault(std::string_view text) {
     throw std::invalid_argument("--fault: imu, type and t are required");
   }
   if (is_link_fault(f.type)) {
-    if (!have_sensor) f.sensor = FaultSensor::link;
+    if (!have_sensor) f.sensor = Sensor::kLink;
   } else if (!have_sensor || !have_axis) {
     throw std::invalid_argument("--fault: sensor and axis are required for type " +
                                 std::string(to_string(f.type)));
@@ -247,12 +236,12 @@ FaultInjector::FaultInjector(const std::vector<FaultSpec>& faults, int unit, std
              seconds_to_ns(f.t_start),
              std::isfinite(f.t_end) ? seconds_to_ns(f.t_end) : INT64_MAX,
              f.period > 0.0 ? std::max<std::int64_t>(1, seconds_to_ns(f.period)) : 0,
-             f.sensor == FaultSensor::accel ? gravity
-             : f.sensor == FaultSensor::mag ? field_norm
-                                            : 1.0,
-             f.sensor == FaultSensor::accel  ? accel_sigma
-             : f.sensor == FaultSensor::gyro ? gyro_sigma
-                                             : mag_sigma,
+             f.sensor == Sensor::kAccel ? gravity
+             : f.sensor == Sensor::kMag ? field_norm
+                                        : 1.0,
+             f.sensor == Sensor::kAccel  ? accel_sigma
+             : f.sensor == Sensor::kGyro ? gyro_sigma
+                                         : mag_sigma,
              Rng(mix_seed(seed, kStreamFault + i)),
              false,
              Vec3::Zero()};
@@ -281,15 +270,13 @@ bool FaultInjector::apply(ImuSample& s) {
       }
       continue;
     }
-    Vec3& v = f.sensor == FaultSensor::accel  ? s.accel
-              : f.sensor == FaultSensor::gyro ? s.gyro
-                                              : s.mag;
+    Vec3& v = f.sensor == Sensor::kAccel ? s.accel : f.sensor == Sensor::kGyro ? s.gyro : s.mag;
     if (f.type == FaultType::frozen && !a.captured) {
       // The value at the fault time; a magnetometer between its samples holds its last one.
-      a.held = (f.sensor != FaultSensor::mag || s.mag_valid) ? v : last_mag_;
+      a.held = (f.sensor != Sensor::kMag || s.mag_valid) ? v : last_mag_;
       a.captured = true;
     }
-    if (f.sensor == FaultSensor::mag && !s.mag_valid) continue;  // no new sample to corrupt
+    if (f.sensor == Sensor::kMag && !s.mag_valid) continue;  // no new sample to corrupt
     const int lo = f.axis == FaultAxis::all ? 0 : static_cast<int>(f.axis);
     const int hi = f.axis == FaultAxis::all ? 2 : lo;
     for (int i = lo; i <= hi; ++i) {

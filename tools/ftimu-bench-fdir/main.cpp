@@ -125,7 +125,7 @@ const char* kAngles[3] = {"φ", "θ", "ψ"};
 sim::FaultSpec fault_of(const Row& r, int imu, double t) {
   sim::FaultSpec f;
   f.imu = imu;
-  f.sensor = *sim::fault_sensor_from_string(r.sensor);
+  f.sensor = *choice_value<Sensor>(r.sensor);
   f.axis = *sim::fault_axis_from_string(r.axis);
   f.type = *sim::fault_type_from_string(r.type);
   f.t_start = t;
@@ -212,13 +212,6 @@ struct RealResult {
   std::string first;  // the first alarm: sensor, state, time
 };
 
-const char* sensor_text(Sensor s) {
-  return s == Sensor::kAccel  ? "accel"
-         : s == Sensor::kGyro ? "gyro"
-         : s == Sensor::kMag  ? "mag"
-                              : "link";
-}
-
 RealResult run_recording(const std::string& dir, const std::string& name, const Config& config) {
   RealResult out;
   out.name = name;
@@ -266,7 +259,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
         if (std::getenv("FTIMU_FDIR_TRACE"))
           std::fprintf(
               stderr, "%s %.3f %s %d->%d imu %d d=%.4f s=[%.4f %.4f] |w|=%.3f |f|=%.3f\n",
-              name.c_str(), ns_to_seconds(e.t_ns), sensor_text(e.sensor), static_cast<int>(e.from),
+              name.c_str(), ns_to_seconds(e.t_ns), to_string(e.sensor), static_cast<int>(e.from),
               static_cast<int>(e.to), e.imu,
               duplex.disagreement(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor),
               duplex.isolation_statistic(e.sensor == Sensor::kLink ? Sensor::kGyro : e.sensor, 0),
@@ -275,7 +268,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
         if (e.from == MonitorState::kNormal && e.to == MonitorState::kAlert) ++out.duplex_alerts;
         if (e.to != MonitorState::kNormal && e.to != MonitorState::kAlert && out.first.empty()) {
           char desc[96];
-          std::snprintf(desc, sizeof desc, "%s %s imu %d at %.2f s", sensor_text(e.sensor),
+          std::snprintf(desc, sizeof desc, "%s %s imu %d at %.2f s", to_string(e.sensor),
                         e.to == MonitorState::kUndecidable ? "undecidable" : "fault", e.imu,
                         ns_to_seconds(e.t_ns));
           out.first = desc;
@@ -595,8 +588,8 @@ int run(ftimu::cli::Args& args) {
       }
       total_fa += fa;
       std::snprintf(line, sizeof line, "| %s | %d | %s | %d | %d | %.4f | %.4f |\n",
-                    sim::to_string(profiles[p]), nflights, bench::kModeNames[m], fa, alerts,
-                    cnt ? std::sqrt(sq / static_cast<double>(cnt)) : 0.0, mx);
+                    sim::to_string(profiles[p]), nflights, to_string(bench::kVoteModes[m]), fa,
+                    alerts, cnt ? std::sqrt(sq / static_cast<double>(cnt)) : 0.0, mx);
       add(line);
     }
   }

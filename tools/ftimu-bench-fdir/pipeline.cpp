@@ -21,9 +21,9 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   std::array<AttitudeFilter, kMaxImus> filters{
       AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
   FramePairer pairer(n, config.pairing, 1.0 / spec.scenario.rate);
-  FaultTolerantVoter duplex(2, VoteMode::kDuplex, config.fdir);
-  FaultTolerantVoter triplex(3, VoteMode::kTriplex, config.fdir);
-  FaultTolerantVoter tukf(3, VoteMode::kTriplexUkf, config.fdir);
+  FaultTolerantVoter duplex(2, kVoteModes[0], config.fdir);
+  FaultTolerantVoter triplex(3, kVoteModes[1], config.fdir);
+  FaultTolerantVoter tukf(3, kVoteModes[2], config.fdir);
   std::array<FaultTolerantVoter*, kModes> voters{&duplex, &triplex, &tukf};
   RunResult r;
   // Diagnostics: FTIMU_FDIR_TRACE=<mode 0-2> prints that mode's transitions.
@@ -67,8 +67,7 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
                 "d=%.4f st=[%.4f %.4f %.4f]\n",
                 static_cast<unsigned long long>(spec.scenario.seed),
                 static_cast<int>(spec.scenario.profile.kind), spec.t_fault, spec.faulty_mask,
-                fault ? sim::to_string(fault->sensor) : "-",
-                fault ? sim::to_string(fault->axis) : "-",
+                fault ? to_string(fault->sensor) : "-", fault ? sim::to_string(fault->axis) : "-",
                 fault ? sim::to_string(fault->type) : "-", t, static_cast<int>(e.sensor),
                 static_cast<int>(e.from), static_cast<int>(e.to), e.imu, vv.disagreement(es),
                 vv.isolation_statistic(es, 0), vv.isolation_statistic(es, 1),

@@ -14,7 +14,9 @@
 namespace bench {
 
 inline constexpr int kModes = 3;  // duplex (IMUs 1-2), triplex, triplex-ukf (IMUs 1-3)
-inline const char* const kModeNames[kModes] = {"duplex", "triplex", "triplex-ukf"};
+// The voter of each ModeResult, in RunResult::mode order (named by to_string).
+inline constexpr std::array<ftimu::VoteMode, kModes> kVoteModes = {
+    ftimu::VoteMode::kDuplex, ftimu::VoteMode::kTriplex, ftimu::VoteMode::kTriplexUkf};
 
 struct ModeResult {
   bool alerted = false;      // any automaton left Normal at or after t_f

@@ -49,17 +49,17 @@ constexpr const char* kUsage =
 // gyro rad/s).
 struct FaultClass {
   const char* label;
-  sim::FaultSensor sensor;
+  Sensor sensor;
   sim::FaultType type;
   double value;
 };
 const FaultClass kFaults[] = {
-    {"gyro bias 0.5 rad/s", sim::FaultSensor::gyro, sim::FaultType::bias, 0.5},
-    {"accel bias 2 m/s²", sim::FaultSensor::accel, sim::FaultType::bias, 2.0 / 9.80665},
-    {"gyro axis frozen", sim::FaultSensor::gyro, sim::FaultType::frozen, 0.0},
-    {"accel axis zero", sim::FaultSensor::accel, sim::FaultType::zero, 0.0},
-    {"gyro bias 0.1 rad/s", sim::FaultSensor::gyro, sim::FaultType::bias, 0.1},
-    {"accel bias 0.5 m/s²", sim::FaultSensor::accel, sim::FaultType::bias, 0.5 / 9.80665},
+    {"gyro bias 0.5 rad/s", Sensor::kGyro, sim::FaultType::bias, 0.5},
+    {"accel bias 2 m/s²", Sensor::kAccel, sim::FaultType::bias, 2.0 / 9.80665},
+    {"gyro axis frozen", Sensor::kGyro, sim::FaultType::frozen, 0.0},
+    {"accel axis zero", Sensor::kAccel, sim::FaultType::zero, 0.0},
+    {"gyro bias 0.1 rad/s", Sensor::kGyro, sim::FaultType::bias, 0.1},
+    {"accel bias 0.5 m/s²", Sensor::kAccel, sim::FaultType::bias, 0.5 / 9.80665},
 };
 constexpr int kFaultClasses = static_cast<int>(std::size(kFaults));
 
@@ -262,15 +262,16 @@ int body(cli::Args& args) {
           tot_bad_sets[z] += bad;
       const Flight& fl = flights[static_cast<std::size_t>(fi)];
       std::snprintf(buf, sizeof buf, "| %s | %.0f | %s | %d | %d | %d | %ld | %s |\n",
-                    fl.name.c_str(), fl.t1 - fl.t0, size == 2 ? "duplex" : "triplex-ukf", runs,
-                    faults, undec, nvo, bad_sets.empty() ? "–" : bad_sets.c_str());
+                    fl.name.c_str(), fl.t1 - fl.t0,
+                    to_string(io::set_vote_mode(static_cast<std::size_t>(size))), runs, faults,
+                    undec, nvo, bad_sets.empty() ? "–" : bad_sets.c_str());
       md += buf;
     }
   }
   for (int z = 0; z < 2; ++z) {
     std::snprintf(buf, sizeof buf, "| **all** | | %s | %d | %d | %d | %ld | %d sets |\n",
-                  z == 0 ? "duplex" : "triplex-ukf", tot_runs[z], tot_faults[z], tot_undec[z],
-                  tot_nvo[z], tot_bad_sets[z]);
+                  to_string(io::set_vote_mode(static_cast<std::size_t>(z + 2))), tot_runs[z],
+                  tot_faults[z], tot_undec[z], tot_nvo[z], tot_bad_sets[z]);
     md += buf;
   }
   // Faulted runs, per fault class and kind of set.
@@ -296,11 +297,11 @@ int body(cli::Args& args) {
         }
       }
       if (!runs) continue;
-      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
-                    kFaults[c].label, size == 2 ? "duplex" : "triplex-ukf", runs, in_time, at_all,
-                    at_all ? std::to_string(sum / at_all).substr(0, 5).c_str() : "–",
-                    at_all ? std::to_string(worst).substr(0, 5).c_str() : "–", wrong, alerted,
-                    undecided);
+      std::snprintf(
+          buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
+          kFaults[c].label, to_string(io::set_vote_mode(static_cast<std::size_t>(size))), runs,
+          in_time, at_all, at_all ? std::to_string(sum / at_all).substr(0, 5).c_str() : "–",
+          at_all ? std::to_string(worst).substr(0, 5).c_str() : "–", wrong, alerted, undecided);
       md += buf;
     }
   }

@@ -88,7 +88,7 @@ int run(ftimu::cli::Args& args) {
   std::vector<std::unique_ptr<ftimu::io::EmuLink>> links;
   std::vector<ftimu::io::ImuFrameEncoder> encoders;
   ftimu::Config config;
-  config.daemon.mode = imus == 2 ? ftimu::DaemonMode::kDuplex : ftimu::DaemonMode::kTriplexUkf;
+  config.daemon.mode = imus == 2 ? ftimu::VoteMode::kDuplex : ftimu::VoteMode::kTriplexUkf;
   config.daemon.sample_rate = rate;
   config.daemon.outputs.front().port = sub.local_port();
   config.daemon.threads.readers.priority = priority;

@@ -110,7 +110,7 @@ int run(ftimu::cli::Args& args) {
   const ftimu::Config config;
   ftimu::io::ReplayOptions o;
   o.config = config;
-  o.mode = ftimu::io::ReplayMode::kDuplex;
+  o.mode = ftimu::VoteMode::kDuplex;
   const std::string stem = dir + "/ftimu-bench-replay-" + std::to_string(::getpid());
   for (int i = 0; i < 2; ++i) {
     o.imu_paths.push_back(stem + "-imu" + std::to_string(i + 1) + ".csv");

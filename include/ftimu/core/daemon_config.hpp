@@ -12,29 +12,19 @@
 #include <vector>
 
 #include "ftimu/core/setting.hpp"
+#include "ftimu/core/vote_mode.hpp"
 
 namespace ftimu {
 
 enum class ImuProtocol : std::uint8_t { kMavlink, kNative };
-// The same four schemes as ftimu-replay --mode (kept apart from voter.hpp's
-// VoteMode so that the configuration does not depend on the voter's headers).
-enum class DaemonMode : std::uint8_t { kSingle, kDuplex, kTriplex, kTriplexUkf };
-
-int imu_count(DaemonMode mode);  // 1, 2, 3, 3
-
 inline constexpr std::array<SettingChoice<ImuProtocol>, 2> kImuProtocolChoices = {
     {{"mavlink", ImuProtocol::kMavlink}, {"native", ImuProtocol::kNative}}};
 constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtocol) {
   return kImuProtocolChoices;
 }
-inline constexpr std::array<SettingChoice<DaemonMode>, 4> kDaemonModeChoices = {
-    {{"single", DaemonMode::kSingle},
-     {"duplex", DaemonMode::kDuplex},
-     {"triplex", DaemonMode::kTriplex},
-     {"triplex-ukf", DaemonMode::kTriplexUkf}}};
-constexpr std::span<const SettingChoice<DaemonMode>> setting_choices(DaemonMode) {
-  return kDaemonModeChoices;
-}
+
+// daemon.mode is a VoteMode: its names are vote_mode.hpp's table, the same that
+// ftimu-replay --mode reads.
 
 // clang-format off
 // One IMU link. For MAVLink boards that send several IMUs (or several systems on one
@@ -118,11 +108,11 @@ constexpr std::span<const SettingChoice<DaemonMode>> setting_choices(DaemonMode)
     "MAVLink framing, 1 or 2 (1: no repr_offset_q field)", 2)
 
 #define FTIMU_DAEMON_SETTINGS(X)                                                                   \
-  X(DaemonMode, mode, "", kAnyValue, kRestart,                                                     \
+  X(VoteMode, mode, "", kAnyValue, kRestart,                                                       \
     "single: one IMU, no fault tolerance; duplex: two IMUs, the paper's UKF-based detection "      \
     "and isolation; triplex: three IMUs, hardware (majority) voting of the raw readings; "         \
     "triplex-ukf: three IMUs, voting plus filter-backed isolation (survives two faults). "         \
-    "The number of devices must match (1, 2, 3, 3)", DaemonMode::kDuplex)                          \
+    "The number of devices must match (1, 2, 3, 3)", VoteMode::kDuplex)                            \
   X(std::vector<DaemonDeviceConfig>, devices, "", kAnyValue, kRestart,                             \
     "One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud "               \
     "--simulate` is used, which supplies virtual devices.")                                        \

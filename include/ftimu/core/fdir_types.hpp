@@ -8,6 +8,7 @@
 
 #include "ftimu/core/attitude_filter.hpp"
 #include "ftimu/core/sample_gate.hpp"
+#include "ftimu/core/sensor.hpp"
 
 namespace ftimu {
 
@@ -37,9 +38,6 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
   frame.filter_resets = filter.counters().initialisations;
   return true;
 }
-
-enum class Sensor : std::uint8_t { kAccel = 0, kGyro = 1, kMag = 2, kLink = 3 };
-inline constexpr int kSensorCount = 4;
 
 // States of one automaton (values equal Datagram::AutomatonState).
 enum class MonitorState : std::uint8_t {

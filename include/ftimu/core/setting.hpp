@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -89,11 +90,37 @@ struct SettingRule {
 
 // One allowed spelling of an enum-valued key; each enum provides
 // `constexpr std::span<const SettingChoice<E>> setting_choices(E)` (found by ADL).
+// The same table is an enum's name table wherever it is printed or parsed (a
+// command line, a log line), not only in YAML, so that a name is spelled once.
+// `name` is always a string literal, so its data() ends in '\0' (to_string).
 template <class E>
 struct SettingChoice {
   std::string_view name;
   E value;
 };
+
+// An enum with a name table.
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires(E e) {
+  setting_choices(e);
+};
+
+// The name of `value` in its enum's table ("triplex-ukf", "gyro"), "?" for a value
+// the table lacks; a C string, for the printf-style formatting of the tools and logs.
+template <NamedEnum E>
+constexpr const char* to_string(E value) {
+  for (const SettingChoice<E>& c : setting_choices(E{}))
+    if (c.value == value) return c.name.data();
+  return "?";
+}
+
+// The value named `name`, or none: the caller's error says where the name came from.
+template <NamedEnum E>
+constexpr std::optional<E> choice_value(std::string_view name) {
+  for (const SettingChoice<E>& c : setting_choices(E{}))
+    if (c.name == name) return c.value;
+  return std::nullopt;
+}
 
 template <class T>
 concept SettingSection = requires(T& t) {

@@ -33,11 +33,10 @@
 
 #include "ftimu/core/fdir_config.hpp"
 #include "ftimu/core/fdir_types.hpp"
+#include "ftimu/core/vote_mode.hpp"
 #include "ftimu/core/voter_detail.hpp"
 
 namespace ftimu {
-
-enum class VoteMode : std::uint8_t { kSingle, kDuplex, kTriplex, kTriplexUkf };
 
 // A time-aligned set: frame[i] is null when IMU i has no sample in this period
 // (missed sample, dropout, stalled or lost link). Pointers stay valid until the

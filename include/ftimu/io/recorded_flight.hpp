@@ -51,6 +51,10 @@ struct SetRun {
 // Every set of `size` of the IMUs 0..imus−1 (0-based, ascending), in the order of
 // their bitmasks: the pairs and triples the real-flight checks run.
 std::vector<std::vector<int>> imu_sets(int imus, int size);
+// The voter a set of `members` IMUs runs: duplex for a pair, triplex-ukf for more.
+constexpr VoteMode set_vote_mode(std::size_t members) {
+  return members == 2 ? VoteMode::kDuplex : VoteMode::kTriplexUkf;
+}
 
 SetOutcome run_recorded_set(const RecordedFlight& flight, const SetRun& run, const Config& config);
 

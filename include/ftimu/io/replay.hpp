@@ -10,23 +10,22 @@
 #include "ftimu/core/config.hpp"
 #include "ftimu/core/fdir_types.hpp"
 #include "ftimu/core/sample_gate.hpp"
+#include "ftimu/core/vote_mode.hpp"
 
 namespace ftimu::io {
-
-enum class ReplayMode { kSingle, kDuplex, kTriplex, kTriplexUkf };
 
 struct ReplayOptions {
   Config config;
   std::vector<std::string> imu_paths;  // 1 to 3 logs
   std::string out_path;
   std::string events_path;  // empty: no events file
-  ReplayMode mode = ReplayMode::kSingle;
+  VoteMode mode = VoteMode::kSingle;
 };
 
 // What a run read, wrote and decided, gathered while it runs (no second pass);
 // replay_summary_text() puts it in words for ftimu-replay's stderr.
 struct ReplaySummary {
-  ReplayMode mode = ReplayMode::kSingle;
+  VoteMode mode = VoteMode::kSingle;
   std::size_t logs = 0;      // --imu files
   std::size_t rows_in = 0;   // samples read, all logs together
   std::size_t rows_out = 0;  // rows written to --out
@@ -51,12 +50,11 @@ struct ReplaySummary {
   std::vector<IngressCounters> ingress;
 };
 
-// Parses "single|duplex|triplex|triplex-ukf"; throws std::invalid_argument.
-ReplayMode parse_replay_mode(const std::string& text);
-// The name parse_replay_mode reads ("triplex-ukf").
-const char* replay_mode_name(ReplayMode mode);
+// --mode: a name of vote_mode.hpp's table ("triplex-ukf", printed by to_string);
+// throws std::invalid_argument naming the mode and the choices.
+VoteMode parse_replay_mode(const std::string& text);
 // The default of docs/CONVENTIONS.md: 1 log single, 2 duplex, 3 triplex-ukf.
-ReplayMode default_replay_mode(std::size_t imu_count);
+VoteMode default_replay_mode(std::size_t imu_count);
 
 // Throws InputError (file:line: what) on bad input; on any error no output file is
 // left behind (outputs are written to temporary files and renamed at the end).

@@ -20,12 +20,13 @@ std::string yaml_string(std::string_view s);
 // Wraps `text` into lines of at most `width` characters (words are not split).
 std::vector<std::string> wrap_words(std::string_view text, std::size_t width);
 
-// "a | b | c": the choices of an enum-valued key.
+// "a | b | c": the choices of an enum-valued key (a command line's error message
+// lists them with ", ").
 template <class E>
-std::string choice_list() {
+std::string choice_list(std::string_view separator = " | ") {
   std::string out;
   for (const auto& c : setting_choices(E{})) {
-    if (!out.empty()) out += " | ";
+    if (!out.empty()) out += separator;
     out += c.name;
   }
   return out;
@@ -36,9 +37,7 @@ std::string value_text(const T& v) {
   if constexpr (std::is_same_v<T, bool>)
     return v ? "true" : "false";
   else if constexpr (std::is_enum_v<T>) {
-    for (const auto& c : setting_choices(T{}))
-      if (c.value == v) return std::string(c.name);
-    return "?";
+    return to_string(v);
   } else if constexpr (std::is_floating_point_v<T>)
     return real_text(v);
   else if constexpr (std::is_integral_v<T>)

@@ -23,8 +23,6 @@
 
 namespace ftimu::io {
 
-VoteMode vote_mode(DaemonMode mode);
-
 struct VoterSetup {
   int imu_count = 2;
   VoteMode mode = VoteMode::kDuplex;

@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/sensor.hpp"
 #include "ftimu/sim/rng.hpp"
 
 namespace ftimu::sim {
 
-enum class FaultSensor { accel, gyro, mag, link };
 enum class FaultAxis { x, y, z, all };
 enum class FaultType {
   bias,      // B(t_f, A): + value
@@ -35,10 +35,12 @@ enum class FaultType {
   stall,     // no rows at all
 };
 
-const char* to_string(FaultSensor s);
+// A fault's sensor is the core's Sensor (sensor.hpp, named by to_string), the
+// one the automata name, so that an injected fault and its detection say the same.
 const char* to_string(FaultAxis a);
 const char* to_string(FaultType t);
-std::optional<FaultSensor> fault_sensor_from_string(std::string_view s);
+// "accel, gyro, mag or link": the errors of a bad `sensor`, from sensor.hpp's table.
+std::string sensor_choices_text();
 std::optional<FaultAxis> fault_axis_from_string(std::string_view s);
 std::optional<FaultType> fault_type_from_string(std::string_view s);
 // dropout and stall act on the whole row (sensor `link`, no axis).
@@ -46,7 +48,7 @@ bool is_link_fault(FaultType t);
 
 struct FaultSpec {
   int imu = 1;  // 1-based
-  FaultSensor sensor = FaultSensor::accel;
+  Sensor sensor = Sensor::kAccel;
   FaultAxis axis = FaultAxis::x;
   FaultType type = FaultType::bias;
   double t_start = 0.0;                                    // s (t_f)
