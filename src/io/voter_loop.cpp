@@ -53,6 +53,23 @@ void VoterLoop::fill_health(std::int64_t now) {
   }
 }
 
+// publish() casts the voter's status and source onto the datagram's: the wire
+// values (docs/PROTOCOL.md) are the core's, value for value, as these prove.
+namespace {
+template <class Wire, class Core>
+constexpr bool same_value(Wire wire, Core core) {
+  return static_cast<int>(wire) == static_cast<int>(core);
+}
+}  // namespace
+static_assert(same_value(Datagram::SystemStatus::ok, OutputStatus::kOk));
+static_assert(same_value(Datagram::SystemStatus::degraded, OutputStatus::kDegraded));
+static_assert(same_value(Datagram::SystemStatus::no_valid_output, OutputStatus::kNoValidOutput));
+static_assert(same_value(Datagram::Source::none, OutputSource::kNone));
+static_assert(same_value(Datagram::Source::imu1, OutputSource::kImu1));
+static_assert(same_value(Datagram::Source::imu2, OutputSource::kImu2));
+static_assert(same_value(Datagram::Source::imu3, OutputSource::kImu3));
+static_assert(same_value(Datagram::Source::blend, OutputSource::kBlend));
+
 void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   Datagram& d = datagram_;
   if (v != nullptr) {
