@@ -10,6 +10,7 @@
 #include "ftimu/core/imu_set.hpp"
 #include "ftimu/core/monitor_state.hpp"
 #include "ftimu/core/sample_gate.hpp"
+#include "ftimu/core/sensor.hpp"
 
 namespace ftimu {
 
@@ -39,9 +40,6 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
   frame.gyro_step = gate.took_step();
   return true;
 }
-
-enum class Sensor : std::uint8_t { kAccel = 0, kGyro = 1, kMag = 2, kLink = 3 };
-inline constexpr int kSensorCount = 4;
 
 // One transition of one automaton (the `--events` JSON Lines of CONVENTIONS.md).
 struct MonitorEvent {
