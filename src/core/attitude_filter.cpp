@@ -27,6 +27,18 @@ double exp_neg(double x) {
   return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
 }
 
+// The accelerometer's own NIS from the joint innovation: S's leading 3×3 block has the
+// leading block of S's factor as its factor, so the first three components of L⁻¹ν are
+// that block's whitened residual; only when S failed to factorise is the block
+// factorised alone.
+double leading_nis(const Innovation<6, 4>& inn) {
+  if (inn.valid) return inn.whitened.head<3>().squaredNorm();
+  Mat3 Sa;
+  if (cholesky<3>(inn.S.topLeftCorner<3, 3>(), Sa))
+    return forward_substitute<3, 1>(Sa, inn.residual.head<3>()).squaredNorm();
+  return 0.0;
+}
+
 void assign(Vec3& to, const PlainVec3& from) {
   to = from.view();
 }
@@ -216,140 +228,160 @@ bool AttitudeFilter::predict(const ImuSample& s) {
   return true;
 }
 
+// Eqs. 18-21 for this sample's outputs (eq. 4): the accelerometer direction alone, or
+// with the magnetometer's heading as one joint 4-D innovation. The steps below run in
+// this order, which is also the order of their side effects on the state (the
+// accelerometer prefilter, then the magnetometer's reference and counters).
 void AttitudeFilter::innovation(const ImuSample& s) {
   pending_ = 0;
   est_.mag_use = MagUse::kAbsent;
   est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
   est_.accel_noise_scale = est_.mag_noise_scale = 1.0;
-  const double g = config_.gravity;
   const double accel_norm = s.accel.norm();
   if (!s.accel.allFinite() || accel_norm < coeffs_.min_accel) return;  // gyro-only step
+  AccelInput accel;
+  if (!accel_input(s, accel_norm, accel)) return;
+  const HeadingInput heading = heading_input(s);
+  if (heading.var > 0.0)
+    fuse_accel_heading(accel, heading);
+  else
+    fuse_accel(accel);
+}
 
-  const Mat3 R_prior = prior_to_body_.transpose();  // R(x⁻), from predict()
-  const Vec3& accel_prior = est_.accel_predicted;   // C_BE(x⁻)·g
-  const double rate = 1.0 / dt_;
+// The specific force low-passed in the frame of the gyro-only strapdown attitude, where
+// gravity is constant and passes with no lag (header), and turned back into the body
+// frame: two cascaded first-order stages.
+Vec3 AttitudeFilter::prefiltered_accel(const ImuSample& s) {
+  const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
+  const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
+  auto lp1 = st_.accel_lp1.view();
+  auto lp2 = st_.accel_lp2.view();
+  lp1 += k * (to_strapdown * s.accel - lp1);
+  lp2 += k * (lp1 - lp2);
+  return to_strapdown.transpose() * lp2;
+}
 
-  // Accelerometer: direction of the specific force (see header), trust falling with
-  // |‖a‖ − g|.
-  Vec3 accel_used = s.accel;
-  if (config_.accel_filter_time_constant > 0.0) {
-    const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
-    const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
-    auto lp1 = st_.accel_lp1.view();
-    auto lp2 = st_.accel_lp2.view();
-    lp1 += k * (to_strapdown * s.accel - lp1);
-    lp2 += k * (lp1 - lp2);
-    accel_used = to_strapdown.transpose() * lp2;
-  }
+// Accelerometer: the direction of the (prefiltered) specific force scaled to g (see
+// header), its trust falling with |‖a‖ − g| of the raw sample. False when the
+// prefiltered force is too short to have a direction.
+bool AttitudeFilter::accel_input(const ImuSample& s, double accel_norm, AccelInput& out) {
+  const double g = config_.gravity;
+  const Vec3 accel_used =
+      config_.accel_filter_time_constant > 0.0 ? prefiltered_accel(s) : Vec3(s.accel);
   const double accel_dev = std::abs(accel_norm - g) / g;
-  const double accel_scale =
-      1.0 + (accel_dev / config_.accel_norm_tolerance) * (accel_dev / config_.accel_norm_tolerance);
-  const double accel_var = coeffs_.accel_noise_var * rate * accel_scale;
+  const double tolerance = config_.accel_norm_tolerance;
+  out.scale = 1.0 + (accel_dev / tolerance) * (accel_dev / tolerance);
+  const double rate = 1.0 / dt_;  // white noise of σ² per Hz, sampled at 1/dt
+  out.var = coeffs_.accel_noise_var * rate * out.scale;
   const double used_norm = accel_used.norm();
-  if (used_norm < coeffs_.min_accel) return;
-  const Vec3 accel_dir = accel_used * (g / used_norm);
+  if (used_norm < coeffs_.min_accel) return false;
+  out.dir = accel_used * (g / used_norm);
+  return true;
+}
 
-  // Magnetometer: decide whether this sample may be fused.
-  double mag_var = 0.0;
-  double heading_error = 0.0;
-  if (s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0) {
-    if (!st_.mag_learned) {
-      learn_mag_reference(s);
-      est_.mag_use = MagUse::kLearned;
-    } else {
-      const Vec3 m_earth = R_prior * s.mag;
-      const double m_norm = s.mag.norm();
-      double norm_dev = std::abs(m_norm - mag_ref_norm_) / mag_ref_norm_;
-      double dip_dev =
-          std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
-      const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
-      if (disturbed) {
-        st_.mag_disturbed_s += dt_;
-        est_.mag_use = MagUse::kRejected;
-        ++st_.events.mag_rejected;
-        if (config_.mag_relearn_after > 0.0 && st_.mag_disturbed_s >= config_.mag_relearn_after) {
-          // A field that has stayed away from M_E this long is the new normal
-          // (another site, a changed airframe): adopt it at the current heading.
-          set_mag_reference(m_earth);
-          norm_dev = dip_dev = 0.0;
-          st_.mag_disturbed_s = 0.0;
-          est_.mag_use = MagUse::kRelearned;
-          ++st_.events.mag_relearned;
-        }
-      } else {
-        st_.mag_disturbed_s = 0.0;
-        est_.mag_use = MagUse::kFused;
-      }
-      if (est_.mag_use == MagUse::kFused || est_.mag_use == MagUse::kRelearned) {
-        const double kn = norm_dev / config_.mag_norm_tolerance,
-                     kd = dip_dev / config_.mag_dip_tolerance;
-        const double mag_scale = 1.0 + kn * kn + kd * kd;
-        // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
-        mag_var = coeffs_.mag_noise_var * rate * mag_scale / (mag_ref_cos_dip_ * mag_ref_cos_dip_);
-        // ψ_ref − ψ_m as the signed angle from the measured to the reference horizontal field.
-        const Vec3& ref = est_.mag_reference;
-        heading_error = std::atan2(m_earth.x() * ref.y() - m_earth.y() * ref.x(),
-                                   m_earth.x() * ref.x() + m_earth.y() * ref.y());
-        est_.mag_noise_scale = mag_scale;
-      }
-    }
+// Magnetometer: whether this sample may be fused, learning or relearning M_E on the
+// way; a heading variance of zero when it is not fused.
+AttitudeFilter::HeadingInput AttitudeFilter::heading_input(const ImuSample& s) {
+  if (!(s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0)) return {};
+  if (!st_.mag_learned) {
+    learn_mag_reference(s);
+    est_.mag_use = MagUse::kLearned;
+    return {};
   }
+  const Vec3 m_earth = prior_to_body_.transpose() * s.mag;  // R(x⁻)·m, tilt-compensated
+  const double m_norm = s.mag.norm();
+  const double norm_dev = std::abs(m_norm - mag_ref_norm_) / mag_ref_norm_;
+  const double dip_dev =
+      std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
+  const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
+  if (!disturbed) {
+    st_.mag_disturbed_s = 0.0;
+    est_.mag_use = MagUse::kFused;
+    return heading_from(m_earth, norm_dev, dip_dev);
+  }
+  st_.mag_disturbed_s += dt_;
+  est_.mag_use = MagUse::kRejected;
+  ++st_.events.mag_rejected;
+  if (!(config_.mag_relearn_after > 0.0 && st_.mag_disturbed_s >= config_.mag_relearn_after))
+    return {};
+  // A field that has stayed away from M_E this long is the new normal (another site, a
+  // changed airframe): adopt it at the current heading.
+  set_mag_reference(m_earth);
+  st_.mag_disturbed_s = 0.0;
+  est_.mag_use = MagUse::kRelearned;
+  ++st_.events.mag_relearned;
+  return heading_from(m_earth, 0.0, 0.0);
+}
 
-  if (mag_var > 0.0) {
-    // Joint accelerometer-direction + heading update from one sigma-point set.
-    const Vec3 up_in_body = R_prior.row(2).transpose();  // earth z in body axes
-    auto h = [&](const VecM<6>& d) {
-      VecM<4> y;
-      y.head<3>() = seen_from_offset(accel_prior, d.head<3>());
-      // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
-      y(3) = up_in_body.dot(d.head<3>());
-      return y;
-    };
-    auto residual = [](const VecM<4>& a, const VecM<4>& b) {
-      VecM<4> d = a - b;
-      d(3) = wrap_pi(d(3));
-      return d;
-    };
+// The heading measurement of a field m_earth (earth frame) that is fused, its trust
+// falling with the field's norm and dip departing from M_E.
+AttitudeFilter::HeadingInput AttitudeFilter::heading_from(const Vec3& m_earth, double norm_dev,
+                                                          double dip_dev) {
+  const double kn = norm_dev / config_.mag_norm_tolerance, kd = dip_dev / config_.mag_dip_tolerance;
+  const double mag_scale = 1.0 + kn * kn + kd * kd;
+  const double rate = 1.0 / dt_;
+  HeadingInput out;
+  // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
+  out.var = coeffs_.mag_noise_var * rate * mag_scale / (mag_ref_cos_dip_ * mag_ref_cos_dip_);
+  // ψ_ref − ψ_m as the signed angle from the measured to the reference horizontal field.
+  const Vec3& ref = est_.mag_reference;
+  out.error = std::atan2(m_earth.x() * ref.y() - m_earth.y() * ref.x(),
+                         m_earth.x() * ref.x() + m_earth.y() * ref.y());
+  est_.mag_noise_scale = mag_scale;
+  return out;
+}
+
+// Joint accelerometer-direction + heading innovation from one sigma-point set (header:
+// the same as two sequential updates for a linear-Gaussian model, at half the cost).
+void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput& m) {
+  const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
+  const Vec3 up_in_body = prior_to_body_.col(2);   // earth z in body axes
+  auto h = [&](const VecM<6>& d) {
     VecM<4> y;
-    y << accel_dir, heading_error;
-    MatRC<4, 4> R = MatRC<4, 4>::Zero();
-    R.diagonal() << accel_var, accel_var, accel_var, mag_var;
-    inn4_ = ukf_.innovation_local<4>(st_.ukf, h, y, R, residual);
-    // The accelerometer's own NIS: S's leading 3×3 block has the leading block of S's
-    // factor as its factor, so the first three components of L⁻¹ν are that block's
-    // whitened residual; only when S failed to factorise is the block factorised alone.
-    Mat3 Sa;
-    if (inn4_.valid)
-      est_.accel_nis = inn4_.whitened.head<3>().squaredNorm();
-    else if (cholesky<3>(inn4_.S.topLeftCorner<3, 3>(), Sa))
-      est_.accel_nis = forward_substitute<3, 1>(Sa, inn4_.residual.head<3>()).squaredNorm();
-    else
-      est_.accel_nis = 0.0;
-    est_.heading_residual = inn4_.residual(3);
-    est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
-    const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
-    const double fm = gate_factor(est_.heading_nis, config_.mag_gate);
-    if (fa > 1.0 || fm > 1.0) {
-      if (fa > 1.0) ++st_.events.accel_gated;
-      R.diagonal() << fa * accel_var, fa * accel_var, fa * accel_var, fm * mag_var;
-      inn4_.set_noise(R);
-    }
-    est_.accel_noise_scale = accel_scale * fa;
-    est_.mag_noise_scale *= fm;
-    pending_ = 4;
-  } else {
-    auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, d.head<3>()); };
-    const Mat3 R = Mat3::Identity() * accel_var;
-    inn3_ = ukf_.innovation_local<3>(st_.ukf, h, accel_dir, R);
-    est_.accel_nis = inn3_.nis;
-    const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
-    if (fa > 1.0) {
-      ++st_.events.accel_gated;
-      inn3_.set_noise(R * fa);
-    }
-    est_.accel_noise_scale = accel_scale * fa;
-    pending_ = 3;
+    y.head<3>() = seen_from_offset(accel_prior, d.head<3>());
+    // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
+    y(3) = up_in_body.dot(d.head<3>());
+    return y;
+  };
+  auto residual = [](const VecM<4>& u, const VecM<4>& v) {
+    VecM<4> d = u - v;
+    d(3) = wrap_pi(d(3));
+    return d;
+  };
+  VecM<4> y;
+  y << a.dir, m.error;
+  MatRC<4, 4> R = MatRC<4, 4>::Zero();
+  R.diagonal() << a.var, a.var, a.var, m.var;
+  inn4_ = ukf_.innovation_local<4>(st_.ukf, h, y, R, residual);
+  est_.accel_nis = leading_nis(inn4_);
+  est_.heading_residual = inn4_.residual(3);
+  est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
+  const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+  const double fm = gate_factor(est_.heading_nis, config_.mag_gate);
+  if (fa > 1.0 || fm > 1.0) {
+    if (fa > 1.0) ++st_.events.accel_gated;
+    R.diagonal() << fa * a.var, fa * a.var, fa * a.var, fm * m.var;
+    inn4_.set_noise(R);
   }
+  est_.accel_noise_scale = a.scale * fa;
+  est_.mag_noise_scale *= fm;
+  pending_ = 4;
+}
+
+// The accelerometer direction alone (no magnetometer sample, or one not fused).
+void AttitudeFilter::fuse_accel(const AccelInput& a) {
+  const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
+  auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, d.head<3>()); };
+  const Mat3 R = Mat3::Identity() * a.var;
+  inn3_ = ukf_.innovation_local<3>(st_.ukf, h, a.dir, R);
+  est_.accel_nis = inn3_.nis;
+  const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+  if (fa > 1.0) {
+    ++st_.events.accel_gated;
+    inn3_.set_noise(R * fa);
+  }
+  est_.accel_noise_scale = a.scale * fa;
+  pending_ = 3;
 }
 
 void AttitudeFilter::update() {

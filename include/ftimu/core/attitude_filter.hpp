@@ -121,6 +121,23 @@ class AttitudeFilter {
   void finish();  // fills the a-posteriori fields of est_ and records est_ in st_.published
   void zero_rate_update();  // fuses rest_window_: true rate = 0
 
+  // The steps of innovation(), in the order it runs them (attitude_filter.cpp).
+  struct AccelInput {
+    Vec3 dir = Vec3::Zero();  // the specific force's direction, scaled to g
+    double var = 0.0;         // its σ² per axis
+    double scale = 1.0;       // R / R_nominal
+  };
+  struct HeadingInput {
+    double var = 0.0;    // heading σ², rad² (0: the magnetometer is not fused)
+    double error = 0.0;  // ψ_ref − ψ_m, rad
+  };
+  bool accel_input(const ImuSample& s, double accel_norm, AccelInput& out);
+  Vec3 prefiltered_accel(const ImuSample& s);
+  HeadingInput heading_input(const ImuSample& s);
+  HeadingInput heading_from(const Vec3& m_earth, double norm_dev, double dip_dev);
+  void fuse_accel_heading(const AccelInput& a, const HeadingInput& m);
+  void fuse_accel(const AccelInput& a);
+
   FilterConfig config_;                // parameters
   AttitudeFilterCoefficients coeffs_;  // derived from config_
   AttitudeUkf ukf_;                    // the UKF's weights (from config_) and scratch
