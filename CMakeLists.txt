@@ -19,6 +19,10 @@ set(FTIMU_BUILD_TESTS AUTO CACHE STRING "Build the Catch2 test suite: ON, OFF or
 set_property(CACHE FTIMU_BUILD_TESTS PROPERTY STRINGS ON OFF AUTO)
 option(FTIMU_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; ASan+UBSan; docs/RELIABILITY.md)" OFF)
 option(FTIMU_EIGEN_SIMD "Let Eigen use explicit SIMD (slower for the filter on x86-64; measure on your target)" OFF)
+# Packages and CI build for generic x86-64 (the target's CPU is not known); a build that
+# runs only where it is built may use that CPU's instructions (FMA, AVX2). Fused
+# multiply-adds change the filter's last bits, not its decisions (tests/test_golden.cpp).
+option(FTIMU_NATIVE "Build for this machine's CPU (-march=native); never for packages" OFF)
 
 if(FTIMU_SANITIZE_ADDRESS AND FTIMU_SANITIZE_THREAD)
   message(FATAL_ERROR "ASan and TSan cannot be combined; pick one")
@@ -32,6 +36,10 @@ if(FTIMU_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
   add_compile_definitions(FTIMU_SANITIZED=1)
+endif()
+
+if(FTIMU_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 if(FTIMU_FUZZ)

@@ -115,4 +115,15 @@ TEST_CASE("the UKF's innovation from sigma offsets equals the one from sigma poi
   CHECK((from_points.S - from_offsets.S).norm() < 1e-12);
   CHECK((from_points.cross - from_offsets.cross).norm() < 1e-12);
   CHECK(from_points.nis == Approx(from_offsets.nis).epsilon(1e-10));
+  // innovation_head<3> skips the points whose attitude offset is zero (the lower triangle
+  // of L): they measure exactly h(x⁻), so not a bit may change.
+  Innovation<6, 3> head;
+  ukf.innovation_head<3>(
+      head, mem, [&](const Vec3& d) { return seen_from_offset(at_estimate, d); }, y, R);
+  CHECK(head.predicted == from_offsets.predicted);
+  CHECK(head.residual == from_offsets.residual);
+  CHECK(head.S == from_offsets.S);
+  CHECK(head.cross == from_offsets.cross);
+  CHECK(head.whitened == from_offsets.whitened);
+  CHECK(head.nis == from_offsets.nis);
 }

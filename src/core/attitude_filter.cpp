@@ -336,11 +336,12 @@ AttitudeFilter::HeadingInput AttitudeFilter::heading_from(const Vec3& m_earth, d
 void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput& m) {
   const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
   const Vec3 up_in_body = prior_to_body_.col(2);   // earth z in body axes
-  auto h = [&](const VecM<6>& d) {
+  // Both read only the attitude part d of the sigma offset (innovation_head).
+  auto h = [&](const Vec3& d) {
     VecM<4> y;
-    y.head<3>() = seen_from_offset(accel_prior, d.head<3>());
+    y.head<3>() = seen_from_offset(accel_prior, d);
     // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
-    y(3) = up_in_body.dot(d.head<3>());
+    y(3) = up_in_body.dot(d);
     return y;
   };
   auto residual = [](const VecM<4>& u, const VecM<4>& v) {
@@ -352,7 +353,7 @@ void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput&
   y << a.dir, m.error;
   MatRC<4, 4> R = MatRC<4, 4>::Zero();
   R.diagonal() << a.var, a.var, a.var, m.var;
-  inn4_ = ukf_.innovation_local<4>(st_.ukf, h, y, R, residual);
+  ukf_.innovation_head<3>(inn4_, st_.ukf, h, y, R, residual);
   est_.accel_nis = leading_nis(inn4_);
   est_.heading_residual = inn4_.residual(3);
   est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
@@ -371,9 +372,9 @@ void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput&
 // The accelerometer direction alone (no magnetometer sample, or one not fused).
 void AttitudeFilter::fuse_accel(const AccelInput& a) {
   const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
-  auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, d.head<3>()); };
+  auto h = [&](const Vec3& d) { return seen_from_offset(accel_prior, d); };  // attitude part
   const Mat3 R = Mat3::Identity() * a.var;
-  inn3_ = ukf_.innovation_local<3>(st_.ukf, h, a.dir, R);
+  ukf_.innovation_head<3>(inn3_, st_.ukf, h, a.dir, R);
   est_.accel_nis = inn3_.nis;
   const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
   if (fa > 1.0) {
@@ -404,7 +405,7 @@ void AttitudeFilter::zero_rate_update() {
   auto h = [&](const VecM<6>& d) { return Vec3(b + d.tail<3>()); };
   Mat3 R = Mat3::Zero();
   R.diagonal() = rest_window_.gyro_mean_var.array() + coeffs_.rest_rate_var;
-  inn3_ = ukf_.innovation_local<3>(st_.ukf, h, rest_window_.gyro_mean, R);
+  ukf_.innovation_head<AttitudeUkf::N>(inn3_, st_.ukf, h, rest_window_.gyro_mean, R);
   if (!ukf_.update(st_.ukf, inn3_)) return;
   ++st_.events.rest_updates;
   // At rest the specific force is gravity: a prefilter left behind by more than a still

@@ -66,7 +66,7 @@ class GyroProcess {
  public:
   // x: the state before the step; decay = e^(−dt/τ_b).
   GyroProcess(const AttitudeState& x, const Vec3& omega, double dt, double decay)
-      : x_(x), omega_(omega), dt_(dt), decay_(decay), turn_(quat_exp((omega - x.b) * dt)) {}
+      : x_(x), rate_(omega - x.b), dt_(dt), decay_(decay), turn_(quat_exp(rate_ * dt)) {}
 
   // f(x): the propagated centre.
   AttitudeState centre() const { return {x_.q * turn_, x_.b * decay_}; }
@@ -83,16 +83,17 @@ class GyroProcess {
   // unnormalised (1, δθ/2) since the chart is scale-free.
   Vec3 operator()(const VecM<6>& d) const {
     const Vec3 dtheta = d.head<3>();
-    const Quat own_turn = quat_exp((omega_ - x_.b - d.tail<3>()) * dt_);
+    const Quat own_turn = quat_exp((rate_ - d.tail<3>()) * dt_);
     Quat seen = turn_.conjugate();
-    if (dtheta != Vec3::Zero())  // P's bias columns carry no rotation
+    // P's bias columns carry no rotation (three comparisons: Eigen's != is a reduction)
+    if (dtheta.x() != 0.0 || dtheta.y() != 0.0 || dtheta.z() != 0.0)
       seen = seen * Quat(1.0, 0.5 * dtheta.x(), 0.5 * dtheta.y(), 0.5 * dtheta.z());
     return AttitudeManifold::chart_log(seen * own_turn);
   }
 
  private:
   AttitudeState x_;
-  Vec3 omega_;
+  Vec3 rate_;  // ω − b, the same for every sigma point
   double dt_;
   double decay_;
   Quat turn_;  // exp((ω − b) dt)

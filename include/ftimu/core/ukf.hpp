@@ -36,20 +36,26 @@ using MatRC = Eigen::Matrix<double, R, C>;
 // Cholesky factor L (A = L Lᵀ, lower) of a small fixed-size symmetric matrix.
 // Hand-rolled because at n ≤ 6 Eigen's LLT spends more on its norm estimate and
 // blocking than on the factorisation. False when A is not positive definite or
-// not finite (NaN fails every comparison, so it is caught here too).
+// not finite (NaN fails every comparison, so it is caught here too). Every loop is
+// unrolled completely (the sizes are compile-time constants): the rows of a column are
+// then independent chains the CPU runs side by side, where a loop would run them one
+// after the other, and the arithmetic and its order stay exactly those of the loops.
 template <int N, class Derived>
 bool cholesky(const Eigen::MatrixBase<Derived>& A, MatRC<N, N>& L) {
   L.setZero();
-#pragma GCC unroll 6
+#pragma GCC unroll 8
   for (int j = 0; j < N; ++j) {
     double d = A(j, j);
+#pragma GCC unroll 8
     for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double ljj = std::sqrt(d);
     L(j, j) = ljj;
     const double inv = 1.0 / ljj;
+#pragma GCC unroll 8
     for (int i = j + 1; i < N; ++i) {
       double s = A(i, j);
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
       L(i, j) = s * inv;
     }
@@ -59,14 +65,18 @@ bool cholesky(const Eigen::MatrixBase<Derived>& A, MatRC<N, N>& L) {
 
 // y = L⁻¹ b for each column of b (forward substitution, L lower): one division per
 // row, since at this size the divisions' latency, not the multiply-adds, sets the time.
+// Unrolled completely, as cholesky() is, so that the columns run side by side.
 template <int N, int C>
 MatRC<N, C> forward_substitute(const MatRC<N, N>& L, const MatRC<N, C>& b) {
   VecM<N> inv;
   for (int i = 0; i < N; ++i) inv(i) = 1.0 / L(i, i);
   MatRC<N, C> y = b;
+#pragma GCC unroll 8
   for (int c = 0; c < C; ++c) {
+#pragma GCC unroll 8
     for (int i = 0; i < N; ++i) {
       double s = y(i, c);
+#pragma GCC unroll 8
       for (int k = 0; k < i; ++k) s -= L(i, k) * y(k, c);
       y(i, c) = s * inv(i);
     }
@@ -77,13 +87,17 @@ MatRC<N, C> forward_substitute(const MatRC<N, N>& L, const MatRC<N, C>& b) {
 // Σ_i w_i e_i e_iᵀ over the columns e_i of E with the unscented weights: w0 for the
 // central column, one w for all the others (eq. 11), so w0 e_0 e_0ᵀ + w Σ_{i>0} e_i e_iᵀ
 // (one product per term fewer). The lower triangle only, mirrored, so the result is
-// exactly symmetric and costs (R+1)/2R of the full product.
+// exactly symmetric and costs (R+1)/2R of the full product. Unrolled completely: each
+// entry is a chain of C − 1 dependent additions, and the R(R+1)/2 chains then overlap.
 template <int R, int C>
 MatRC<R, R> weighted_gram(const MatRC<R, C>& E, double w0, double w) {
   MatRC<R, R> G;
+#pragma GCC unroll 8
   for (int j = 0; j < R; ++j) {
+#pragma GCC unroll 8
     for (int i = j; i < R; ++i) {
       double s = 0.0;
+#pragma GCC unroll 16
       for (int k = 1; k < C; ++k) s += E(i, k) * E(j, k);
       s = w0 * E(i, 0) * E(j, 0) + w * s;
       G(i, j) = s;
@@ -244,7 +258,8 @@ class UnscentedKalmanFilter {
     const VecM<H> mean = head.lazyProduct(wm_);
     Tangent step = Tangent::Zero();
     step.template head<H>() = mean;
-    head.colwise() -= mean;
+    for (int i = 0; i < kSigma; ++i)
+      head.col(i) -= mean;  // colwise() -= is an out-of-line loop here
     Cov P;
     P.template topLeftCorner<H, H>() = weighted_gram<H, kSigma>(head, wc_(0), wc_(1));
     if constexpr (T > 0) {
@@ -272,7 +287,10 @@ class UnscentedKalmanFilter {
   Innovation<N, M> innovation(Memory& s, Measure&& h, const VecM<M>& y, const MatRC<M, M>& R,
                               Residual&& residual) {
     draw_sigma_points<true>(s);
-    return innovation_at<M>([&](int i) -> VecM<M> { return h(sigma_[i]); }, y, R, residual);
+    Innovation<N, M> inn;
+    innovation_at<N>(
+        inn, [&](int i) -> VecM<M> { return h(sigma_[i]); }, y, R, residual);
+    return inn;
   }
 
   template <int M, class Measure>
@@ -286,15 +304,34 @@ class UnscentedKalmanFilter {
   template <int M, class Measure, class Residual>
   Innovation<N, M> innovation_local(Memory& s, Measure&& h_local, const VecM<M>& y,
                                     const MatRC<M, M>& R, Residual&& residual) {
-    draw_sigma_points<false>(s);
-    return innovation_at<M>([&](int i) -> VecM<M> { return h_local(Tangent(dev_.col(i))); }, y, R,
-                            residual);
+    Innovation<N, M> inn;
+    innovation_head<N>(inn, s, h_local, y, R, residual);
+    return inn;
   }
 
   template <int M, class Measure>
   Innovation<N, M> innovation_local(Memory& s, Measure&& h_local, const VecM<M>& y,
                                     const MatRC<M, M>& R) {
     return innovation_local<M>(s, h_local, y, R, minus_vector<M>);
+  }
+
+  // innovation_local for a measurement of the first H components of the state alone
+  // (the attitude, H = 3, of an accelerometer or a heading): h_head(δ_h) takes the head
+  // δ_h of the offset, and the points whose head is zero are not evaluated
+  // (innovation_at). Fills `inn` in place, as the step's hot path wants.
+  template <int H, int M, class Measure, class Residual>
+  void innovation_head(Innovation<N, M>& inn, Memory& s, Measure&& h_head, const VecM<M>& y,
+                       const MatRC<M, M>& R, Residual&& residual) {
+    draw_sigma_points<false>(s);
+    innovation_at<H>(
+        inn, [&](int i) -> VecM<M> { return h_head(VecM<H>(dev_.col(i).template head<H>())); }, y,
+        R, residual);
+  }
+
+  template <int H, int M, class Measure>
+  void innovation_head(Innovation<N, M>& inn, Memory& s, Measure&& h_head, const VecM<M>& y,
+                       const MatRC<M, M>& R) {
+    innovation_head<H>(inn, s, h_head, y, R, minus_vector<M>);
   }
 
   // Eqs. 22-23: K = P_xy S⁻¹, x⁺ = x⁻ ⊞ Kν, P⁺ = P⁻ − K S Kᵀ. With S = L Lᵀ and
@@ -310,7 +347,9 @@ class UnscentedKalmanFilter {
     const MatRC<M, N> Y = forward_substitute<M, N>(inn.S_chol, inn.cross.transpose());
     s.set_estimate(Manifold::plus(s.estimate(), Y.transpose() * inn.whitened));
     auto P = s.P.view();
-    for (int j = 0; j < N; ++j) {
+#pragma GCC unroll 8
+    for (int j = 0; j < N; ++j) {  // unrolled: the N(N+1)/2 dot products overlap
+#pragma GCC unroll 8
       for (int i = j; i < N; ++i) {
         const double p = P(i, j) - Y.col(i).dot(Y.col(j));
         P(i, j) = p;
@@ -335,29 +374,38 @@ class UnscentedKalmanFilter {
     return a - b;
   }
 
-  // Eqs. 19-21 from the measurements y_i = h_at(i) of the sigma points just drawn.
-  template <int M, class AtPoint, class Residual>
-  Innovation<N, M> innovation_at(AtPoint&& h_at, const VecM<M>& y, const MatRC<M, M>& R,
-                                 Residual&& residual) {
+  // Eqs. 19-21 from the measurements y_i = h_at(i) of the sigma points just drawn, into
+  // `inn` (every field is written, so a caller's own Innovation is filled in place rather
+  // than zeroed, built and copied). With H < N, h reads only the first H components of
+  // the offset: since L is lower triangular, the points ±γ L_i with i ≥ H have a zero
+  // head and measure exactly h(x⁻), so they are not evaluated, their deviations are set
+  // to zero, and their ± differences (zero) are left out of P_xy.
+  template <int H, int M, class AtPoint, class Residual>
+  void innovation_at(Innovation<N, M>& inn, AtPoint&& h_at, const VecM<M>& y, const MatRC<M, M>& R,
+                     Residual&& residual) {
+    static_assert(H >= 1 && H <= N, "h reads a leading part of the offset");
     const VecM<M> y0 = h_at(0);
     // Deviations about the central point, so that wrapped measurements average correctly.
     MatRC<M, kSigma> ey;
     ey.col(0).setZero();
-    for (int i = 1; i < kSigma; ++i) ey.col(i) = residual(h_at(i), y0);
+    for (int i = 1; i < kSigma; ++i) {
+      if ((i - 1) % N < H)
+        ey.col(i) = residual(h_at(i), y0);
+      else
+        ey.col(i).setZero();
+    }
     const VecM<M> mean_dev = ey.lazyProduct(wm_);
-    ey.colwise() -= mean_dev;
-    Innovation<N, M> inn;
+    for (int i = 0; i < kSigma; ++i) ey.col(i) -= mean_dev;
     inn.predicted = y0 + mean_dev;
     inn.residual = residual(y, y0) - mean_dev;
     inn.spread = weighted_gram<M, kSigma>(ey, wc_(0), wc_(1));
     // P_xy = Σ W_c (X_i ⊟ x⁻)(y_i − ŷ)ᵀ, where X_i ⊟ x⁻ is exactly ±γ L_i by construction
     // (no ⊟ needed) and zero for the central point: each ± pair contributes
     // W γ L_i (y_{+i} − y_{−i})ᵀ, in which the mean ŷ cancels; half the products.
-    MatRC<M, N> apart;
-    for (int i = 0; i < N; ++i) apart.col(i) = ey.col(1 + i) - ey.col(1 + N + i);
-    inn.cross = wc_(1) * dev_.template middleCols<N>(1).lazyProduct(apart.transpose());
+    MatRC<M, H> apart;
+    for (int i = 0; i < H; ++i) apart.col(i) = ey.col(1 + i) - ey.col(1 + N + i);
+    inn.cross = wc_(1) * dev_.template middleCols<H>(1).lazyProduct(apart.transpose());
     inn.set_noise(R);
-    return inn;
   }
 
   // Eqs. 8-9 (and 14, 18): the offsets δ_0 = 0, δ_i = ±γ L_i into dev_ (L the lower
