@@ -86,11 +86,13 @@ if(FTIMU_SANITIZE_THREAD)
   target_compile_options(ftimu_warnings INTERFACE -Wno-tsan)
 endif()
 
-# A layer's static library from the sources under src/<layer>/ (globbed, so a new
-# file needs no edit here).
+# A layer's static library from the sources under src/<layer>/ and its sub-folders
+# (globbed, so a new file needs no edit here; the folders are the README's
+# architecture: core/{estimation,fdir,protocol,config}, io/{daemon,replay,formats,
+# sim,common}).
 function(ftimu_layer name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
-  add_library(${name} STATIC ${sources} ${CMAKE_SOURCE_DIR}/src/layer_anchor.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  add_library(${name} STATIC ${sources})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
   target_compile_definitions(${name} PRIVATE FTIMU_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE ftimu_warnings)

@@ -4,7 +4,7 @@
 # key keeps that default, an unknown or misspelt key is an error.
 # Tools check a file with `--check-config FILE`: exit status 78 (EX_CONFIG) on error.
 #
-# Generated from the rows of include/ftimu/core/*_config.hpp by `ftimu-config --write .`:
+# Generated from the rows of include/ftimu/core/*/*_config.hpp by `ftimu-config --write .`:
 # edit the rows, not this file (a test fails when the two disagree). docs/CONFIG.md
 # lists every key with unit, range, reload behaviour and meaning.
 

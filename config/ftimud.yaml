@@ -19,7 +19,7 @@
 # (LimitRTPRIO=90); where it is refused, one warning says why and the daemon runs on
 # at normal priority.
 #
-# Generated from the rows of include/ftimu/core/*_config.hpp by `ftimu-config --write .`:
+# Generated from the rows of include/ftimu/core/*/*_config.hpp by `ftimu-config --write .`:
 # edit the rows, not this file (a test fails when the two disagree). docs/CONFIG.md
 # lists every key with unit, range, reload behaviour and meaning.
 

@@ -14,18 +14,18 @@ function(ftimu_fuzz_lib name)
   endif()
 endfunction()
 
-ftimu_fuzz_lib(ftimu_fuzz_frames ${src}/core/mavlink.cpp ${src}/core/native_frame.cpp)
+ftimu_fuzz_lib(ftimu_fuzz_frames ${src}/core/protocol/mavlink.cpp ${src}/core/protocol/native_frame.cpp)
 # The configuration: YAML binding plus every section's validate().
-file(GLOB config_sources ${src}/core/*config.cpp)
-ftimu_fuzz_lib(ftimu_fuzz_config ${src}/io/config_loader.cpp ${src}/io/yaml_config.cpp
-               ${src}/core/setting_checks.cpp ${config_sources})
+file(GLOB_RECURSE config_sources ${src}/core/*config.cpp)
+ftimu_fuzz_lib(ftimu_fuzz_config ${src}/io/formats/config_loader.cpp ${src}/io/formats/yaml_config.cpp
+               ${src}/core/config/setting_checks.cpp ${config_sources})
 target_link_libraries(ftimu_fuzz_config PUBLIC yaml-cpp)
-ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim_scenario.cpp ${src}/sim/scenario.cpp
+ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim/sim_scenario.cpp ${src}/sim/scenario.cpp
                ${src}/sim/fault.cpp ${src}/sim/profile.cpp)
 target_link_libraries(ftimu_fuzz_scenario PUBLIC yaml-cpp)
 # csv.cpp writes through output_target (where an output goes) and tmp_cleanup.
-ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/csv.cpp ${src}/io/output_target.cpp
-               ${src}/io/tmp_cleanup.cpp)
+ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/formats/csv.cpp ${src}/io/formats/output_target.cpp
+               ${src}/io/common/tmp_cleanup.cpp)
 target_link_libraries(ftimu_fuzz_csv PUBLIC ZLIB::ZLIB)
 
 # fuzz_<name>.cpp → executable fuzz_<name>, corpus fuzz/corpus/<name>/.

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "ftimu/io/config_loader.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
 #include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

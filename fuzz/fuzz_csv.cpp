@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/csv.hpp"
+#include "ftimu/io/formats/csv.hpp"
 #include "fuzz_check.hpp"
 
 using namespace ftimu;

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "ftimu/core/mavlink.hpp"
+#include "ftimu/core/protocol/mavlink.hpp"
 #include "fuzz_check.hpp"
 
 using namespace ftimu;

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "ftimu/core/native_frame.hpp"
+#include "ftimu/core/protocol/native_frame.hpp"
 #include "fuzz_check.hpp"
 
 using namespace ftimu;

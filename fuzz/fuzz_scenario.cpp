@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 #include "fuzz_check.hpp"
 
 using namespace ftimu;

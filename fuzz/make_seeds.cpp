@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/mavlink.hpp"
-#include "ftimu/core/native_frame.hpp"
-#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/core/protocol/mavlink.hpp"
+#include "ftimu/core/protocol/native_frame.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 
 using namespace ftimu;
 using Bytes = std::vector<std::uint8_t>;

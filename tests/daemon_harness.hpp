@@ -19,9 +19,9 @@
 #include <spdlog/sinks/ostream_sink.h>
 
 #include "ftimu/client.hpp"
-#include "ftimu/io/clock.hpp"
-#include "ftimu/io/daemon.hpp"
-#include "ftimu/io/imu_emulator.hpp"
+#include "ftimu/io/common/clock.hpp"
+#include "ftimu/io/daemon/daemon.hpp"
+#include "ftimu/io/sim/imu_emulator.hpp"
 #include "ftimu/sim/fault.hpp"
 #include "temp_dir.hpp"
 

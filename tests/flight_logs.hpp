@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/csv.hpp"
+#include "ftimu/io/formats/csv.hpp"
 #include "ftimu/sim/flight.hpp"
 #include "temp_dir.hpp"
 

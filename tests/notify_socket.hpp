@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "ftimu/io/clock.hpp"
+#include "ftimu/io/common/clock.hpp"
 
 namespace ftimu::test {
 

@@ -5,7 +5,7 @@
 #include <random>
 #include <string>
 
-#include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
 
 namespace ftimu::test {
 

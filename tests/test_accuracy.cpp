@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/evaluation.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/replay/evaluation.hpp"
 
 using namespace ftimu;
 

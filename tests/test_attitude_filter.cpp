@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "alloc_counter.hpp"
-#include "ftimu/core/attitude_filter.hpp"
-#include "ftimu/core/attitude_metrics.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/estimation/attitude_metrics.hpp"
 #include "synthetic_imu.hpp"
 
 using namespace ftimu;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 
 using namespace ftimu;
 

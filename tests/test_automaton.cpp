@@ -3,8 +3,8 @@
 // (eqs. 24-35) and of the link automaton, and the fdir configuration.
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/setting_diff.hpp"
-#include "ftimu/io/config_loader.hpp"
+#include "ftimu/core/config/setting_diff.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
 #include "voter_harness.hpp"
 
 using namespace ftimu;

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/yaml_config.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/yaml_config.hpp"
 
 using ftimu::cli::Args;
 using ftimu::cli::UsageError;

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <string>
 
-#include "ftimu/core/setting_diff.hpp"
-#include "ftimu/io/config_loader.hpp"
+#include "ftimu/core/config/setting_diff.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
 
 using namespace ftimu::io;
 using ftimu::Config;

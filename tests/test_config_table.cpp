@@ -7,10 +7,10 @@
 #include <sstream>
 #include <string>
 
-#include "ftimu/core/setting_checks.hpp"
-#include "ftimu/core/setting_diff.hpp"
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/config_reference.hpp"
+#include "ftimu/core/config/setting_checks.hpp"
+#include "ftimu/core/config/setting_diff.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/formats/config_reference.hpp"
 
 using namespace ftimu;
 

@@ -3,9 +3,9 @@
 // name file, line and key as everywhere else.
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/setting_diff.hpp"
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/config_reference.hpp"
+#include "ftimu/core/config/setting_diff.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/formats/config_reference.hpp"
 
 using namespace ftimu;
 using namespace ftimu::io;

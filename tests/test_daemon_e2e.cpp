@@ -13,8 +13,8 @@
 #include <random>
 
 #include "daemon_harness.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/replay.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/replay.hpp"
 
 using namespace ftimu;
 using ftimu::test::DaemonHarness;

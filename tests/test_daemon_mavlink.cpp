@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "daemon_harness.hpp"
-#include "ftimu/core/mavlink.hpp"
+#include "ftimu/core/protocol/mavlink.hpp"
 
 using namespace ftimu;
 using ftimu::test::DaemonHarness;

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <string>
 
-#include "ftimu/core/datagram.hpp"
+#include "ftimu/core/protocol/datagram.hpp"
 
 using namespace ftimu;
 

@@ -4,9 +4,9 @@
 // right IMU, and fault-free flights must raise no alarm.
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/attitude_filter.hpp"
-#include "ftimu/core/config.hpp"
-#include "ftimu/core/voter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/sim/flight.hpp"
 
 using namespace ftimu;

@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "ftimu/core/config.hpp"
-#include "ftimu/core/filter_config.hpp"
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/core/estimation/filter_config.hpp"
 
 using ftimu::ConfigIssue;
 using ftimu::FilterConfig;

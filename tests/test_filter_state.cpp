@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/sim/flight.hpp"
 
 using namespace ftimu;

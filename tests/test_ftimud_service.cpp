@@ -14,7 +14,7 @@
 
 #include "daemon_harness.hpp"  // RealtimeScope
 #include "ftimu/client.hpp"
-#include "ftimu/io/pty.hpp"
+#include "ftimu/io/sim/pty.hpp"
 #include "notify_socket.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/evaluation.hpp"
-#include "ftimu/io/recorded_flight.hpp"
+#include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/recorded_flight.hpp"
 #include "ftimu/sim/flight.hpp"
 
 using namespace ftimu;

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "ftimu/core/healthy_spread.hpp"
+#include "ftimu/core/fdir/healthy_spread.hpp"
 
 using namespace ftimu;
 using detail::HealthySpread;

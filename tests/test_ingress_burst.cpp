@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ftimu/core/attitude_filter.hpp"
-#include "ftimu/core/config.hpp"
-#include "ftimu/core/voter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/sim/flight.hpp"
 
 using namespace ftimu;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/crc.hpp"
-#include "ftimu/core/mavlink.hpp"
+#include "ftimu/core/protocol/crc.hpp"
+#include "ftimu/core/protocol/mavlink.hpp"
 
 using namespace ftimu;
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "ftimu/core/mavlink_output.hpp"
+#include "ftimu/core/protocol/mavlink_output.hpp"
 
 using namespace ftimu;
 

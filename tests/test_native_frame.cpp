@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/crc.hpp"
-#include "ftimu/core/native_frame.hpp"
+#include "ftimu/core/protocol/crc.hpp"
+#include "ftimu/core/protocol/native_frame.hpp"
 
 using namespace ftimu;
 

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "alloc_counter.hpp"
-#include "ftimu/core/voter.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 
 using namespace ftimu;
 

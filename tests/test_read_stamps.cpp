@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <array>
 
-#include "ftimu/core/read_stamps.hpp"
+#include "ftimu/core/protocol/read_stamps.hpp"
 
 using namespace ftimu;
 

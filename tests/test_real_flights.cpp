@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "ftimu/io/evaluation.hpp"
-#include "ftimu/io/recorded_flight.hpp"
+#include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/recorded_flight.hpp"
 
 using namespace ftimu;
 

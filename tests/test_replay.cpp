@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/replay.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/replay.hpp"
 #include "synthetic_imu.hpp"
 #include "temp_dir.hpp"
 

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "flight_logs.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/replay.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/replay.hpp"
 #include "ftimu/sim/flight.hpp"
 #include "temp_dir.hpp"
 

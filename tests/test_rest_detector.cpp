@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "ftimu/core/rest_detector.hpp"
+#include "ftimu/core/estimation/rest_detector.hpp"
 #include "synthetic_imu.hpp"
 
 using namespace ftimu;

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/rotation.hpp"
+#include "ftimu/core/estimation/rotation.hpp"
 
 using namespace ftimu;
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "ftimu/io/rt_log.hpp"
+#include "ftimu/io/daemon/rt_log.hpp"
 
 using namespace ftimu::io;
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "ftimu/core/sample_gate.hpp"
+#include "ftimu/core/estimation/sample_gate.hpp"
 
 using namespace ftimu;
 

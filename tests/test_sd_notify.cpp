@@ -10,7 +10,7 @@
 #include <chrono>
 #include <thread>
 
-#include "ftimu/io/sd_notify.hpp"
+#include "ftimu/io/daemon/sd_notify.hpp"
 #include "notify_socket.hpp"
 #include "temp_dir.hpp"
 

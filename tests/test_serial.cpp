@@ -11,9 +11,9 @@
 #include <array>
 #include <chrono>
 
-#include "ftimu/io/clock.hpp"
-#include "ftimu/io/pty.hpp"
-#include "ftimu/io/serial_port.hpp"
+#include "ftimu/io/common/clock.hpp"
+#include "ftimu/io/sim/pty.hpp"
+#include "ftimu/io/daemon/serial_port.hpp"
 
 using namespace ftimu::io;
 using Status = SerialPort::ReadStatus;

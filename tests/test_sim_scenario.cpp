@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 #include "ftimu/sim/flight.hpp"
 
 using namespace ftimu;

@@ -6,8 +6,8 @@
 #include <limits>
 #include <random>
 
-#include "ftimu/core/imu_sample.hpp"
-#include "ftimu/core/stuck_detector.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
+#include "ftimu/core/fdir/stuck_detector.hpp"
 
 using namespace ftimu;
 

@@ -10,7 +10,7 @@
 
 #include <cstring>
 
-#include "ftimu/io/thread_setup.hpp"
+#include "ftimu/io/daemon/thread_setup.hpp"
 
 using ftimu::DaemonThreadConfig;
 using ftimu::io::grant_thread_setup;

@@ -5,8 +5,8 @@
 #include <chrono>
 
 #include "ftimu/client.hpp"
-#include "ftimu/io/clock.hpp"
-#include "ftimu/io/udp_publisher.hpp"
+#include "ftimu/io/common/clock.hpp"
+#include "ftimu/io/daemon/udp_publisher.hpp"
 
 using namespace ftimu;
 using namespace std::chrono_literals;

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/ukf.hpp"
+#include "ftimu/core/estimation/ukf.hpp"
 
 using namespace ftimu;
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/yaml_config.hpp"
+#include "ftimu/io/formats/yaml_config.hpp"
 
 using namespace ftimu::io;
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ftimu/core/voter.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu::test {
 

@@ -23,7 +23,7 @@
 // including it, which GCC 12 in C++20 mode rejects.
 #include <boost/asio.hpp>
 
-#include "ftimu/core/datagram.hpp"
+#include "ftimu/core/protocol/datagram.hpp"
 
 namespace ftimu::client {
 

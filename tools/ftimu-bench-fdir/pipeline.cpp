@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace bench {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/config.hpp"
-#include "ftimu/core/voter.hpp"
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/sim/scenario.hpp"
 
 namespace bench {

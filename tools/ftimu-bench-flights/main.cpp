@@ -23,13 +23,13 @@
 #include <thread>
 #include <vector>
 
-#include "ftimu/core/attitude_filter.hpp"
-#include "ftimu/core/voter.hpp"
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/evaluation.hpp"
-#include "ftimu/io/recorded_flight.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/fdir/voter.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/recorded_flight.hpp"
 #include "ftimu/sim/fault.hpp"
 
 using namespace ftimu;

@@ -22,10 +22,10 @@
 #include <spdlog/spdlog.h>
 
 #include "ftimu/client.hpp"
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/clock.hpp"
-#include "ftimu/io/daemon.hpp"
-#include "ftimu/io/imu_emulator.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/common/clock.hpp"
+#include "ftimu/io/daemon/daemon.hpp"
+#include "ftimu/io/sim/imu_emulator.hpp"
 
 namespace {
 

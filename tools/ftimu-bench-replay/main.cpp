@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/config.hpp"
-#include "ftimu/core/voter.hpp"
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/replay.hpp"
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/core/fdir/voter.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/replay.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
+#include "ftimu/io/common/cli.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace {

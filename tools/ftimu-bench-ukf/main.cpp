@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/attitude_filter.hpp"
-#include "ftimu/io/cli.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/io/common/cli.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace {

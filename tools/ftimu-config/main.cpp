@@ -5,8 +5,8 @@
 #include <fstream>
 #include <string>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/config_reference.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/config_reference.hpp"
 
 namespace {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/evaluation.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/evaluation.hpp"
 #include "sim_flights.hpp"
 
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ftimu/core/attitude_filter.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace ftimu::eval {

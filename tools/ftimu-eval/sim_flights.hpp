@@ -2,7 +2,7 @@
 // much of its error is the start-up transient of an unknown gyro bias.
 #pragma once
 
-#include "ftimu/core/filter_config.hpp"
+#include "ftimu/core/estimation/filter_config.hpp"
 #include "ftimu/sim/profile.hpp"
 
 namespace ftimu::eval {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/imu_emulator.hpp"
-#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/sim/imu_emulator.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 
 namespace {
 

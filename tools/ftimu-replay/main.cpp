@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/config_loader.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/replay.hpp"
-#include "ftimu/io/tmp_cleanup.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/replay.hpp"
+#include "ftimu/io/common/tmp_cleanup.hpp"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/io/cli.hpp"
-#include "ftimu/io/csv.hpp"
-#include "ftimu/io/sim_scenario.hpp"
+#include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 #include "ftimu/sim/flight.hpp"
 
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "ftimu/client.hpp"
-#include "ftimu/core/monitor_state.hpp"
-#include "ftimu/io/cli.hpp"
+#include "ftimu/core/fdir/monitor_state.hpp"
+#include "ftimu/io/common/cli.hpp"
 
 namespace {
 

@@ -16,8 +16,8 @@
 #include <string_view>
 #include <vector>
 
-#include "ftimu/core/imu_sample.hpp"
-#include "ftimu/core/sensor.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
+#include "ftimu/core/fdir/sensor.hpp"
 #include "ftimu/sim/rng.hpp"
 
 namespace ftimu::sim {

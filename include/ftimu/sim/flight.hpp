@@ -15,7 +15,7 @@
 #include <optional>
 #include <vector>
 
-#include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
 #include "ftimu/sim/fault.hpp"
 #include "ftimu/sim/imu_model.hpp"
 #include "ftimu/sim/profile.hpp"

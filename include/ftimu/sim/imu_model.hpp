@@ -15,8 +15,8 @@
 
 #include <cstdint>
 
-#include "ftimu/core/imu_sample.hpp"
-#include "ftimu/core/rotation.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
+#include "ftimu/core/estimation/rotation.hpp"
 #include "ftimu/sim/rng.hpp"
 
 namespace ftimu::sim {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/rotation.hpp"
+#include "ftimu/core/estimation/rotation.hpp"
 
 namespace ftimu::sim {
 

@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-#include "ftimu/core/imu_sample.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
 #include "ftimu/sim/imu_model.hpp"
 #include "ftimu/sim/rng.hpp"
 

@@ -12,7 +12,7 @@
 
 #include <cstdint>
 
-#include "ftimu/core/rotation.hpp"
+#include "ftimu/core/estimation/rotation.hpp"
 #include "ftimu/sim/profile.hpp"
 
 namespace ftimu::sim {

@@ -1,0 +1,181 @@
+// Tuning of the fault monitor and voter (paper section IV, eqs. 24-35) and of the
+// time pairing of the IMUs' frames: sections `pairing:` and `fdir:` of
+// config/ftimu.yaml. Every field is one row below (setting.hpp); every key
+// reloads live (SIGHUP): the voter thread takes the new set between two votes.
+//
+// Every window k of the paper is given here in seconds, not samples, so a tuning
+// holds at any sample rate: a condition "for all h in [k - k_Z, k]" is read as
+// "has held without a break for at least window seconds". Thresholds carry the
+// unit of the quantity they bound: accelerometer m/s^2, gyroscope rad/s,
+// magnetometer fractions of |M_E| (the field each filter learned at start-up).
+//
+// The defaults were tuned on simulated flights of the `paper` profile with seeds
+// 1-10 and verified on other seeds and on the `aggressive` and `hover` profiles
+// and on the real recordings of tests/data (docs/FDIR.md).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ftimu/core/fdir/fdir_sensor_config.hpp"
+#include "ftimu/core/config/setting.hpp"
+
+namespace ftimu {
+
+// clang-format off
+// Frames closer in time than tolerance_periods form one set; a set waits at most
+// max_wait_periods for a late IMU before it is emitted without it. In sample periods,
+// not seconds, so that the defaults hold at any IMU rate (CONVENTIONS.md: rows pair
+// "within half a sample period"): seconds tuned at 200 Hz dropped two frames in three at
+// 1 kHz (found by the 1 kHz soak, docs/RELIABILITY.md). The period is the daemon's
+// daemon.sample_rate; ftimu-replay measures it in the logs.
+#define FTIMU_PAIRING_SETTINGS(X)                                                                  \
+  /* Past half a period, two consecutive frames of one IMU would be one set's. */                  \
+  X(double, tolerance_periods, "sample periods", in_left_open(0.0, 0.5), kLive,                    \
+    "frames closer than this form one set; half a period pairs any phase of two clocks", 0.5)      \
+  /* The pairer holds 32 frames per IMU: a longer wait would overflow it. */                       \
+  X(double, max_wait_periods, "sample periods", in_closed(0.0, 16.0), kLive,                       \
+    "then the set goes out without the late IMU (a missed sample of that IMU)", 2.0)
+
+// Thresholds from the vehicle's own data (healthy_spread.hpp): every threshold of
+// eqs. 24-35 is the floor of one that grows with the healthy spread of the difference
+// it bounds, learned in flight while the IMUs agree.
+#define FTIMU_SPREAD_SETTINGS(X)                                                                   \
+  X(double, factor, "1", in_closed(0.0, 50.0), kLive,                                              \
+    "every threshold above is at least this many healthy sigma of the difference it bounds, "      \
+    "learned per axis in flight while the IMUs agree (0: the thresholds above, fixed)", 5.0)       \
+  X(double, time_constant, "s", kPositive, kLive, "memory of that learned spread", 20.0)           \
+  /* A bias that vibration hides sample by sample shows in its mean. */                            \
+  X(double, slow_time_constant, "s", kPositive, kLive,                                             \
+    "eqs. 24-35 also judge the differences and residuals low-passed with this time "               \
+    "constant, each against the spread of that low-pass (a bias hidden in vibration shows "        \
+    "in its mean)", 0.25)
+
+// The link automaton of each IMU: missing and stalled samples.
+#define FTIMU_LINK_FDIR_SETTINGS(X)                                                                \
+  /* At most daemon.link_timeout (rule in config.cpp). */                                          \
+  X(double, timeout, "s", kPositive, kLive,                                                        \
+    "no sample this long: fault of that IMU (stalled stream)", 0.05)                               \
+  X(double, missed_fraction, "1", in_left_open(0.0, 1.0), kLive,                                   \
+    "average share of missed samples beyond it: fault", 0.2)                                       \
+  X(double, window, "s", kPositive, kLive, "time constant of that average", 1.0)                   \
+  X(double, probation, "s", kNonNegative, kLive,                                                   \
+    "continuous samples before re-admission", 1.0)
+
+// Hardware voting (VoteMode::kTriplex): per sensor, the far reading from the mean of
+// the nearest two is flagged when beyond the threshold for `persistence`.
+#define FTIMU_TRIPLEX_FDIR_SETTINGS(X)                                                             \
+  X(double, accel_threshold, "m/s^2", kPositive, kLive,                                            \
+    "far accelerometer reading vs the mean of the nearest two", 0.8)                               \
+  X(double, gyro_threshold, "rad/s", kPositive, kLive,                                             \
+    "far gyro reading vs the mean of the nearest two (after the initial-bias correction)",         \
+    0.1)                                                                                           \
+  X(double, mag_threshold, "|M_E|", kPositive, kLive,                                              \
+    "far magnetometer reading vs the mean of the nearest two", 0.15)                               \
+  X(double, persistence, "s", kNonNegative, kLive, "how long it must hold", 0.05)
+
+// What is published and how source switches stay bumpless. Angles beyond pi are not
+// rotations any more.
+#define FTIMU_VOTER_OUTPUT_SETTINGS(X)                                                             \
+  X(double, blend_time_constant, "s", kPositive, kLive,                                            \
+    "a source switch's offset decays with this time constant", 0.3)                                \
+  X(double, alignment_time_constant, "s", kPositive, kLive,                                        \
+    "learns each filter's rotation to the blend", 10.0)                                            \
+  /* A restart levels on one vibrating sample: a few hundredths off. */                            \
+  X(double, readmit_attitude, "rad", in_left_open(0.0, kSettingPi), kLive,                         \
+    "a recovered or restarted filter rejoins when its tilt is within this of a healthy one",       \
+    0.15)                                                                                          \
+  X(double, max_step, "rad", in_left_open(0.0, kSettingPi), kLive,                                 \
+    "a switch offset beyond this is not blended but stepped (reset_counter / "                     \
+    "delta_q_reset published)", 0.5)
+
+// The rows of FdirConfig after its three sensor automata (accel, gyro, mag:
+// fdir_sensor_config.hpp).
+#define FTIMU_FDIR_SETTINGS(X)                                                                     \
+  /* The paper's "initial time" at which b_0i is taken; the vehicle is on the ground. */           \
+  X(double, startup_time, "s", kNonNegative, kLive,                                                \
+    "the automata start this long after every filter is initialised; meanwhile the static "        \
+    "differences between the IMUs and the references are learned", 2.0)                            \
+  X(double, undecidable_after, "s", kPositive, kLive,                                              \
+    "an Alert that neither clears nor isolates for this long becomes Undecidable", 3.0)            \
+  /* A test run open loop for long fails for healthy IMUs too (a body-fixed hard iron              \
+     turns with the gyro prediction: ~0.06 |M_E| per rad turned; drag and thrust change            \
+     the accelerometer), while a fault that goes on shows again in every fresh window. */          \
+  X(double, undecidable_retry, "s", kPositive, kLive,                                              \
+    "while Undecidable, the isolation test restarts from the current readings (baselines, "        \
+    "the gyro's open-loop prediction) this often", 1.0)                                            \
+  X(double, residual_time_constant, "s", kPositive, kLive,                                         \
+    "low-pass of the isolation residuals (vibration aliasing)", 0.03)                              \
+  X(double, offset_time_constant, "s", kPositive, kLive,                                           \
+    "the static difference of two healthy IMUs (scale, bias, mounting) is learned with this "      \
+    "time constant while Normal and removed before eqs. 24-29", 20.0)                              \
+  /* So a fault the faulty filter starts absorbing never hides in it. */                           \
+  X(double, bias_time_constant, "s", kPositive, kLive,                                             \
+    "the bias the gyro isolation removes follows the filter's bias estimate with this time "       \
+    "constant while the gyros agree (frozen otherwise)", 1.0)                                      \
+  X(SpreadConfig, spread, "", kAnyValue, kLive,                                                    \
+    "Thresholds from the vehicle's own data (docs/FDIR.md, \"Real flights\").")                    \
+  X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
+    "The link automaton of each IMU: missing and stalled samples.")                                \
+  X(TriplexFdirConfig, triplex, "", kAnyValue, kLive,                                              \
+    "Hardware voting (--mode triplex): the far reading vs the mean of the nearest two.")           \
+  X(VoterOutputConfig, output, "", kAnyValue, kLive,                                               \
+    "What is published and how source switches stay bumpless.")
+// clang-format on
+
+struct PairingConfig {
+  FTIMU_PAIRING_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const PairingConfig&) const = default;
+};
+FTIMU_SETTINGS(PairingConfig, FTIMU_PAIRING_SETTINGS)
+
+struct SpreadConfig {
+  FTIMU_SPREAD_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const SpreadConfig&) const = default;
+};
+FTIMU_SETTINGS(SpreadConfig, FTIMU_SPREAD_SETTINGS)
+
+struct LinkFdirConfig {
+  FTIMU_LINK_FDIR_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const LinkFdirConfig&) const = default;
+};
+FTIMU_SETTINGS(LinkFdirConfig, FTIMU_LINK_FDIR_SETTINGS)
+
+struct TriplexFdirConfig {
+  FTIMU_TRIPLEX_FDIR_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const TriplexFdirConfig&) const = default;
+};
+FTIMU_SETTINGS(TriplexFdirConfig, FTIMU_TRIPLEX_FDIR_SETTINGS)
+
+struct VoterOutputConfig {
+  FTIMU_VOTER_OUTPUT_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const VoterOutputConfig&) const = default;
+};
+FTIMU_SETTINGS(VoterOutputConfig, FTIMU_VOTER_OUTPUT_SETTINGS)
+
+struct FdirConfig {
+  // One automaton per sensor (paper Fig. 1); their defaults are the rows of
+  // fdir_sensor_config.hpp.
+  SensorFdirConfig accel = accel_fdir_defaults();
+  SensorFdirConfig gyro = gyro_fdir_defaults();
+  MagFdirConfig mag = mag_fdir_defaults();
+  FTIMU_FDIR_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const FdirConfig&) const = default;
+};
+
+template <class V, class... S>
+requires(std::is_same_v<std::remove_const_t<S>, FdirConfig>&&...) constexpr void visit_settings(
+    V&& v, S&... s) {
+  visit_sensor_fdir_parts(v, s...);
+  FTIMU_FDIR_SETTINGS(FTIMU_SETTING_VISIT)
+}
+
+// The rules between keys of `pairing:` (none) and `fdir:` (hysteresis pairs).
+std::span<const SettingRule> fdir_rules();
+
+std::vector<ConfigIssue> validate(const PairingConfig& config,
+                                  const std::string& prefix = "pairing");
+std::vector<ConfigIssue> validate(const FdirConfig& config, const std::string& prefix = "fdir");
+
+}  // namespace ftimu

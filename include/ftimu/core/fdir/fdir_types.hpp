@@ -1,0 +1,83 @@
+// The interface between the per-IMU attitude filters and the fault monitor /
+// voter (paper section IV). Pure core types: the replay and the daemon's voter
+// thread exchange exactly these, so both run the same decisions.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/fdir/imu_set.hpp"
+#include "ftimu/core/fdir/monitor_state.hpp"
+#include "ftimu/core/estimation/sample_gate.hpp"
+#include "ftimu/core/fdir/sensor.hpp"
+
+namespace ftimu {
+
+// What one IMU contributes for one sample: the raw sample and its own UKF's view
+// (a-priori predicted outputs, innovations, a-posteriori attitude and bias).
+// The daemon's reader thread builds it and pushes it through its SPSC ring.
+struct ImuFrame {
+  std::uint8_t imu = 0;             // 0-based index
+  ImuSample sample;                 // t_ns is this IMU's own receive time
+  AttitudeEstimate estimate;        // after the filter's step on `sample`
+  std::uint32_t filter_resets = 0;  // AttitudeFilterCounters::initialisations
+  bool gyro_step = false;  // the gate took a gyro step no vehicle makes (SampleGate::took_step)
+};
+
+// One sample through its IMU's ingress checks (sample_gate.hpp) and filter into
+// the frame the pairer takes (`imu` is left as it is): what the daemon's reader
+// thread does per sample, and what the replay and the benchmarks do, so that all of
+// them run the same step. False: the gate refused the sample, no frame is made, and
+// the filter predicts through the gap at its next sample, as for a missed one.
+inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample& sample,
+                       ImuFrame& frame) {
+  ImuSample s = sample;
+  if (gate.check(s) != SampleVerdict::kAccepted) return false;
+  frame.sample = s;
+  frame.estimate = filter.step(s);
+  frame.filter_resets = filter.counters().initialisations;
+  frame.gyro_step = gate.took_step();
+  return true;
+}
+
+// One transition of one automaton (the `--events` JSON Lines of CONVENTIONS.md).
+struct MonitorEvent {
+  std::int64_t t_ns = 0;
+  Sensor sensor = Sensor::kAccel;
+  MonitorState from = MonitorState::kNormal;
+  MonitorState to = MonitorState::kNormal;
+  std::uint8_t imu = 0;   // 1-based IMU that the transition names, 0 where it names none
+  std::uint8_t unit = 0;  // link automaton only: 1-based IMU whose link it watches (0 for A, G, M)
+  ImuSet faulty;          // the IMUs the automaton has isolated after the transition
+};
+
+enum class OutputStatus : std::uint8_t {
+  kOk = 0,
+  kDegraded = 1,
+  kNoValidOutput = 2
+};  // = Datagram::SystemStatus
+enum class OutputSource : std::uint8_t {
+  kNone = 0,
+  kImu1 = 1,
+  kImu2 = 2,
+  kImu3 = 3,
+  kBlend = 4
+};  // = Datagram::Source
+
+// The voted output for one time-aligned set of frames.
+struct VotedAttitude {
+  std::int64_t t_ns = 0;               // sample time of the set
+  Quat q = Quat::Identity();           // body to NED, bumpless across source switches
+  Vec3 euler = Vec3::Zero();           // roll, pitch, yaw of q
+  Vec3 rate = Vec3::Zero();            // voted bias-corrected body rates, rad/s
+  Vec3 specific_force = Vec3::Zero();  // voted accelerometer, m/s²
+  ImuSet faulty;                       // IMUs declared faulty by any automaton
+  OutputStatus status = OutputStatus::kOk;
+  OutputSource source = OutputSource::kNone;
+  std::array<AutomatonReport, kSensorCount> automata{};  // accel, gyro, mag, link
+  std::uint32_t reset_counter = 0;  // incremented whenever q steps (as PX4's quat_reset_counter)
+  Quat delta_q_reset = Quat::Identity();  // q_after ⊗ q_before⁻¹ of the last step
+};
+
+}  // namespace ftimu

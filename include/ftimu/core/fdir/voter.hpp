@@ -1,0 +1,188 @@
+// The fault monitor and voter (paper section IV) and the time pairing of the IMUs'
+// frames. Pure core: the replay and the daemon's voter thread call exactly these.
+// Contract shared by ftimu-replay and ftimud; implementation: src/core/voter*.cpp.
+//
+// Decisions the paper leaves open (docs/PAPER-NOTES.md), in short (docs/FDIR.md in full):
+// - Detection (eqs. 24-29) compares the IMUs' raw readings after removing their
+//   learned static difference (scale, bias, mounting of two healthy parts); gyros
+//   after their initial bias estimate b̂_0i (followed slowly while Normal).
+// - Isolation (eqs. 32-35): accelerometer and magnetometer — raw measurement minus
+//   the filter's a-priori prediction (C_BE(q⁻)g, C_BE(q⁻)M_E), relative to the same
+//   residual when the IMUs last agreed (this removes the linear acceleration that
+//   eq. 4 ignores); in duplex projected on the direction in which the two IMUs'
+//   residuals part, so a common change counts against neither. Gyroscope — the
+//   magnetometer predicted by the IMU's own gyro alone (eq. 3 open loop) since the
+//   gyros last agreed, against its own magnetometer: a faulty gyro turns its
+//   prediction away from the field it measures, a healthy one does not, and the
+//   magnetometer (a 3-D vector, unlike a quadrotor's accelerometer, which reads
+//   "level" in a coordinated bank) sees every axis of attitude error. Plus two
+//   per-IMU checks: eq. 30 (field norm) and an exact-repeat test (frozen / zero).
+// - Output: Normal — the mean of the healthy filters' attitudes, each mapped by
+//   its learned rotation to the blend; Alert and Undecidable — the blend less the
+//   IMUs whose isolation statistic is clearly the larger once they separate (with
+//   two IMUs, the smaller one alone); Fault on i — IMU j ≠ i only.
+//   Every change of source is bumpless (a decaying offset); a step beyond
+//   output.max_step is published with reset_counter / delta_q_reset.
+// - Both IMUs suspect, or isolation undecided → kUndecidable, status kDegraded;
+//   no healthy IMU left → kNoValidOutput.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "ftimu/core/fdir/fdir_config.hpp"
+#include "ftimu/core/fdir/fdir_types.hpp"
+#include "ftimu/core/fdir/vote_mode.hpp"
+#include "ftimu/core/fdir/voter_detail.hpp"
+
+namespace ftimu {
+
+// A time-aligned set: frame[i] is null when IMU i has no sample in this period
+// (missed sample, dropout, stalled or lost link). Pointers stay valid until the
+// next FramePairer::pop().
+struct AlignedFrames {
+  std::int64_t t_ns = 0;
+  std::array<const ImuFrame*, kMaxImus> frame{};
+};
+
+// Pairs the IMUs' frames by time: frames closer than half a sample period belong
+// to one set (the IMUs' clocks jitter and drift against each other over USB). A
+// set is emitted as soon as every IMU has contributed, or at the latest when
+// `now_ns` is past its time by the configured wait, so a silent IMU never stalls
+// the output. Fixed capacity, no allocation after construction.
+class FramePairer {
+ public:
+  // `sample_period_s`: the IMUs' nominal sample period, the unit of `config`.
+  FramePairer(int imu_count, const PairingConfig& config, double sample_period_s);
+  void set_config(const PairingConfig& config);
+  // False (and counted) when the frame is too old to pair or the buffer is full.
+  bool push(const ImuFrame& frame);
+  bool pop(std::int64_t now_ns, AlignedFrames& out);
+  std::uint64_t dropped() const;
+
+  static constexpr int kCapacity = 32;  // frames per IMU (160 ms at 200 Hz)
+
+ private:
+  struct Ring {
+    std::array<ImuFrame, kCapacity> buf{};
+    int head = 0;
+    int size = 0;
+  };
+  int imu_count_;
+  PairingConfig config_;
+  double period_s_;
+  std::int64_t tol_ns_ = 0;
+  std::int64_t wait_ns_ = 0;
+  std::array<Ring, kMaxImus> rings_{};
+  std::array<ImuFrame, kMaxImus> current_{};  // the frames of the last popped set
+  std::int64_t last_emitted_ns_ = INT64_MIN;
+  std::uint32_t last_members_ = 0;  // bit i: IMU i had a frame in the last set
+  std::array<std::int64_t, kMaxImus> newest_ns_{INT64_MIN, INT64_MIN, INT64_MIN};
+  std::uint64_t dropped_ = 0;
+};
+
+// Automata A, G, M and link, and the voter, for 1 to 3 IMUs.
+class FaultTolerantVoter {
+ public:
+  FaultTolerantVoter(int imu_count, VoteMode mode, const FdirConfig& config);
+  // New thresholds from the next step (live reload); automaton states are kept.
+  void set_config(const FdirConfig& config);
+  const VotedAttitude& step(const AlignedFrames& frames);
+  // Transitions produced by the last step() (fixed capacity, no allocation).
+  std::span<const MonitorEvent> events() const;
+
+  // Beyond the contract (diagnostics, tests, benchmark): the automata's inner view.
+  int imu_count() const { return imu_count_; }
+  VoteMode mode() const { return mode_; }
+  const FdirConfig& config() const { return config_; }
+  // Disagreement of the last step (eqs. 24-29) and isolation statistic per IMU.
+  double disagreement(Sensor s) const { return automata_[static_cast<int>(s)].disagreement; }
+  double isolation_statistic(Sensor s, int imu) const {
+    return automata_[static_cast<int>(s)].statistic[static_cast<std::size_t>(imu)];
+  }
+  // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
+  std::uint64_t events_dropped() const { return events_dropped_; }
+
+ private:
+  void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
+  void update_accel_residuals(detail::ImuChannel& c,
+                              const std::array<double, detail::kPaths>& gain);
+  void update_mag_residuals(detail::ImuChannel& c, const std::array<double, detail::kPaths>& gain);
+  void update_links(const AlignedFrames& frames);
+  void update_offsets();
+  void restart_offsets_on_motion();
+  void update_residuals();
+  void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
+  // The evidence providers of step_duplex_like (voter_duplex.cpp).
+  ImuSet direct_evidence(Sensor s, ImuSet usable, ImuSet active, bool& fresh) const;
+  void learn_while_agreeing(Sensor s, const detail::Evidence& e);
+  void readmission_guards(Sensor s, ImuSet usable, detail::Evidence& e) const;
+  void update_pairs(Sensor s, ImuSet usable);        // pairwise differences, low-passed
+  void learn_pair_spreads(Sensor s, ImuSet active);  // their healthy spread
+  void learn_residual_spreads(Sensor s, ImuSet imus);
+  // Per-axis weights (≤ 1) that bring IMU i's isolation residual of `s` to the footing
+  // of the thresholds, from its healthy spread.
+  Vec3 isolation_weights(Sensor s, int i, int path) const;
+  Vec3 tilt_weights(int i, int path) const;  // the same for the gyro's accelerometer witness
+  using ModelStatistics = std::array<std::array<double, kMaxImus>, 3>;
+  // Each IMU's isolation statistic of `s` under each model at one time scale, in units
+  // of its healthy spread; returns the number of models.
+  int path_statistics(Sensor s, ImuSet active, int path, ModelStatistics& by_model) const;
+  int update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model);
+  // The gyro's accelerometer witness, where a candidate has no magnetometer.
+  void add_tilt_witness(ImuSet active, int path, std::array<double, kMaxImus>& gyro) const;
+  ImuSet vouched(Sensor s, ImuSet active, const ModelStatistics& by_model, int models,
+                 bool& all_high) const;
+  void follow_baselines(Sensor s, ImuSet imus);   // residual baselines := residuals
+  void restart_isolation(Sensor s, ImuSet imus);  // a fresh test window (Undecidable)
+  std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
+                                                    ImuSet active) const;
+  void step_triplex(Sensor s);  // hardware voting (voter_triplex.cpp)
+  void vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
+  void vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
+  void triplex_readmission(Sensor s, ImuSet usable, const std::array<int, kMaxImus>& idx, int n,
+                           detail::Decision& d);
+  void update_biases();
+  void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
+  void update_statistic_suspects(Sensor s, ImuSet active);
+  ImuSet stepped_gyros(ImuSet active);
+  void learn_alignment();
+  void publish();
+  ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)
+  std::array<double, kMaxImus> output_weights(ImuSet h) const;
+  void report_states();
+  Quat bumpless(const Quat& target, const std::array<double, kMaxImus>& w, bool restarted);
+  ImuSet healthy_imus() const;
+  ImuSet usable_imus() const;
+  // `unit`: the link automaton's IMU (1-based), 0 for A, G, M. Beyond
+  // kMaxEventsPerStep in one step an event is counted in events_dropped(), not kept.
+  void emit(Sensor s, MonitorState from, MonitorState to, int imu, ImuSet faulty, int unit = 0);
+  void emit(Sensor s, const detail::Decision& d);  // every transition of `d`
+  bool readmittable(int i) const;
+  Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
+  // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the
+  // two readings from their learned operating point (eqs. 24-29, sensor units).
+  double pair_disagreement(Sensor s, int i, int j) const;
+  double departure(Sensor s, int i) const;  // ‖z_i − z̄_i‖, sensor units
+  double relative_threshold(Sensor s) const;
+  ImuSet link_healthy_imus() const;
+
+  int imu_count_;
+  VoteMode mode_;
+  FdirConfig config_;
+  std::int64_t t_ns_ = 0;
+  std::int64_t started_ns_ = -1;  // first set with every IMU's filter initialised
+  bool at_rest_ = false;          // every usable IMU's filter said still, and not most since
+  bool in_startup() const;
+  std::array<detail::ImuChannel, kMaxImus> ch_{};
+  std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
+  std::array<detail::LinkAutomaton, kMaxImus> links_{};
+  detail::OutputState out_state_;
+  VotedAttitude out_;
+  std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};
+  int event_count_ = 0;
+  std::uint64_t events_dropped_ = 0;
+};
+
+}  // namespace ftimu

@@ -1,0 +1,442 @@
+#include "ftimu/core/estimation/attitude_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftimu {
+namespace {
+
+double heading_of(const Vec3& v_earth) {
+  return std::atan2(v_earth.y(), v_earth.x());
+}
+
+double dip_of(const Vec3& v_earth) {
+  return std::asin(std::clamp(v_earth.z() / v_earth.norm(), -1.0, 1.0));
+}
+
+// χ²-gate: inflate the noise so that an outlier's NIS sits on the gate.
+double gate_factor(double nis, double gate) {
+  return nis > gate ? nis / gate : 1.0;
+}
+
+// exp(−x) for x ≥ 0. Per-sample ratios dt/τ are ~1e-2 to 1e-6, where six series
+// terms are exact to double precision (first omitted term x⁶/720 < 1.4e-15) and a
+// libm call would cost more than the arithmetic around it.
+double exp_neg(double x) {
+  if (x >= 1e-2) return std::exp(-x);
+  return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
+}
+
+// The accelerometer's own NIS from the joint innovation: S's leading 3×3 block has the
+// leading block of S's factor as its factor, so the first three components of L⁻¹ν are
+// that block's whitened residual; only when S failed to factorise is the block
+// factorised alone.
+double leading_nis(const Innovation<6, 4>& inn) {
+  if (inn.valid) return inn.whitened.head<3>().squaredNorm();
+  Mat3 Sa;
+  if (cholesky<3>(inn.S.topLeftCorner<3, 3>(), Sa))
+    return forward_substitute<3, 1>(Sa, inn.residual.head<3>()).squaredNorm();
+  return 0.0;
+}
+
+void assign(Vec3& to, const PlainVec3& from) {
+  to = from.view();
+}
+void assign(PlainVec3& to, const Vec3& from) {
+  to.view() = from;
+}
+
+// The innovation figures of the last step, between the estimate and the state's record
+// of it (AttitudeFilterState::Published), in either direction.
+template <class From, class To>
+void copy_published(const From& from, To& to) {
+  assign(to.accel_predicted, from.accel_predicted);
+  assign(to.mag_predicted, from.mag_predicted);
+  to.accel_nis = from.accel_nis;
+  to.heading_residual = from.heading_residual;
+  to.heading_nis = from.heading_nis;
+  to.accel_noise_scale = from.accel_noise_scale;
+  to.mag_noise_scale = from.mag_noise_scale;
+  to.mag_use = from.mag_use;
+}
+
+}  // namespace
+
+AttitudeFilter::AttitudeFilter(const FilterConfig& config)
+    : config_(config), coeffs_(config), ukf_(config.unscented) {}
+
+void AttitudeFilter::set_config(const FilterConfig& config) {
+  config_ = config;
+  coeffs_ = AttitudeFilterCoefficients(config);
+  ukf_.set_config(config.unscented);
+}
+
+bool AttitudeFilter::set_state(const State& s) {
+  if (!is_valid(s)) return false;
+  st_ = s;
+  pending_ = 0;
+  rest_pending_ = false;
+  set_mag_reference(st_.mag_reference.view());
+  // The estimate as the filter the state was taken from published it: its a-posteriori
+  // fields follow from the state, the innovation figures are recorded in it. (A state
+  // taken right after reset(), whose estimate holds only q and bias, publishes the full
+  // a-posteriori estimate.)
+  est_ = AttitudeEstimate{};
+  est_.initialized = st_.initialized;
+  est_.mag_reference = st_.mag_reference.view();
+  est_.at_rest = st_.at_rest;
+  copy_published(st_.published, est_);
+  if (st_.initialized) finish();
+  return true;
+}
+
+void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
+                           const Vec3& mag_reference) {
+  AttitudeState x;
+  x.q = q.normalized();
+  x.b = bias;
+  AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
+  P.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.initial_tilt_var);
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(coeffs_.initial_bias_var);
+  st_.ukf.reset(x, P);
+  st_.rest.reset();
+  rest_pending_ = false;
+  est_ = AttitudeEstimate{};
+  est_.initialized = st_.initialized = true;
+  est_.t_ns = t_ns;
+  set_mag_reference(mag_reference);
+  st_.mag_learned = mag_reference.squaredNorm() > 0.0;
+  st_.last_t_ns = t_ns;
+  st_.last_gyro = PlainVec3{};
+  est_.q = x.q;
+  est_.bias = bias;
+  st_.at_rest = est_.at_rest;
+  st_.published = State::Published{};
+}
+
+void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
+  if (!s.accel.allFinite() || s.accel.norm() < coeffs_.min_accel)
+    return;  // wait for a usable sample
+  const bool use_mag = s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0 &&
+                       s.accel.normalized().cross(s.mag.normalized()).norm() > 0.1;
+  AttitudeState x;
+  x.q = use_mag ? attitude_from_accel_mag(s.accel, s.mag, config_.declination)
+                : attitude_from_accel(s.accel);
+  x.b = keep_bias && st_.initialized ? st_.ukf.estimate().b : Vec3::Zero();
+  // Initial uncertainty is tilt vs heading in the earth frame; P is body-frame.
+  const Mat3 R = body_to_earth(x.q);
+  Mat3 P_earth = Mat3::Zero();
+  const double heading_var = use_mag ? coeffs_.initial_heading_var : kPi * kPi;
+  P_earth.diagonal() << coeffs_.initial_tilt_var, coeffs_.initial_tilt_var, heading_var;
+  AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
+  P.topLeftCorner<3, 3>() = R.transpose() * P_earth * R;
+  double bias_var = coeffs_.initial_bias_var;
+  if (keep_bias && st_.initialized) {
+    const double bias_sigma =
+        std::sqrt(st_.ukf.covariance().bottomRightCorner<3, 3>().trace() / 3.0);
+    bias_var = bias_sigma * bias_sigma;
+  }
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_var);
+  st_.ukf.reset(x, P);
+  ++st_.events.initialisations;
+  est_.initialized = st_.initialized = true;
+  st_.mag_learned = use_mag;
+  st_.mag_disturbed_s = 0.0;
+  set_mag_reference(use_mag ? Vec3(R * s.mag) : Vec3::Zero());
+  est_.mag_use = use_mag ? MagUse::kLearned : MagUse::kAbsent;
+  prior_to_body_ = R.transpose();
+  est_.accel_predicted = prior_to_body_ * coeffs_.gravity_force;
+  st_.strapdown = PlainQuat::of(x.q);
+  st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(R * s.accel);
+  est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
+  est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
+  st_.last_t_ns = s.t_ns;
+  st_.last_gyro = PlainVec3::of(s.gyro);
+  st_.rest.reset();
+  rest_pending_ = false;
+  est_.at_rest = st_.at_rest = false;
+  finish();
+}
+
+void AttitudeFilter::set_mag_reference(const Vec3& m_earth) {
+  est_.mag_reference = m_earth;
+  st_.mag_reference = PlainVec3::of(m_earth);
+  mag_ref_norm_ = m_earth.norm();
+  if (mag_ref_norm_ > 0.0) {
+    mag_ref_dip_ = dip_of(m_earth);
+    mag_ref_cos_dip_ = std::max(std::cos(mag_ref_dip_), 0.05);  // no blow-up near a magnetic pole
+  }
+}
+
+// First magnetometer sample after an accelerometer-only start: turn the heading so
+// that the tilt-compensated field points to magnetic north (+ declination), then
+// take that field as M_E.
+void AttitudeFilter::learn_mag_reference(const ImuSample& s) {
+  AttitudeState x = st_.ukf.estimate();
+  const Vec3 m_earth = body_to_earth(x.q) * s.mag;
+  const double turn = wrap_pi(config_.declination - heading_of(m_earth));
+  x.q = (Quat(Eigen::AngleAxisd(turn, Vec3::UnitZ())) * x.q).normalized();
+  st_.ukf.set_estimate(x);
+  set_mag_reference(body_to_earth(x.q) * s.mag);
+  st_.mag_learned = true;
+  st_.mag_disturbed_s = 0.0;
+}
+
+bool AttitudeFilter::predict(const ImuSample& s) {
+  pending_ = 0;
+  if (!st_.initialized) {
+    initialise(s, false);
+    return false;
+  }
+  if (!s.gyro.allFinite()) {  // a corrupted sample must not poison the state
+    ++st_.events.bad_samples;
+    return false;
+  }
+  const double dt = ns_to_seconds(s.t_ns - st_.last_t_ns);
+  if (dt <= 0.0) {
+    ++st_.events.out_of_order;
+    return false;
+  }
+  if (dt > config_.max_sample_gap) {
+    ++st_.events.gaps;
+    initialise(s, true);
+    return false;
+  }
+  dt_ = dt;
+  const Vec3 omega = s.gyro;
+  const GyroProcess process(st_.ukf.estimate(), omega, dt,
+                            exp_neg(dt / config_.gyro_bias_time_constant));
+  AttitudeUkf::Cov Q = AttitudeUkf::Cov::Zero();
+  Q.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.gyro_noise_var * dt);
+  Q.bottomRightCorner<3, 3>().diagonal().setConstant(coeffs_.bias_walk_var * dt);
+  ukf_.predict_local(st_.ukf, process.centre(), process, Q);
+  // In place, on the stored numbers: the step's hot path, where a copy of the state out
+  // and back costs more than this renormalisation.
+  auto q = st_.ukf.x.q.view();
+  q = unit(q);  // keep |q| = 1 against rounding drift over hours
+  const auto b = st_.ukf.x.b.view();
+  auto strapdown = st_.strapdown.view();
+  strapdown = unit(strapdown * quat_exp((omega - b) * dt));
+  st_.last_t_ns = s.t_ns;
+  st_.last_gyro.view() = s.gyro;
+  prior_to_body_ = earth_to_body(q);
+  est_.accel_predicted = prior_to_body_ * coeffs_.gravity_force;
+  est_.mag_predicted = prior_to_body_ * est_.mag_reference;
+  const RestVerdict rest = st_.rest.add(s, coeffs_.rest, rest_window_);
+  if (rest != RestVerdict::kOpen) est_.at_rest = st_.at_rest = rest == RestVerdict::kStill;
+  rest_pending_ = rest == RestVerdict::kStill;
+  return true;
+}
+
+// Eqs. 18-21 for this sample's outputs (eq. 4): the accelerometer direction alone, or
+// with the magnetometer's heading as one joint 4-D innovation. The steps below run in
+// this order, which is also the order of their side effects on the state (the
+// accelerometer prefilter, then the magnetometer's reference and counters).
+void AttitudeFilter::innovation(const ImuSample& s) {
+  pending_ = 0;
+  est_.mag_use = MagUse::kAbsent;
+  est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
+  est_.accel_noise_scale = est_.mag_noise_scale = 1.0;
+  const double accel_norm = s.accel.norm();
+  if (!s.accel.allFinite() || accel_norm < coeffs_.min_accel) return;  // gyro-only step
+  AccelInput accel;
+  if (!accel_input(s, accel_norm, accel)) return;
+  const HeadingInput heading = heading_input(s);
+  if (heading.var > 0.0)
+    fuse_accel_heading(accel, heading);
+  else
+    fuse_accel(accel);
+}
+
+// The specific force low-passed in the frame of the gyro-only strapdown attitude, where
+// gravity is constant and passes with no lag (header), and turned back into the body
+// frame: two cascaded first-order stages.
+Vec3 AttitudeFilter::prefiltered_accel(const ImuSample& s) {
+  const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
+  const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
+  auto lp1 = st_.accel_lp1.view();
+  auto lp2 = st_.accel_lp2.view();
+  lp1 += k * (to_strapdown * s.accel - lp1);
+  lp2 += k * (lp1 - lp2);
+  return to_strapdown.transpose() * lp2;
+}
+
+// Accelerometer: the direction of the (prefiltered) specific force scaled to g (see
+// header), its trust falling with |‖a‖ − g| of the raw sample. False when the
+// prefiltered force is too short to have a direction.
+bool AttitudeFilter::accel_input(const ImuSample& s, double accel_norm, AccelInput& out) {
+  const double g = config_.gravity;
+  const Vec3 accel_used =
+      config_.accel_filter_time_constant > 0.0 ? prefiltered_accel(s) : Vec3(s.accel);
+  const double accel_dev = std::abs(accel_norm - g) / g;
+  const double tolerance = config_.accel_norm_tolerance;
+  out.scale = 1.0 + (accel_dev / tolerance) * (accel_dev / tolerance);
+  const double rate = 1.0 / dt_;  // white noise of σ² per Hz, sampled at 1/dt
+  out.var = coeffs_.accel_noise_var * rate * out.scale;
+  const double used_norm = accel_used.norm();
+  if (used_norm < coeffs_.min_accel) return false;
+  out.dir = accel_used * (g / used_norm);
+  return true;
+}
+
+// Magnetometer: whether this sample may be fused, learning or relearning M_E on the
+// way; a heading variance of zero when it is not fused.
+AttitudeFilter::HeadingInput AttitudeFilter::heading_input(const ImuSample& s) {
+  if (!(s.mag_valid && s.mag.allFinite() && s.mag.norm() > 0.0)) return {};
+  if (!st_.mag_learned) {
+    learn_mag_reference(s);
+    est_.mag_use = MagUse::kLearned;
+    return {};
+  }
+  const Vec3 m_earth = prior_to_body_.transpose() * s.mag;  // R(x⁻)·m, tilt-compensated
+  const double m_norm = s.mag.norm();
+  const double norm_dev = std::abs(m_norm - mag_ref_norm_) / mag_ref_norm_;
+  const double dip_dev =
+      std::abs(std::asin(std::clamp(m_earth.z() / m_norm, -1.0, 1.0)) - mag_ref_dip_);
+  const bool disturbed = norm_dev > config_.mag_reject_norm || dip_dev > config_.mag_reject_dip;
+  if (!disturbed) {
+    st_.mag_disturbed_s = 0.0;
+    est_.mag_use = MagUse::kFused;
+    return heading_from(m_earth, norm_dev, dip_dev);
+  }
+  st_.mag_disturbed_s += dt_;
+  est_.mag_use = MagUse::kRejected;
+  ++st_.events.mag_rejected;
+  if (!(config_.mag_relearn_after > 0.0 && st_.mag_disturbed_s >= config_.mag_relearn_after))
+    return {};
+  // A field that has stayed away from M_E this long is the new normal (another site, a
+  // changed airframe): adopt it at the current heading.
+  set_mag_reference(m_earth);
+  st_.mag_disturbed_s = 0.0;
+  est_.mag_use = MagUse::kRelearned;
+  ++st_.events.mag_relearned;
+  return heading_from(m_earth, 0.0, 0.0);
+}
+
+// The heading measurement of a field m_earth (earth frame) that is fused, its trust
+// falling with the field's norm and dip departing from M_E.
+AttitudeFilter::HeadingInput AttitudeFilter::heading_from(const Vec3& m_earth, double norm_dev,
+                                                          double dip_dev) {
+  const double kn = norm_dev / config_.mag_norm_tolerance, kd = dip_dev / config_.mag_dip_tolerance;
+  const double mag_scale = 1.0 + kn * kn + kd * kd;
+  const double rate = 1.0 / dt_;
+  HeadingInput out;
+  // Heading σ from a field error of σ_m·|M_E|: only the horizontal part turns heading.
+  out.var = coeffs_.mag_noise_var * rate * mag_scale / (mag_ref_cos_dip_ * mag_ref_cos_dip_);
+  // ψ_ref − ψ_m as the signed angle from the measured to the reference horizontal field.
+  const Vec3& ref = est_.mag_reference;
+  out.error = std::atan2(m_earth.x() * ref.y() - m_earth.y() * ref.x(),
+                         m_earth.x() * ref.x() + m_earth.y() * ref.y());
+  est_.mag_noise_scale = mag_scale;
+  return out;
+}
+
+// Joint accelerometer-direction + heading innovation from one sigma-point set (header:
+// the same as two sequential updates for a linear-Gaussian model, at half the cost).
+void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput& m) {
+  const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
+  const Vec3 up_in_body = prior_to_body_.col(2);   // earth z in body axes
+  // Both read only the attitude part d of the sigma offset (innovation_head).
+  auto h = [&](const Vec3& d) {
+    VecM<4> y;
+    y.head<3>() = seen_from_offset(accel_prior, d);
+    // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
+    y(3) = up_in_body.dot(d);
+    return y;
+  };
+  auto residual = [](const VecM<4>& u, const VecM<4>& v) {
+    VecM<4> d = u - v;
+    d(3) = wrap_pi(d(3));
+    return d;
+  };
+  VecM<4> y;
+  y << a.dir, m.error;
+  MatRC<4, 4> R = MatRC<4, 4>::Zero();
+  R.diagonal() << a.var, a.var, a.var, m.var;
+  ukf_.innovation_head<3>(inn4_, st_.ukf, h, y, R, residual);
+  est_.accel_nis = leading_nis(inn4_);
+  est_.heading_residual = inn4_.residual(3);
+  est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
+  const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+  const double fm = gate_factor(est_.heading_nis, config_.mag_gate);
+  if (fa > 1.0 || fm > 1.0) {
+    if (fa > 1.0) ++st_.events.accel_gated;
+    R.diagonal() << fa * a.var, fa * a.var, fa * a.var, fm * m.var;
+    inn4_.set_noise(R);
+  }
+  est_.accel_noise_scale = a.scale * fa;
+  est_.mag_noise_scale *= fm;
+  pending_ = 4;
+}
+
+// The accelerometer direction alone (no magnetometer sample, or one not fused).
+void AttitudeFilter::fuse_accel(const AccelInput& a) {
+  const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
+  auto h = [&](const Vec3& d) { return seen_from_offset(accel_prior, d); };  // attitude part
+  const Mat3 R = Mat3::Identity() * a.var;
+  ukf_.innovation_head<3>(inn3_, st_.ukf, h, a.dir, R);
+  est_.accel_nis = inn3_.nis;
+  const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
+  if (fa > 1.0) {
+    ++st_.events.accel_gated;
+    inn3_.set_noise(R * fa);
+  }
+  est_.accel_noise_scale = a.scale * fa;
+  pending_ = 3;
+}
+
+void AttitudeFilter::update() {
+  if (pending_ == 4) ukf_.update(st_.ukf, inn4_);
+  if (pending_ == 3) ukf_.update(st_.ukf, inn3_);
+  pending_ = 0;
+  if (rest_pending_) zero_rate_update();
+  finish();
+}
+
+// y = b + v: the bias is the state's linear tail, so this is the exact Kalman update,
+// and its cross-covariance also corrects the attitude the wrong bias has turned. v is
+// the sampling noise of the window's mean plus a rotation slower than rest_max_rate that
+// the test cannot see. Windows are taken as independent, so the bias σ at rest falls as
+// rest_max_rate/√n: a slow turn that lasted over many windows would be learned as bias,
+// at most rest_max_rate of it, and the magnetometer's heading then pulls it out again.
+void AttitudeFilter::zero_rate_update() {
+  rest_pending_ = false;
+  const Vec3 b = st_.ukf.estimate().b;
+  auto h = [&](const VecM<6>& d) { return Vec3(b + d.tail<3>()); };
+  Mat3 R = Mat3::Zero();
+  R.diagonal() = rest_window_.gyro_mean_var.array() + coeffs_.rest_rate_var;
+  ukf_.innovation_head<AttitudeUkf::N>(inn3_, st_.ukf, h, rest_window_.gyro_mean, R);
+  if (!ukf_.update(st_.ukf, inn3_)) return;
+  ++st_.events.rest_updates;
+  // At rest the specific force is gravity: a prefilter left behind by more than a still
+  // window allows (the lag 2τ·δb of a wrong bias, at start-up) restarts from the window's
+  // mean; one that agrees keeps its state, which a slow start of motion late in the window
+  // would otherwise corrupt.
+  if (config_.accel_filter_time_constant > 0.0) {
+    const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
+    const Vec3 filtered = to_strapdown.transpose() * st_.accel_lp2.view();
+    const Vec3& mean = rest_window_.accel_mean;
+    if (angle_between(filtered, mean) > rest_window_.accel_turn)
+      st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(to_strapdown * mean);
+  }
+}
+
+void AttitudeFilter::finish() {
+  const auto b = st_.ukf.x.b.view();
+  est_.t_ns = st_.last_t_ns;
+  est_.q = canonical(st_.ukf.x.q.view());
+  est_.bias = b;
+  est_.rate = st_.last_gyro.view() - b;
+  est_.attitude_sigma = std::sqrt(st_.ukf.covariance().topLeftCorner<3, 3>().trace());
+  copy_published(est_, st_.published);
+}
+
+const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s) {
+  if (predict(s)) {
+    innovation(s);
+    update();
+  }
+  return est_;
+}
+
+}  // namespace ftimu

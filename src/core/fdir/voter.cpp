@@ -1,0 +1,180 @@
+// FaultTolerantVoter: one step per time-aligned set of frames. The order inside a
+// step: per-IMU quantities, link automata, the automata A, G, M (duplex,
+// triplex-ukf or hardware triplex), learned offsets and bias references, output.
+#include "ftimu/core/fdir/voter.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace ftimu {
+
+FaultTolerantVoter::FaultTolerantVoter(int imu_count, VoteMode mode, const FdirConfig& config)
+    : imu_count_(std::clamp(imu_count, 1, kMaxImus)), mode_(mode), config_(config) {
+  if (imu_count_ == 1) mode_ = VoteMode::kSingle;
+}
+
+void FaultTolerantVoter::set_config(const FdirConfig& config) {
+  config_ = config;
+}
+
+std::span<const MonitorEvent> FaultTolerantVoter::events() const {
+  return {events_.data(), static_cast<std::size_t>(event_count_)};
+}
+
+void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int imu, ImuSet faulty,
+                              int unit) {
+  if (event_count_ >= detail::kMaxEventsPerStep) {
+    ++events_dropped_;
+    return;
+  }
+  MonitorEvent& e = events_[static_cast<std::size_t>(event_count_++)];
+  e = MonitorEvent{};
+  e.t_ns = t_ns_;
+  e.sensor = s;
+  e.from = from;
+  e.to = to;
+  e.imu = static_cast<std::uint8_t>(imu);
+  e.unit = static_cast<std::uint8_t>(unit);
+  e.faulty = faulty;
+}
+
+void FaultTolerantVoter::emit(Sensor s, const detail::Decision& d) {
+  for (int k = 0; k < d.count; ++k) {
+    const detail::Decision::Transition& x = d.transitions[static_cast<std::size_t>(k)];
+    emit(s, x.from, x.to, x.imu, x.faulty);
+  }
+}
+
+ImuSet FaultTolerantVoter::usable_imus() const {
+  ImuSet m;
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (c.present && c.usable) m.insert(i);
+  }
+  return m;
+}
+
+// Link Normal or Alert (not stalled, not lossy).
+ImuSet FaultTolerantVoter::link_healthy_imus() const {
+  ImuSet m;
+  for (int i = 0; i < imu_count_; ++i) {
+    const MonitorState st = links_[static_cast<std::size_t>(i)].state;
+    if (st == MonitorState::kNormal || st == MonitorState::kAlert) m.insert(i);
+  }
+  return m;
+}
+
+// Not isolated by any automaton, link included.
+ImuSet FaultTolerantVoter::healthy_imus() const {
+  ImuSet faulty;
+  for (const auto& a : automata_) faulty |= a.faulty;
+  return link_healthy_imus() - faulty;
+}
+
+// A recovered IMU rejoins only when its filter's tilt (the direction of gravity in
+// the body frame) is back within readmit_attitude of the healthy ones: a filter that
+// ran on faulty data, or restarted after a lost link, needs time to reconverge and
+// must not pull the output. Heading is not compared: two healthy filters may differ
+// by tenths of a radian in heading (hard iron, motor field), and a restarted filter
+// has lost its learned alignment; the bumpless offset absorbs that difference.
+bool FaultTolerantVoter::readmittable(int i) const {
+  const detail::ImuChannel& ci = ch_[static_cast<std::size_t>(i)];
+  if (!ci.present || !ci.usable) return false;
+  const ImuSet h = healthy_imus() & usable_imus();
+  const Vec3 down_i = earth_to_body(ci.frame.estimate.q) * Vec3::UnitZ();
+  for (int j = 0; j < imu_count_; ++j) {
+    if (j == i || !h.contains(j)) continue;
+    const Vec3 down_j =
+        earth_to_body(ch_[static_cast<std::size_t>(j)].frame.estimate.q) * Vec3::UnitZ();
+    const double tilt = angle_between(down_i, down_j);
+    if (tilt > config_.output.readmit_attitude) return false;
+  }
+  return true;
+}
+
+void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
+  const LinkFdirConfig& L = config_.link;
+  const double period =
+      out_state_.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - out_state_.last_t_ns)) : 0.0;
+  const double g = period / (L.window + period);
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::LinkAutomaton& k = links_[static_cast<std::size_t>(i)];
+    const bool present = frames.frame[static_cast<std::size_t>(i)] != nullptr;
+    if (k.last_seen_ns < 0) k.last_seen_ns = t_ns_;  // the timeout runs from the first set
+    if (present) k.last_seen_ns = t_ns_;
+    k.missed_avg += g * ((present ? 0.0 : 1.0) - k.missed_avg);
+    const bool timed_out = t_ns_ - k.last_seen_ns >= seconds_to_ns(L.timeout);
+    const bool lossy = k.missed_avg > L.missed_fraction;
+    const MonitorState from = k.state;
+    MonitorState to = from;
+    switch (from) {
+      case MonitorState::kNormal:
+        if (!present) to = MonitorState::kAlert;
+        break;
+      case MonitorState::kAlert:
+        if (timed_out || lossy)
+          to = MonitorState::kFault;
+        else if (present && k.missed_avg < 0.5 * L.missed_fraction)
+          to = MonitorState::kNormal;
+        break;
+      default: {
+        // A stalled or lossy link (and the filter it restarted) is re-admitted after
+        // a probation of continuous samples (a lossy link breaks it at every miss, so
+        // the average need not decay first) and once its tilt agrees again.
+        const bool ok = present && readmittable(i);
+        // Alone: no other healthy IMU has a sample in this set (their links are
+        // down or late, or an automaton isolates them). Then a streaming IMU with
+        // an initialised filter is better than no output at all, and is taken at
+        // once (the status stays degraded while the others are out): a probation
+        // is there to prefer proven IMUs, not to leave the controller without
+        // attitude. Found by the unplug tests: IMU 2 unplugged while IMU 1 was
+        // still on probation gave "no valid output" until IMU 1's probation ended.
+        const ImuSet others = (healthy_imus() & usable_imus()) - ImuSet::of(i);
+        const bool alone = others.empty() && present && ch_[static_cast<std::size_t>(i)].usable;
+        if (alone || k.recover.update(ok, t_ns_, L.probation)) {
+          to = MonitorState::kNormal;
+          k.recover.reset();
+          k.missed_avg = 0.0;
+        }
+        break;
+      }
+    }
+    if (to != from) {
+      k.state = to;
+      const bool fault = to == MonitorState::kFault;
+      emit(Sensor::kLink, from, to, fault ? i + 1 : 0, fault ? ImuSet::of(i) : ImuSet{}, i + 1);
+    }
+  }
+}
+
+bool FaultTolerantVoter::in_startup() const {
+  return started_ns_ < 0 || t_ns_ - started_ns_ < seconds_to_ns(config_.startup_time);
+}
+
+const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
+  event_count_ = 0;
+  t_ns_ = frames.t_ns;
+  for (int i = 0; i < imu_count_; ++i)
+    update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
+  if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
+  update_links(frames);
+  if (mode_ != VoteMode::kSingle) {
+    for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
+      if (mode_ == VoteMode::kTriplex) {
+        step_triplex(s);
+      } else {
+        step_duplex_like(s);
+        update_suspects(s);
+      }
+    }
+    restart_offsets_on_motion();
+    update_offsets();
+    update_biases();
+    learn_alignment();
+  }
+  publish();
+  return out_;
+}
+
+}  // namespace ftimu
