@@ -53,15 +53,15 @@ TEST_CASE("replay duplex: contract columns, faulty bitmask and events", "[replay
   CHECK(cols[11] == "2");
   const std::string ev = slurp(dir.file("events.jsonl"));
   const std::regex alert(
-      R"(\{"t": 5\.[0-9]+, "sensor": "accel", "from": "normal", "to": "alert", "imu": 0\})");
+      R"(\{"t": 5\.[0-9]+, "sensor": "accel", "from": "normal", "to": "alert", "imu": 0, "isolated": \[\]\})");
   const std::regex fault(
-      R"(\{"t": 5\.[0-9]+, "sensor": "accel", "from": "alert", "to": "fault", "imu": 2\})");
+      R"(\{"t": 5\.[0-9]+, "sensor": "accel", "from": "alert", "to": "fault", "imu": 2, "isolated": \[2\]\})");
   CHECK(std::regex_search(ev, alert));
   CHECK(std::regex_search(ev, fault));
   // Every line is one JSON object of the contract's keys.
   std::istringstream evl(ev);
   const std::regex shape(
-      R"re(\{"t": [0-9]+\.[0-9]+, "sensor": "(accel|gyro|mag|link)", "from": "[a-z]+", "to": "[a-z]+", "imu": [0-3](, "unit": [1-3])?\})re");
+      R"re(\{"t": [0-9]+\.[0-9]+, "sensor": "(accel|gyro|mag|link)", "from": "[a-z]+", "to": "[a-z]+", "imu": [0-3](, "unit": [1-3])?, "isolated": \[([1-3](, [1-3]){0,2})?\]\})re");
   for (std::string l; std::getline(evl, l);) CHECK(std::regex_match(l, shape));
 }
 

@@ -133,7 +133,16 @@ std::string event_json(const MonitorEvent& e) {
   if (e.sensor == Sensor::kLink)
     len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", \"unit\": %d",
                          e.unit);
-  std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "}");
+  // The IMUs the automaton has isolated after the transition: a second isolation, or
+  // a re-admission that leaves another IMU out, is a fault -> fault line of its own.
+  len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", \"isolated\": [");
+  const char* sep = "";
+  for (int i = 0; i < kMaxImus; ++i) {
+    if (!e.faulty.contains(i)) continue;
+    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "%s%d", sep, i + 1);
+    sep = ", ";
+  }
+  std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "]}");
   return buf;
 }
 
