@@ -4,8 +4,8 @@
 // right IMU, and fault-free flights must raise no alarm.
 #include <catch2/catch.hpp>
 
-#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/config/config.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/sim/flight.hpp"
 

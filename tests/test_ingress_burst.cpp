@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/config/config.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/sim/flight.hpp"
 

@@ -12,8 +12,8 @@
 #include <chrono>
 
 #include "ftimu/io/common/clock.hpp"
-#include "ftimu/io/sim/pty.hpp"
 #include "ftimu/io/daemon/serial_port.hpp"
+#include "ftimu/io/sim/pty.hpp"
 
 using namespace ftimu::io;
 using Status = SerialPort::ReadStatus;

@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "ftimu/io/common/cli.hpp"
+#include "ftimu/io/common/tmp_cleanup.hpp"
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/replay/replay.hpp"
-#include "ftimu/io/common/tmp_cleanup.hpp"
 
 namespace {
 

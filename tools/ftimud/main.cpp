@@ -18,10 +18,10 @@
 #include <spdlog/spdlog.h>
 
 #include "ftimu/io/common/cli.hpp"
-#include "ftimu/io/formats/config_loader.hpp"
-#include "ftimu/io/daemon/daemon.hpp"
 #include "ftimu/io/common/logging.hpp"
+#include "ftimu/io/daemon/daemon.hpp"
 #include "ftimu/io/daemon/sd_notify.hpp"
+#include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/sim/sim_imus.hpp"
 #include "ftimu/io/sim/sim_scenario.hpp"
 #include "ftimu/sim/fault.hpp"

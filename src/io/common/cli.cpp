@@ -7,8 +7,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "ftimu/io/sim/sim_scenario.hpp"
 #include "ftimu/io/formats/yaml_config.hpp"
+#include "ftimu/io/sim/sim_scenario.hpp"
 
 namespace ftimu::cli {
 

@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "ftimu/io/formats/output_target.hpp"
 #include "ftimu/io/common/tmp_cleanup.hpp"
+#include "ftimu/io/formats/output_target.hpp"
 
 namespace ftimu::io {
 namespace {

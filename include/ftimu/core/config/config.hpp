@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "ftimu/core/config/daemon_config.hpp"
-#include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/estimation/filter_config.hpp"
+#include "ftimu/core/fdir/fdir_config.hpp"
 
 namespace ftimu {
 

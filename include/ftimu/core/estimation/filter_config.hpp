@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/estimation/sample_gate.hpp"
 #include "ftimu/core/config/setting.hpp"
+#include "ftimu/core/estimation/sample_gate.hpp"
 
 namespace ftimu {
 

@@ -27,8 +27,8 @@
 
 #include <cstdint>
 
-#include "ftimu/core/estimation/imu_sample.hpp"
 #include "ftimu/core/config/setting.hpp"
+#include "ftimu/core/estimation/imu_sample.hpp"
 
 namespace ftimu {
 

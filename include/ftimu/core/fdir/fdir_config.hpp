@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "ftimu/core/fdir/fdir_sensor_config.hpp"
 #include "ftimu/core/config/setting.hpp"
+#include "ftimu/core/fdir/fdir_sensor_config.hpp"
 
 namespace ftimu {
 

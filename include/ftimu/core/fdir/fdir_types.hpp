@@ -7,9 +7,9 @@
 #include <cstdint>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/estimation/sample_gate.hpp"
 #include "ftimu/core/fdir/imu_set.hpp"
 #include "ftimu/core/fdir/monitor_state.hpp"
-#include "ftimu/core/estimation/sample_gate.hpp"
 #include "ftimu/core/fdir/sensor.hpp"
 
 namespace ftimu {

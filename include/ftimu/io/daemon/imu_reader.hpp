@@ -14,8 +14,8 @@
 #include <cstdint>
 #include <string>
 
-#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/config/daemon_config.hpp"
+#include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/protocol/mavlink.hpp"
 #include "ftimu/core/protocol/native_frame.hpp"
 #include "ftimu/core/protocol/read_stamps.hpp"

@@ -5,9 +5,9 @@
 
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include "ftimu/core/estimation/filter_config.hpp"
 #include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/fdir/fdir_types.hpp"
-#include "ftimu/core/estimation/filter_config.hpp"
 
 namespace ftimu::io {
 

@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <span>
 
+#include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/core/protocol/datagram.hpp"
 #include "ftimu/core/protocol/mavlink_output.hpp"
-#include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/io/daemon/imu_reader.hpp"
 #include "ftimu/io/daemon/rings.hpp"
 #include "ftimu/io/daemon/rt_log.hpp"

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "ftimu/core/config/config.hpp"
-#include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/estimation/sample_gate.hpp"
+#include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/vote_mode.hpp"
 
 namespace ftimu::io {

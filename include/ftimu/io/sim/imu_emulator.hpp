@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "ftimu/core/fdir/fdir_types.hpp"
+#include "ftimu/io/daemon/serial_port.hpp"
 #include "ftimu/io/sim/imu_frame_encoder.hpp"
 #include "ftimu/io/sim/pty.hpp"
-#include "ftimu/io/daemon/serial_port.hpp"
 #include "ftimu/sim/flight.hpp"
 #include "ftimu/sim/scenario.hpp"
 
