@@ -13,11 +13,11 @@
 # reload that changes one names it in the log.
 #
 # Unlike the built-in defaults, this file runs the readers and the voter real-time
-# (SCHED_FIFO 50, daemon.threads): on a loaded 2-core computer that was the difference
-# between a 99th-percentile latency of 0.8 ms with every frame voted and of 105 ms with
-# a third of the frame sets lost (docs/BENCHMARKS.md §5). ftimud.service grants it
-# (LimitRTPRIO=90); where it is refused, one warning says why and the daemon runs on
-# at normal priority.
+# (SCHED_FIFO 50, daemon.threads), so that other work on the computer cannot starve
+# them: with more runnable threads than cores, normal scheduling lost a third of the
+# frame sets at a 99th-percentile latency of 105 ms, SCHED_FIFO none at 0.8 ms
+# (docs/BENCHMARKS.md §5). ftimud.service grants it (LimitRTPRIO=90); where it is
+# refused, one warning says why and the daemon runs on at normal priority.
 #
 # Generated from the rows of include/ftimu/core/*/*_config.hpp by `ftimu-config --write .`:
 # edit the rows, not this file (a test fails when the two disagree). docs/CONFIG.md

@@ -54,11 +54,11 @@ constexpr const char* kFtimudHeader =
     "# reload that changes one names it in the log.\n"
     "#\n"
     "# Unlike the built-in defaults, this file runs the readers and the voter real-time\n"
-    "# (SCHED_FIFO 50, daemon.threads): on a loaded 2-core computer that was the difference\n"
-    "# between a 99th-percentile latency of 0.8 ms with every frame voted and of 105 ms with\n"
-    "# a third of the frame sets lost (docs/BENCHMARKS.md §5). ftimud.service grants it\n"
-    "# (LimitRTPRIO=90); where it is refused, one warning says why and the daemon runs on\n"
-    "# at normal priority.\n";
+    "# (SCHED_FIFO 50, daemon.threads), so that other work on the computer cannot starve\n"
+    "# them: with more runnable threads than cores, normal scheduling lost a third of the\n"
+    "# frame sets at a 99th-percentile latency of 105 ms, SCHED_FIFO none at 0.8 ms\n"
+    "# (docs/BENCHMARKS.md §5). ftimud.service grants it (LimitRTPRIO=90); where it is\n"
+    "# refused, one warning says why and the daemon runs on at normal priority.\n";
 
 // The installation config/ftimud.yaml describes: two IMUs on USB, by-id names, the
 // readers and the voter at SCHED_FIFO 50. The built-in default stays normal
