@@ -269,7 +269,7 @@ RealResult run_recording(const std::string& dir, const std::string& name, const 
         if (e.to != MonitorState::kNormal && e.to != MonitorState::kAlert && out.first.empty()) {
           char desc[96];
           std::snprintf(desc, sizeof desc, "%s %s imu %d at %.2f s", to_string(e.sensor),
-                        state_name(e.to).data(), e.imu, ns_to_seconds(e.t_ns));
+                        to_string(e.to), e.imu, ns_to_seconds(e.t_ns));
           out.first = desc;
         }
       }

@@ -48,7 +48,7 @@ const char* state_name(ftimu::Datagram::AutomatonState s) {
     std::array<std::string, ftimu::kUndecidableCode + 1> names;
     for (std::size_t c = 0; c < names.size(); ++c) {
       const auto d = ftimu::decode_state_code(static_cast<std::uint8_t>(c));
-      names[c] = std::string(ftimu::state_name(d->state));
+      names[c] = ftimu::to_string(d->state);
       if (d->imu >= 0) names[c] += " (imu " + std::to_string(d->imu + 1) + ")";
     }
     return names;

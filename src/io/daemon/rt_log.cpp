@@ -14,10 +14,9 @@ const char* sensor_name(std::int64_t s) {
   return s >= 0 && s < kSensorCount ? to_string(static_cast<Sensor>(s)) : "?";
 }
 
-std::string state_text(std::int64_t s) {
-  return s >= 0 && s < static_cast<std::int64_t>(kMonitorStateNames.size())
-             ? std::string(kMonitorStateNames[static_cast<std::size_t>(s)])
-             : "?";
+// The record carries the MonitorState's value; one out of range reads "?".
+const char* state_text(std::int64_t s) {
+  return s >= 0 && s <= 0xFF ? to_string(static_cast<MonitorState>(s)) : "?";
 }
 
 std::string err(std::int64_t e) {

@@ -126,10 +126,10 @@ const std::vector<std::string> kVotedColumns = {
 std::string event_json(const MonitorEvent& e) {
   char buf[160];
   const std::string t = format_seconds(e.t_ns);
-  int len = std::snprintf(
-      buf, sizeof buf,
-      "{\"t\": %s, \"sensor\": \"%s\", \"from\": \"%s\", \"to\": \"%s\", \"imu\": %d", t.c_str(),
-      to_string(e.sensor), state_name(e.from).data(), state_name(e.to).data(), e.imu);
+  int len =
+      std::snprintf(buf, sizeof buf,
+                    "{\"t\": %s, \"sensor\": \"%s\", \"from\": \"%s\", \"to\": \"%s\", \"imu\": %d",
+                    t.c_str(), to_string(e.sensor), to_string(e.from), to_string(e.to), e.imu);
   if (e.sensor == Sensor::kLink)
     len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), ", \"unit\": %d",
                          e.unit);

@@ -13,8 +13,9 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <string_view>
+#include <span>
 
+#include "ftimu/core/config/setting.hpp"
 #include "ftimu/core/fdir/imu_set.hpp"
 
 namespace ftimu {
@@ -27,12 +28,15 @@ enum class MonitorState : std::uint8_t {
 };
 
 // One spelling of each state, everywhere: replay events, the daemon's log, ftimu-sub,
-// the benchmarks (docs/CONVENTIONS.md, docs/FDIR.md).
-inline constexpr std::array<std::string_view, 4> kMonitorStateNames{"normal", "alert", "fault",
-                                                                    "undecidable"};
-
-constexpr std::string_view state_name(MonitorState s) {
-  return kMonitorStateNames[static_cast<std::size_t>(s)];
+// the benchmarks (docs/CONVENTIONS.md, docs/FDIR.md), through to_string (setting.hpp),
+// as the sensors' and the modes' names.
+inline constexpr std::array<SettingChoice<MonitorState>, 4> kMonitorStateNames = {
+    {{"normal", MonitorState::kNormal},
+     {"alert", MonitorState::kAlert},
+     {"fault", MonitorState::kFault},
+     {"undecidable", MonitorState::kUndecidable}}};
+constexpr std::span<const SettingChoice<MonitorState>> setting_choices(MonitorState) {
+  return kMonitorStateNames;
 }
 
 // An automaton as the output reports it: its state and the IMUs it isolated.
