@@ -328,6 +328,12 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   // woken late): the board's own time stamps tell the two apart. Before, both took
   // the read's time, and the pairer refused every second one as too old.
   DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
+  // The held frame reaches the daemon a period after it was sampled, by construction.
+  // With the shipped wait (2 periods) that leaves one period for scheduling, and a
+  // sanitizer build on a loaded 2-core CI machine has descheduled the reader longer
+  // (12 of 400 refused in one run). Eight periods leave seven: the property under test
+  // is which stamp a batched frame takes, not how fast a slow machine schedules.
+  h.config().pairing.max_wait_periods = 8.0;
   std::vector<std::uint8_t> held;
   const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
     auto& b = step.bytes[0];
@@ -346,11 +352,7 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   const std::vector<Received> rx = h.received();
   INFO(h.daemon().stats_line());
   CHECK(h.daemon().link(0).frames.load() == 400);  // the last one stays held
-  // Before, every second frame was refused (~200). The held frame reaches the daemon a
-  // period after it was sampled, by construction, and its stamp is its sampling time,
-  // so half of the pairer's wait (2 periods) is left for scheduling: a reader
-  // descheduled longer on a loaded machine (CI ran 5 such in one run) still makes a few
-  // arrive after their set has closed.
+  // Before, every second frame was refused (~200); its stamp is now its sampling time.
   CHECK(h.daemon().voter().pair_rejected.load() <= 10);
   CHECK(h.daemon().link(0).stamps_clamped.load() == 0);
   // One datagram per set of two: the batched frame paired with IMU 2's of its own
