@@ -1,9 +1,9 @@
 // The fault monitor's output on fixed flights, against a committed record
 // (tests/golden/fdir.txt): every transition, and the voted output every second,
 // for simulated flights with each class of fault and for real four-IMU flights, in
-// duplex and triplex-ukf, through the same core as ftimu-replay (io::run_recorded_set).
-// A change meant to keep behaviour (issue 22's restructuring) must leave it as it is;
-// a change meant to alter it shows here what it altered, and is then recorded anew:
+// duplex, triplex-ukf and hardware triplex, through the same core as ftimu-replay
+// (io::run_recorded_set). A change meant to keep behaviour (issue 22's restructuring) must leave it
+// as it is; a change meant to alter it shows here what it altered, and is then recorded anew:
 //   FTIMU_UPDATE_GOLDEN=1 build/release/ftimu_tests '[golden]'
 // Transitions and discrete fields must match exactly; attitude and rates within
 // 1e-6 (x86-64 builds agree bit for bit; a target that fuses multiply-adds differs
@@ -163,6 +163,41 @@ std::string record_all() {
       run.t_fault = t_fault;
       all += record(join(name, ", ", members_name(m), ", ", fault), f, run);
     }
+  }
+  // Hardware voting (no filter consulted), recorded after the rest so that the record
+  // above stays line for line as it was before it was added.
+  for (const SimCase& c : sims) {
+    const io::RecordedFlight f = simulated(c.seed);
+    std::string what = f.name;
+    io::SetRun run;
+    run.members = triplex;
+    run.mode = VoteMode::kTriplex;
+    for (const std::string& x : c.faults) {
+      what = join(what, " [", x, "]");
+      run.faults.push_back(sim::parse_fault(x));
+      run.t_fault = std::min(run.t_fault, run.faults.back().t_start);
+    }
+    all += record(join(what, ", ", members_name(triplex), ", triplex"), f, run);
+  }
+  for (const char* name : {"horizontal/path_1", "straight-1111"}) {
+    const io::RecordedFlight f =
+        io::load_recorded_flight(io::default_data_dir() + "/ansfl-mimu/" + name, name);
+    const double t_fault = 0.5 * (f.t0 + f.t1);
+    for (const auto& m : io::imu_sets(static_cast<int>(f.imus.size()), 3)) {
+      io::SetRun run;
+      run.members = m;
+      run.mode = VoteMode::kTriplex;
+      all += record(join(name, ", ", members_name(m), ", triplex, healthy"), f, run);
+    }
+    char fault[160];
+    std::snprintf(fault, sizeof fault, "imu=2,sensor=accel,axis=y,type=bias,t=%.3f,value=3",
+                  t_fault);
+    io::SetRun run;
+    run.members = triplex;
+    run.mode = VoteMode::kTriplex;
+    run.faults = {sim::parse_fault(fault)};
+    run.t_fault = t_fault;
+    all += record(join(name, ", ", members_name(triplex), ", triplex, ", fault), f, run);
   }
   return all;
 }

@@ -52,7 +52,7 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
   std::vector<SampleGate> gates(static_cast<std::size_t>(n), SampleGate(config.filter.ingress));
   FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
-  FaultTolerantVoter voter(n, set_vote_mode(run.members.size()), config.fdir);
+  FaultTolerantVoter voter(n, run.mode.value_or(set_vote_mode(run.members.size())), config.fdir);
   std::vector<sim::FaultInjector> injectors;
   ImuSet injected;
   for (const sim::FaultSpec& f : run.faults) injected.insert(f.imu - 1);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ struct SetRun {
   std::vector<int> members;            // 0-based IMUs of the flight; 2: duplex, 3: triplex-ukf
   std::vector<sim::FaultSpec> faults;  // `imu` is 1-based within `members`
   double t_fault = 1e300;              // s: the time the outcome's times count from
+  // The voter to run; none: set_vote_mode(members.size()).
+  std::optional<VoteMode> mode;
   // Called after every voter step (diagnostics).
   std::function<void(const AlignedFrames&, const VotedAttitude&, const FaultTolerantVoter&)>
       observe;
