@@ -1,6 +1,5 @@
 // Fig. 1 of the paper as one transition function (fdir_automaton.hpp), shared by
-// the duplex and triplex-ukf monitors; the triplex vote enters states through the
-// same enter().
+// the duplex, triplex-ukf and hardware triplex monitors.
 #include "ftimu/core/fdir/fdir_automaton.hpp"
 
 #include <cassert>
@@ -96,12 +95,15 @@ void enter(AutomatonMemory& m, Decision& d, MonitorState to, int imu, std::int64
 //   Alert, Und.,  isolation evidence on i (32-35) for fault_window      Fault, i isolated
 //   or isolated   (with IMUs out: while the rest still exceed δ_Z1)
 //   Normal        disagreement > δ_Z1 for alert_window (24-29)          Alert
-//   Alert, Und.   disagreement ≤ δ_Z2 for clear_window, no direct ev.   Normal
+//   Alert, Und.   disagreement ≤ δ_Z2 for clear_window, no direct ev.   Normal, or Fault
+//                                                                        on those still out
+//   Fault         a tie of the rest (hardware vote of two) for           Undecidable, those
+//                 fault_window                                           out kept out
 //   Alert         every candidate unexplained for fault_window, or
 //                 undecidable_after in Alert                             Undecidable (ours)
 //   Undecidable   undecidable_retry since the last test                  (a fresh test window)
-//   Fault         re-admission guard on i for probation (31, 33, 35)     i back: Normal, or
-//                                                                        Fault on the others
+//   Fault, Und.   re-admission guard on i for probation (31, 33, 35)     i back: Normal, or
+//   with i out                                                           Fault on the others
 void settle(AutomatonMemory& m, Decision& d, std::int64_t t_ns) {
   if (!m.faulty.empty())
     enter(m, d, MonitorState::kFault, m.faulty.lowest() + 1, t_ns);
@@ -128,10 +130,13 @@ Decision next(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg
       break;
     case MonitorState::kAlert:
     case MonitorState::kUndecidable:
+      // A tie with IMUs out (hardware voting): those can come back meanwhile.
+      if (!m.faulty.empty()) readmit(m, e, cfg, d, t);
+      if (d.count > 0) break;
       // Agreement clears only without direct evidence: IMUs frozen alike agree, and
       // clearing them cycled Normal → Alert → Undecidable → Normal at every sample.
       if (m.clear.update(e.within && !convicted, t, cfg.clear_window)) {
-        enter(m, d, MonitorState::kNormal, 0, t);
+        settle(m, d, t);
         m.alert.reset();
         for (auto& p : m.isolate) p.reset();
       } else if (m.state == MonitorState::kAlert) {
@@ -145,7 +150,12 @@ Decision next(AutomatonMemory& m, const Evidence& e, const SensorFdirConfig& cfg
       }
       break;
     case MonitorState::kFault:
-      readmit(m, e, cfg, d, t);
+      if (m.both.update(e.tie, t, cfg.fault_window)) {
+        enter(m, d, MonitorState::kUndecidable, 0, t);
+        m.clear.reset();
+      } else {
+        readmit(m, e, cfg, d, t);
+      }
       break;
   }
   return d;

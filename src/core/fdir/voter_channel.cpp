@@ -166,8 +166,7 @@ void FaultTolerantVoter::update_offsets() {
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       Vec3 reading;
       // The magnetometer's offsets learn only from sets where every one is new.
-      if ((s != Sensor::kMag || c.frame.sample.mag_valid) &&
-          detail::comparable_reading(c, s, reading))
+      if (has_new_sample(s, i) && detail::comparable_reading(c, s, reading))
         mean += reading;
       else
         complete = false;
@@ -231,6 +230,10 @@ double FaultTolerantVoter::departure(Sensor s, int i) const {
   return 0.0;
 }
 
+bool FaultTolerantVoter::has_new_sample(Sensor s, int i) const {
+  return s != Sensor::kMag || ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid;
+}
+
 double FaultTolerantVoter::relative_threshold(Sensor s) const {
   return s == Sensor::kLink ? 0.0 : detail::sensor_config(config_, s).relative_threshold;
 }
@@ -244,9 +247,7 @@ void FaultTolerantVoter::update_pairs(Sensor s, ImuSet usable) {
   for (int i = 0; i < imu_count_; ++i) {
     for (int j = i + 1; j < imu_count_; ++j) {
       if (!usable.contains(i) || !usable.contains(j)) continue;
-      if (s == Sensor::kMag && !(ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid &&
-                                 ch_[static_cast<std::size_t>(j)].frame.sample.mag_valid))
-        continue;
+      if (!has_new_sample(s, i) || !has_new_sample(s, j)) continue;
       detail::PairState& p = a.pairs[static_cast<std::size_t>(detail::pair_index(i, j))];
       p.difference = sensor_reading(s, i) - sensor_reading(s, j);
       p.dt = p.last_ns < 0 ? 0.0 : std::clamp(ns_to_seconds(t_ns_ - p.last_ns), 0.0, 1.0);

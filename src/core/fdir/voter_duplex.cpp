@@ -159,7 +159,7 @@ ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet activ
         t_ns_ - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
     if (repeats) stuck.insert(i);
     if (norm_bad) norm.insert(i);
-    if (s == Sensor::kMag && active.contains(i) && !c.frame.sample.mag_valid) fresh = false;
+    if (active.contains(i) && !has_new_sample(s, i)) fresh = false;
   }
   // The field norm convicts a candidate only beside another whose norm is right: an
   // anomaly that every remaining magnetometer sees (flying past steel) says nothing
@@ -258,7 +258,7 @@ void FaultTolerantVoter::readmission_guards(Sensor s, ImuSet usable, detail::Evi
     }
     if (others > 0) ok = ok && di <= cfg.clear_threshold;
     if (ok) e.readmit.insert(i);
-    if (s == Sensor::kMag && !c.frame.sample.mag_valid) e.stale.insert(i);
+    if (!has_new_sample(s, i)) e.stale.insert(i);
   }
 }
 

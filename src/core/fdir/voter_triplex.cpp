@@ -2,9 +2,11 @@
 // two readings nearest each other; the far one, beyond the threshold for the
 // persistence time, is declared faulty. No filter is consulted, so two IMUs that
 // fail alike outvote the healthy one — what triplex-ukf is there to prevent.
+// This file gathers the vote's evidence; the states are Fig. 1's, in next().
 #include <algorithm>
 #include <cmath>
 
+#include "ftimu/core/fdir/fdir_automaton.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu {
@@ -17,37 +19,48 @@ double vote_threshold(const TriplexFdirConfig& cfg, Sensor s) {
                               : cfg.mag_threshold;
 }
 
+// The vote's timing in the automaton's terms: the classic scheme alerts and clears
+// at once, isolates after the persistence time, never gives up on a test in Alert.
+SensorFdirConfig vote_timing(const FdirConfig& config, Sensor s) {
+  SensorFdirConfig c = detail::sensor_config(config, s);
+  c.alert_window = 0.0;
+  c.clear_window = 0.0;
+  c.fault_window = config.triplex.persistence;
+  return c;
+}
+
+// 30 years: past any flight, and still within int64 nanoseconds.
+constexpr detail::AutomatonTiming kNoTimeout{1e9, 1e9};
+
 }  // namespace
 
 void FaultTolerantVoter::step_triplex(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const ImuSet usable = usable_imus();
-  const ImuSet active = usable - a.faulty;
+  detail::Evidence e;
+  e.imu_count = imu_count_;
+  e.active = usable - a.faulty;
   std::array<int, kMaxImus> idx{};
   int n = 0;
   for (int i = 0; i < imu_count_; ++i) {
-    if (!active.contains(i)) continue;
-    if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid)
-      return;  // vote on fresh samples
+    if (!e.active.contains(i)) continue;
+    if (!has_new_sample(s, i)) return;  // vote on fresh samples
     idx[static_cast<std::size_t>(n++)] = i;
   }
   a.statistic = {};
   a.agreeing = true;
   if (in_startup()) return;
-  detail::Decision d;
-  if (n == 3) vote_of_three(s, idx, d);
-  if (n == 2) vote_of_two(s, idx, d);
-  triplex_readmission(s, usable, idx, n, d);
-  emit(s, d);
+  if (n == 3) vote_of_three(s, idx, e);
+  if (n == 2) vote_of_two(s, idx, e);
+  triplex_readmission(s, usable, idx, n, e);
+  emit(s, detail::next(a, e, vote_timing(config_, s), kNoTimeout, t_ns_));
 }
 
-// The nearest pair votes; the third, beyond the threshold for the persistence time,
-// is declared faulty.
+// The nearest pair votes; the third, beyond the threshold, is the one they vouch
+// against (isolated once that held for the persistence time).
 void FaultTolerantVoter::vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx,
-                                       detail::Decision& d) {
+                                       detail::Evidence& e) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  const TriplexFdirConfig& cfg = config_.triplex;
-  const std::int64_t t = t_ns_;
   const Vec3 z0 = sensor_reading(s, idx[0]), z1 = sensor_reading(s, idx[1]),
              z2 = sensor_reading(s, idx[2]);
   const double d01 = (z0 - z1).norm(), d02 = (z0 - z2).norm(), d12 = (z1 - z2).norm();
@@ -63,61 +76,49 @@ void FaultTolerantVoter::vote_of_three(Sensor s, const std::array<int, kMaxImus>
   const double dist = std::max(0.0, (zf - voted).norm() - relative_threshold(s) * dep);
   a.disagreement = dist;
   a.statistic[static_cast<std::size_t>(far)] = dist;
-  const bool exceed = dist > vote_threshold(cfg, s);
-  a.agreeing = !exceed;
-  for (int i = 0; i < imu_count_; ++i)
-    if (i != far) a.isolate[static_cast<std::size_t>(i)].reset();
-  if (exceed && a.state == MonitorState::kNormal) detail::enter(a, d, MonitorState::kAlert, 0, t);
-  if (a.isolate[static_cast<std::size_t>(far)].update(exceed, t, cfg.persistence)) {
-    a.faulty.insert(far);
-    a.isolate[static_cast<std::size_t>(far)].reset();
-    detail::enter(a, d, MonitorState::kFault, far + 1, t);
-  } else if (!exceed && a.state == MonitorState::kAlert && a.faulty.empty()) {
-    detail::enter(a, d, MonitorState::kNormal, 0, t);
-  }
+  e.exceed = dist > vote_threshold(config_.triplex, s);
+  e.within = !e.exceed;
+  if (e.exceed) e.vouched.insert(far);
+  a.agreeing = !e.exceed;
 }
 
-// Two left cannot outvote each other: a lasting disagreement is undecidable.
+// Two left cannot outvote each other: a lasting disagreement is a tie, which the
+// automaton reads as Undecidable.
 void FaultTolerantVoter::vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx,
-                                     detail::Decision& d) {
+                                     detail::Evidence& e) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  const TriplexFdirConfig& cfg = config_.triplex;
   const double dist = pair_disagreement(s, idx[0], idx[1]);
   a.disagreement = dist;
-  const bool exceed = dist > vote_threshold(cfg, s);
-  a.agreeing = !exceed;
-  if (a.both.update(exceed, t_ns_, cfg.persistence) && a.state != MonitorState::kUndecidable)
-    detail::enter(a, d, MonitorState::kUndecidable, 0, t_ns_);
-  else if (!exceed && a.state == MonitorState::kUndecidable)
-    detail::settle(a, d, t_ns_);
+  e.exceed = dist > vote_threshold(config_.triplex, s);
+  e.within = !e.exceed;
+  e.all_high = e.exceed;
+  e.tie = e.exceed;
+  a.agreeing = !e.exceed;
 }
 
-// Re-admission: the flagged IMU back within half the threshold of the vote of the
-// `n` others `idx` for the probation time.
+// Re-admission guard: the flagged IMU within half the threshold of the vote of the
+// `n` others `idx` (held for the probation time by the automaton).
 void FaultTolerantVoter::triplex_readmission(Sensor s, ImuSet usable,
                                              const std::array<int, kMaxImus>& idx, int n,
-                                             detail::Decision& d) {
-  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+                                             detail::Evidence& e) {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const double thr = vote_threshold(config_.triplex, s);
   for (int i = 0; i < imu_count_; ++i) {
     if (!a.faulty.contains(i)) continue;
-    if (s == Sensor::kMag && !ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid) continue;
+    if (!has_new_sample(s, i)) {
+      e.stale.insert(i);
+      e.readmit.insert(i);  // the probation runs on its last verdict
+      continue;
+    }
+    if (n == 0 || !usable.contains(i) || !readmittable(i)) continue;
     Vec3 ref = Vec3::Zero();
-    int m = 0;
-    for (int k = 0; k < n; ++k) ref += sensor_reading(s, idx[static_cast<std::size_t>(k)]), ++m;
-    bool ok = m > 0 && usable.contains(i) && readmittable(i);
-    if (ok) {
-      double dep = departure(s, i);
-      for (int k = 0; k < n; ++k)
-        dep = std::min(dep, departure(s, idx[static_cast<std::size_t>(k)]));
-      ok = (sensor_reading(s, i) - ref / m).norm() - relative_threshold(s) * dep <= 0.5 * thr;
+    double dep = departure(s, i);
+    for (int k = 0; k < n; ++k) {
+      ref += sensor_reading(s, idx[static_cast<std::size_t>(k)]);
+      dep = std::min(dep, departure(s, idx[static_cast<std::size_t>(k)]));
     }
-    const SensorFdirConfig& zc = detail::sensor_config(config_, s);
-    if (a.recover[static_cast<std::size_t>(i)].update(ok, t_ns_, zc.probation)) {
-      a.faulty.erase(i);
-      a.recover[static_cast<std::size_t>(i)].reset();
-      detail::settle(a, d, t_ns_);
-    }
+    if ((sensor_reading(s, i) - ref / n).norm() - relative_threshold(s) * dep <= 0.5 * thr)
+      e.readmit.insert(i);
   }
 }
 

@@ -25,7 +25,7 @@ struct Persistence {
 // isolated, and the persistence of each guard.
 struct AutomatonMemory {
   MonitorState state = MonitorState::kNormal;
-  ImuSet faulty;  // the IMUs this automaton isolated (non-empty exactly in Fault)
+  ImuSet faulty;  // the IMUs this automaton isolated (in Fault; in Undecidable after a tie)
   Persistence alert, clear;
   std::array<Persistence, kMaxImus> isolate{};
   Persistence both;  // isolation evidence against every candidate at once
@@ -43,6 +43,7 @@ struct Evidence {
   ImuSet direct;          // usable IMUs that convict themselves: frozen, zero, eq. 30
   ImuSet vouched;         // candidates no model explains while another vouches (32-35)
   bool all_high = false;  // every one of ≥ 2 candidates unexplained
+  bool tie = false;       // 2 candidates disagree, nothing to tell which (hardware vote)
   ImuSet readmit;         // isolated IMUs whose re-admission guard holds (31, 33, 35)
   ImuSet stale;           // isolated IMUs without a new sample: probation keeps its verdict
 };

@@ -139,10 +139,10 @@ class FaultTolerantVoter {
   std::array<double, kMaxImus> isolation_statistics(const std::array<Vec3, kMaxImus>& delta,
                                                     ImuSet active) const;
   void step_triplex(Sensor s);  // hardware voting (voter_triplex.cpp)
-  void vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
-  void vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx, detail::Decision& d);
+  void vote_of_three(Sensor s, const std::array<int, kMaxImus>& idx, detail::Evidence& e);
+  void vote_of_two(Sensor s, const std::array<int, kMaxImus>& idx, detail::Evidence& e);
   void triplex_readmission(Sensor s, ImuSet usable, const std::array<int, kMaxImus>& idx, int n,
-                           detail::Decision& d);
+                           detail::Evidence& e);
   void update_biases();
   void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
   void update_statistic_suspects(Sensor s, ImuSet active);
@@ -161,6 +161,8 @@ class FaultTolerantVoter {
   void emit(Sensor s, const detail::Decision& d);  // every transition of `d`
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
+  // False for a magnetometer without a sample of its own this step (it runs slower).
+  bool has_new_sample(Sensor s, int i) const;
   // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the
   // two readings from their learned operating point (eqs. 24-29, sensor units).
   double pair_disagreement(Sensor s, int i, int j) const;
