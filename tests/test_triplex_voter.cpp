@@ -95,6 +95,22 @@ TEST_CASE("triplex-ukf: a simultaneous double fault leaves the healthy IMU in ch
   CHECK(v.status == OutputStatus::kDegraded);
 }
 
+TEST_CASE("triplex-ukf: two that agree outvote a third that its own filter does not explain",
+          "[triplex]") {
+  VoterHarness h(3, VoteMode::kTriplexUkf);
+  h.run(3.0);
+  // Every residual is off by 0.35 m/s² (beyond δ_A4: no IMU is quiet enough to vouch
+  // alone, as on a vibrating airframe), IMU 1's by 1.5 more: IMUs 2 and 3 agree.
+  const VotedAttitude& v = h.run(0.3, [](VoterHarness& x) {
+    for (int i = 0; i < 3; ++i) x.frame(i).sample.accel.x() += 0.35;
+    x.frame(0).sample.accel.x() += 1.5;
+  });
+  CHECK(v.faulty.bits() == 1);
+  const MonitorEvent* e = h.find_fault(Sensor::kAccel, 1);
+  REQUIRE(e != nullptr);
+  CHECK(h.find(Sensor::kAccel, MonitorState::kUndecidable) == nullptr);
+}
+
 TEST_CASE("triplex-ukf: Alert leaves the suspect IMU out of the blend", "[triplex]") {
   FdirConfig cfg;
   cfg.accel.fault_window = 1.0;  // hold the Alert long enough to look at it

@@ -305,6 +305,33 @@ int body(cli::Args& args) {
       md += buf;
     }
   }
+  // The same runs by faulty axis: a body-z gyro bias shows in the accelerometer only
+  // while the vehicle is tilted, and most of these flights have no magnetometer.
+  md +=
+      "\n### By axis of the fault\n\n| fault | set | axis | runs | isolated ≤ limit | "
+      "isolated at all | healthy IMU declared faulty | Undecidable |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  for (int c = 0; c < kFaultClasses; ++c) {
+    for (int size : {2, 3}) {
+      for (int axis = 0; axis < 3; ++axis) {
+        int runs = 0, in_time = 0, at_all = 0, wrong = 0, undecided = 0;
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+          const Job& jb = jobs[j];
+          if (jb.fault != c || jb.axis != axis || static_cast<int>(jb.members.size()) != size)
+            continue;
+          const Outcome& o = outcomes[j];
+          ++runs, wrong += o.wrong, undecided += o.undecidable > 0;
+          if (o.t_isolated >= 0.0) ++at_all, in_time += o.t_isolated <= limit;
+        }
+        if (!runs) continue;
+        std::snprintf(buf, sizeof buf, "| %s | %s | %c | %d | %d | %d | %d | %d |\n",
+                      kFaults[c].label,
+                      to_string(io::set_vote_mode(static_cast<std::size_t>(size))), "xyz"[axis],
+                      runs, in_time, at_all, wrong, undecided);
+        md += buf;
+      }
+    }
+  }
   if (report.empty()) {
     std::fputs(md.c_str(), stdout);
   } else {

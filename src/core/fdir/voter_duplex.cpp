@@ -221,20 +221,58 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
     const auto ki = static_cast<std::size_t>(i);
     const bool unexplained = a.statistic[ki] > cfg.fault_threshold;
     if (!unexplained) all_high = false;
+    auto none_against = [&](int j) {
+      bool none = true;
+      for (int m = 0; m < std::min(models, 2); ++m) {
+        const auto& sm = by_model[static_cast<std::size_t>(m)];
+        none = none && sm[static_cast<std::size_t>(j)] - sm[ki] <= cfg.fault_threshold;
+      }
+      return none;
+    };
     bool vouching = false;
     for (int j = 0; j < imu_count_ && unexplained && !vouching; ++j) {
       const auto kj = static_cast<std::size_t>(j);
       if (j == i || !active.contains(j) || a.statistic[kj] > cfg.recover_threshold) continue;
-      bool none_against = true;
-      for (int m = 0; m < std::min(models, 2); ++m) {
-        const auto& sm = by_model[static_cast<std::size_t>(m)];
-        none_against = none_against && sm[kj] - sm[ki] <= cfg.fault_threshold;
+      vouching = none_against(j);
+    }
+    if (unexplained && !vouching && outvoted(s, active, i)) {
+      // The others agree among themselves and vouch together: each passing the same
+      // check of the models as a single voucher, and not all of them less explained
+      // by their own filters than i (two IMUs that fail alike agree, and outvote
+      // the healthy third, whose filter explains its reading best).
+      vouching = true;
+      const double band = cfg.fault_threshold - cfg.recover_threshold;
+      bool all_worse = true;
+      for (int j = 0; j < imu_count_; ++j) {
+        if (j == i || !active.contains(j)) continue;
+        vouching = vouching && none_against(j);
+        all_worse = all_worse && a.statistic[static_cast<std::size_t>(j)] > a.statistic[ki] - band;
       }
-      vouching = none_against;
+      vouching = vouching && !all_worse;
     }
     if (vouching) evidence.insert(i);
   }
   return evidence;
+}
+
+// Triplex-ukf's vote: IMU i beyond δ_Z1 from each of the other (≥ 2) candidates, which
+// agree among themselves within δ_Z2. On a vibrating airframe every filter's residual
+// wanders, so often none stays below δ_Z4 to vouch alone (on real four-IMU flights a
+// 0.5 rad/s gyro bias was then left Undecidable in most runs); two units that agree
+// with each other are the voucher instead. It convicts only an IMU that its own
+// filter does not explain (the caller's δ_Z3 test): two IMUs that fail alike at one
+// instant agree, and outvote the healthy third, whose filter explains it.
+bool FaultTolerantVoter::outvoted(Sensor s, ImuSet active, int i) const {
+  const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
+  if (active.size() < 3) return false;
+  for (int j = 0; j < imu_count_; ++j) {
+    if (j == i || !active.contains(j)) continue;
+    if (pair_disagreement(s, i, j) <= cfg.alert_threshold) return false;
+    for (int k = j + 1; k < imu_count_; ++k)
+      if (k != i && active.contains(k) && pair_disagreement(s, j, k) > cfg.clear_threshold)
+        return false;
+  }
+  return true;
 }
 
 // The re-admission guard of each IMU this automaton isolated (eqs. 31, 33, 35): a

@@ -166,7 +166,8 @@ class FaultTolerantVoter {
   // ‖z_i − z_j‖ less the part tolerance relative_threshold · min departure of the
   // two readings from their learned operating point (eqs. 24-29, sensor units).
   double pair_disagreement(Sensor s, int i, int j) const;
-  double departure(Sensor s, int i) const;  // ‖z_i − z̄_i‖, sensor units
+  bool outvoted(Sensor s, ImuSet active, int i) const;  // voter_duplex.cpp
+  double departure(Sensor s, int i) const;              // ‖z_i − z̄_i‖, sensor units
   double relative_threshold(Sensor s) const;
   ImuSet link_healthy_imus() const;
 
