@@ -139,6 +139,21 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
   return io::run_recorded_set(fl, r, config);
 }
 
+// The faulted runs of one row of a table, counted one way for every table.
+struct FaultTally {
+  int runs = 0, in_time = 0, at_all = 0, wrong = 0, alerted = 0, undecided = 0;
+  double sum = 0.0, worst = 0.0;
+  void add(const Outcome& o, double limit) {
+    ++runs;
+    wrong += o.wrong;
+    alerted += o.t_alert >= 0.0 && o.t_alert <= limit;
+    undecided += o.undecidable > 0;
+    if (o.t_isolated < 0.0) return;
+    ++at_all, sum += o.t_isolated, worst = std::max(worst, o.t_isolated);
+    in_time += o.t_isolated <= limit;
+  }
+};
+
 std::string set_name(const std::vector<int>& members) {
   std::string s;
   for (int m : members) s += std::to_string(m + 1);
@@ -281,27 +296,17 @@ int body(cli::Args& args) {
       "| alerted ≤ limit | Undecidable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
-      int runs = 0, in_time = 0, at_all = 0, wrong = 0, alerted = 0, undecided = 0;
-      double sum = 0.0, worst = 0.0;
-      for (std::size_t j = 0; j < jobs.size(); ++j) {
-        const Job& jb = jobs[j];
-        if (jb.fault != c || static_cast<int>(jb.members.size()) != size) continue;
-        const Outcome& o = outcomes[j];
-        ++runs;
-        if (o.wrong) ++wrong;
-        if (o.t_alert >= 0.0 && o.t_alert <= limit) ++alerted;
-        if (o.undecidable) ++undecided;
-        if (o.t_isolated >= 0.0) {
-          ++at_all, sum += o.t_isolated, worst = std::max(worst, o.t_isolated);
-          if (o.t_isolated <= limit) ++in_time;
-        }
-      }
-      if (!runs) continue;
-      std::snprintf(
-          buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
-          kFaults[c].label, to_string(io::set_vote_mode(static_cast<std::size_t>(size))), runs,
-          in_time, at_all, at_all ? std::to_string(sum / at_all).substr(0, 5).c_str() : "–",
-          at_all ? std::to_string(worst).substr(0, 5).c_str() : "–", wrong, alerted, undecided);
+      FaultTally n;
+      for (std::size_t j = 0; j < jobs.size(); ++j)
+        if (jobs[j].fault == c && static_cast<int>(jobs[j].members.size()) == size)
+          n.add(outcomes[j], limit);
+      if (!n.runs) continue;
+      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
+                    kFaults[c].label, to_string(io::set_vote_mode(static_cast<std::size_t>(size))),
+                    n.runs, n.in_time, n.at_all,
+                    n.at_all ? std::to_string(n.sum / n.at_all).substr(0, 5).c_str() : "–",
+                    n.at_all ? std::to_string(n.worst).substr(0, 5).c_str() : "–", n.wrong,
+                    n.alerted, n.undecided);
       md += buf;
     }
   }
@@ -314,20 +319,16 @@ int body(cli::Args& args) {
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
       for (int axis = 0; axis < 3; ++axis) {
-        int runs = 0, in_time = 0, at_all = 0, wrong = 0, undecided = 0;
-        for (std::size_t j = 0; j < jobs.size(); ++j) {
-          const Job& jb = jobs[j];
-          if (jb.fault != c || jb.axis != axis || static_cast<int>(jb.members.size()) != size)
-            continue;
-          const Outcome& o = outcomes[j];
-          ++runs, wrong += o.wrong, undecided += o.undecidable > 0;
-          if (o.t_isolated >= 0.0) ++at_all, in_time += o.t_isolated <= limit;
-        }
-        if (!runs) continue;
+        FaultTally n;
+        for (std::size_t j = 0; j < jobs.size(); ++j)
+          if (jobs[j].fault == c && jobs[j].axis == axis &&
+              static_cast<int>(jobs[j].members.size()) == size)
+            n.add(outcomes[j], limit);
+        if (!n.runs) continue;
         std::snprintf(buf, sizeof buf, "| %s | %s | %c | %d | %d | %d | %d | %d |\n",
                       kFaults[c].label,
                       to_string(io::set_vote_mode(static_cast<std::size_t>(size))), "xyz"[axis],
-                      runs, in_time, at_all, wrong, undecided);
+                      n.runs, n.in_time, n.at_all, n.wrong, n.undecided);
         md += buf;
       }
     }
