@@ -28,8 +28,13 @@ ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/formats/csv.cpp ${src}/io/formats/output
                ${src}/io/common/tmp_cleanup.cpp)
 target_link_libraries(ftimu_fuzz_csv PUBLIC ZLIB::ZLIB)
 
+# The ingress path: frames → samples → plausibility gate → attitude filter.
+file(GLOB estimation_sources ${src}/core/estimation/*.cpp)
+ftimu_fuzz_lib(ftimu_fuzz_ingress ${src}/core/protocol/mavlink.cpp ${estimation_sources})
+
 # fuzz_<name>.cpp → executable fuzz_<name>, corpus fuzz/corpus/<name>/.
-foreach(pair mavlink:frames native_frame:frames config:config scenario:scenario csv:csv)
+foreach(pair mavlink:frames native_frame:frames config:config scenario:scenario csv:csv
+             ingress:ingress)
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 name)
   list(GET pair 1 lib)

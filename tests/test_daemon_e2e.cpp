@@ -360,3 +360,68 @@ TEST_CASE("daemon e2e: frames that arrive two in one read are all paired, at the
   CHECK(rx.size() >= 395);
   CHECK(rx.size() <= 405);
 }
+
+TEST_CASE("daemon e2e: a board clock that goes back is logged, and the output goes on",
+          "[daemon_e2e]") {
+  // IMU 1's board restarts its clock 1 s into the run: from then on its time stamps
+  // (HIGHRES_IMU time_usec, the first 8 payload bytes) read 0.9 s less. The stamps
+  // absorb it (they only increase); before, nothing said it had happened.
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
+  const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
+    std::size_t& n = step.len[0];
+    if (n == 0 || step.k < 200) return;
+    MavlinkParser parser;
+    std::optional<MavlinkFrame> frame;
+    parser.feed(std::span<const std::uint8_t>(step.bytes[0].data(), n),
+                [&](const MavlinkFrame& f) { frame = f; });
+    REQUIRE(frame);
+    std::uint64_t t_us = 0;
+    std::memcpy(&t_us, frame->payload.data(), sizeof t_us);
+    t_us -= 900'000;
+    std::memcpy(frame->payload.data(), &t_us, sizeof t_us);
+    const MavlinkHeader hdr{frame->seq, frame->sysid, frame->compid, frame->version};
+    std::array<std::uint8_t, kMavlinkMaxFrame> buf{};
+    n = mavlink_encode_frame(hdr, frame->msgid,
+                             std::span<const std::uint8_t>(frame->payload.data(), frame->len), buf);
+    std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n), step.bytes[0].begin());
+  });
+  REQUIRE(st.steps == 401);
+  const std::string log = h.log_text();
+  INFO(log);
+  CHECK(log.find("imu 1 (" + h.config().daemon.devices[0].path + ") board clock jumped") !=
+        std::string::npos);
+  CHECK(h.daemon().link(0).clock_jumps.load() == 1);
+  CHECK(h.daemon().link(1).clock_jumps.load() == 0);
+  CHECK(h.received().size() >= 395);
+}
+
+TEST_CASE("daemon e2e: the datagrams before the first voted sample are as PROTOCOL.md says",
+          "[daemon_e2e]") {
+  // Both boards silent for the first 0.5 s: the idle datagrams (one per
+  // daemon.idle_output_period) say "no valid output" with the initial values.
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, scenario(2.0));
+  h.run(1.0, [](io::EmuStep& step) {
+    if (step.k < 100) step.len = {};
+  });
+  const std::vector<Received> rx = h.received();
+  REQUIRE(!rx.empty());
+  std::size_t before = 0;
+  for (const Received& r : rx) {
+    if (r.d.sample_time_ns != 0) break;
+    ++before;
+    const Datagram& d = r.d;
+    INFO("datagram " << before);
+    CHECK(d.status == Datagram::SystemStatus::no_valid_output);
+    CHECK(d.source == Datagram::Source::none);
+    CHECK(d.q == std::array<double, 4>{1, 0, 0, 0});
+    CHECK(d.euler == std::array<double, 3>{});
+    CHECK(d.rates == std::array<double, 3>{});
+    CHECK(d.specific_force == std::array<double, 3>{});
+    CHECK(d.faulty_mask == 0);
+    CHECK(d.reset_counter == 0);
+    CHECK(d.delta_q_reset == std::array<double, 4>{1, 0, 0, 0});
+    for (int i = 0; i < 2; ++i) CHECK(d.imu[static_cast<std::size_t>(i)].last_sample_age_ns == -1);
+  }
+  CHECK(before >= 3);         // 0.5 s at 0.1 s, less the start-up
+  CHECK(before < rx.size());  // and then voted samples
+}

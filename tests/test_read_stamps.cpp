@@ -95,9 +95,24 @@ TEST_CASE("read stamps: a board that restarts its clock is measured afresh", "[r
   auto after = chunk_at(20'000, 5000);  // rebooted: device time from zero again
   const ReadStamps st = stamp_read(after, 300 * kMs, clock);
   CHECK(st.relocked);
+  CHECK(st.clock_jumped);  // the daemon logs it
   CHECK(st.clamped == 0);
   CHECK(after[2].sample.t_ns == 300 * kMs);
   CHECK(after[0].sample.t_ns == 290 * kMs);
+}
+
+TEST_CASE("read stamps: a link silent for seconds is measured afresh, and is no clock jump",
+          "[read_stamps]") {
+  ReadClock clock;
+  auto before = chunk_at(60'000'000, 5000);
+  stamp_read(before, 100 * kMs, clock);
+  auto after = chunk_at(63'000'000, 5000);  // 3 s later on both clocks
+  const ReadStamps st = stamp_read(after, 3100 * kMs, clock);
+  CHECK(st.relocked);
+  CHECK_FALSE(st.clock_jumped);
+  auto first = chunk_at(1000, 5000);
+  ReadClock fresh;
+  CHECK_FALSE(stamp_read(first, 100 * kMs, fresh).clock_jumped);  // a first lock
 }
 
 TEST_CASE("read stamps: time never goes back past the previous read", "[read_stamps]") {

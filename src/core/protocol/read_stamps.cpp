@@ -39,6 +39,10 @@ ReadStamps stamp_read(std::span<ReadSample> chunk, std::int64_t read_ns, ReadClo
     const std::int64_t extra = static_cast<std::int64_t>(sample - allowed);
     if (fresh || extra > limits.max_delay_ns) {
       out.relocked = clock.locked;  // not the first measurement
+      // Reads as regular as before, the board's time went back or leapt: its clock.
+      out.clock_jumped = clock.locked && since_read <= limits.max_span_ns &&
+                         (newest_us <= clock.last_device_us ||
+                          device_step_us > static_cast<std::uint64_t>(limits.max_span_ns / 1000));
       clock.offset_ns = sample;
       clock.locked = true;
     } else {

@@ -133,7 +133,20 @@ void ImuReader::collect(const ImuSample& sample, std::uint64_t device_time_us,
 void ImuReader::flush_chunk(std::int64_t read_ns) {
   const std::span<ReadSample> chunk(chunk_.data(), chunk_size_);
   const ReadStamps st = stamp_read(chunk, read_ns, clock_);
-  if (st.clamped > 0) status_.stamps_clamped.fetch_add(st.clamped, std::memory_order_relaxed);
+  const auto rel = std::memory_order_relaxed;
+  if (st.clamped > 0) {
+    const std::uint64_t n = status_.stamps_clamped.fetch_add(st.clamped, rel) + st.clamped;
+    if (log_occurrence(n))
+      log_.post(RtLogCode::kStampClamped, RtLogLevel::kInfo, frame_.imu,
+                static_cast<std::int64_t>(n));
+  }
+  // The stamps absorb a board clock that went back (they only increase); the log says.
+  if (st.clock_jumped) {
+    const std::uint64_t n = status_.clock_jumps.fetch_add(1, rel) + 1;
+    if (log_occurrence(n))
+      log_.post(RtLogCode::kClockJumped, RtLogLevel::kWarn, frame_.imu,
+                static_cast<std::int64_t>(n));
+  }
   for (const ReadSample& s : chunk) on_sample(s.sample, read_ns);
   chunk_size_ = 0;
 }

@@ -84,6 +84,11 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
       const char* why = r.a >= 0 && r.a < 4 ? kWhy[r.a] : "?";
       return imu + " ingress check: " + why + " (" + std::to_string(r.b) + " so far)";
     }
+    case RtLogCode::kClockJumped:
+      return imu +
+             " board clock jumped (its time stamps went back, or ahead by more than 1 s): "
+             "the board-to-host time offset is measured afresh (" +
+             a + " times so far)";
     case RtLogCode::kEventsDropped:
       return "fault monitor: " + a +
              " transitions not logged so far (more in one step than it holds); the datagram's "

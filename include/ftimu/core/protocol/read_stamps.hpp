@@ -54,6 +54,10 @@ struct ReadStamps {
   std::uint32_t clamped = 0;       // stamps moved forward to keep time increasing
   bool device_times_used = false;  // false: the chunk's device times were not usable
   bool relocked = false;           // the offset was measured afresh on this read
+  // ... because the board's time went back, or ahead by more than max_span_ns, between
+  // reads less than max_span_ns apart (a board clock that restarted or jumped; not a
+  // link that was silent, nor a late read).
+  bool clock_jumped = false;
 };
 
 // Stamps every sample of `chunk` (oldest first), read at host time `read_ns`. Every

@@ -44,6 +44,9 @@ struct ImuLinkStatus {
   std::atomic<std::uint64_t> silences{0};   // open, but no frame for link_timeout ("silent")
   std::atomic<std::uint64_t> ring_full{0};  // frames the voter could not take
   std::atomic<std::uint64_t> stamps_clamped{0};
+  // The board's clock went back, or jumped ahead by more than a read can span (a board
+  // that restarted): its offset to the host clock was measured afresh (read_stamps.hpp).
+  std::atomic<std::uint64_t> clock_jumps{0};
   std::atomic<std::uint64_t> filter_resets{0};
   // Samples the ingress checks refused (sample_gate.hpp), by reason, and readings
   // kept without their magnetometer.

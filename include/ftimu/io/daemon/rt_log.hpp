@@ -38,6 +38,7 @@ enum class RtLogCode : std::uint16_t {
   kMavlinkError,    // a: errno
   kEventsDropped,   // a: automaton transitions not kept so far (more in one step than held)
   kSampleRejected,  // imu, a: SampleVerdict (kAccepted: magnetometer dropped), b: so far
+  kClockJumped,     // imu, a: times so far (the board's time stamps went back or leapt)
 };
 
 struct RtLogRecord {
