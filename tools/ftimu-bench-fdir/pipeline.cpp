@@ -79,7 +79,16 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           any_state = any_state || a.state != MonitorState::kNormal;
         if (after && any_state && !mr.alerted) mr.alerted = true, mr.t_alert = t - spec.t_fault;
         if (v.faulty.bits() & ~faulty) mr.wrong = true;
-        if (!after && (v.faulty.bits() || v.status != OutputStatus::kOk)) mr.early = true;
+        // Early: a declaration before the fault (an IMU isolated, Undecidable, one left,
+        // no output); a suspicion alone (an IMU left out in Alert) is not one.
+        bool undecided = false;
+        for (const AutomatonReport& a : v.automata)
+          undecided = undecided || a.state == MonitorState::kUndecidable;
+        // (A suspect left out implies two healthy IMUs or more: not "one left".)
+        const bool suspicion_only = v.status == OutputStatus::kDegraded && v.faulty.empty() &&
+                                    !v.suspected.empty() && !undecided;
+        if (!after && (v.faulty.bits() || (v.status != OutputStatus::kOk && !suspicion_only)))
+          mr.early = true;
         for (const AutomatonReport& a : v.automata)
           mr.undecidable = mr.undecidable || a.state == MonitorState::kUndecidable;
         if (t > warmup && v.status == OutputStatus::kNoValidOutput) mr.no_output = true;

@@ -258,8 +258,13 @@ void FaultTolerantVoter::publish() {
   }
   // Degraded (docs/PROTOCOL.md: "a fault is isolated or suspected, output still
   // valid"): any automaton Undecidable, any IMU isolated (redundancy reduced, in
-  // every mode: one of two in duplex, one of three in triplex), or one IMU left.
-  o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1)
+  // every mode: one of two in duplex, one of three in triplex), one IMU left, or a
+  // healthy IMU left out of the output as an automaton's suspect (Alert): the output
+  // then rests on fewer IMUs than the controller was told.
+  o.suspected = {};
+  for (int i = 0; i < imu_count_; ++i)
+    if (h.contains(i) && w[static_cast<std::size_t>(i)] <= 0.0) o.suspected.insert(i);
+  o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1) || !o.suspected.empty()
                  ? OutputStatus::kDegraded
                  : OutputStatus::kOk;
 

@@ -73,6 +73,7 @@ struct VotedAttitude {
   Vec3 rate = Vec3::Zero();            // voted bias-corrected body rates, rad/s
   Vec3 specific_force = Vec3::Zero();  // voted accelerometer, m/s²
   ImuSet faulty;                       // IMUs declared faulty by any automaton
+  ImuSet suspected;  // healthy IMUs left out of the output meanwhile (an automaton's suspect)
   OutputStatus status = OutputStatus::kOk;
   OutputSource source = OutputSource::kNone;
   std::array<AutomatonReport, kSensorCount> automata{};  // accel, gyro, mag, link
