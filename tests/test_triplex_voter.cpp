@@ -126,6 +126,9 @@ TEST_CASE("triplex-ukf: Alert leaves the suspect IMU out of the blend", "[triple
   REQUIRE(v.automata[0].state == MonitorState::kAlert);
   CHECK(v.faulty.bits() == 0);
   CHECK(v.source == OutputSource::kBlend);  // IMUs 2 and 3
+  // The output rests on two of three: "a fault is suspected" (docs/PROTOCOL.md).
+  CHECK(v.suspected == ImuSet::of(0));
+  CHECK(v.status == OutputStatus::kDegraded);
   CHECK(angle_between(v.q, Quat::Identity()) < 0.01);
 }
 

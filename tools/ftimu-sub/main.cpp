@@ -200,7 +200,21 @@ int run(ftimu::cli::Args& args) {
   auto window_start = start;
   double rate = 0.0;
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  // Times on screen count from the first voted sample heard (the daemon's start, when
+  // both start together, as in tools/demo), not from the host's boot: CLOCK_MONOTONIC
+  // stamps read as the machine's uptime. The CSV keeps the raw stamps.
+  std::int64_t t0_ns = 0;
+  auto since_first = [&](const ftimu::Datagram& d) {
+    if (t0_ns == 0 && d.sample_time_ns != 0) t0_ns = d.sample_time_ns;
+    return t0_ns == 0 || d.sample_time_ns == 0 ? 0.0 : (d.sample_time_ns - t0_ns) * 1e-9;
+  };
   if (csv) print_csv_header();
+  if (!csv && !tty)
+    std::printf(
+        "columns: t = s since the first voted sample heard; status OK | DEGRADED | NO VALID "
+        "OUTPUT; src = what the attitude comes from (imu 1..3, blend of the healthy, none); "
+        "faulty = isolated IMUs as bits (0x1 IMU 1, 0x2 IMU 2, 0x4 IMU 3); roll, pitch, "
+        "yaw in degrees; then the state of each fault automaton (docs/PROTOCOL.md)\n");
   while (!g_stop) {
     const auto now = clock::now();
     if (duration > 0 && now - start >= std::chrono::duration<double>(duration)) break;
@@ -208,9 +222,10 @@ int run(ftimu::cli::Args& args) {
       if (csv) {
         print_csv(r->datagram);
       } else if (have) {
-        diff_events(last, r->datagram, r->datagram.sample_time_ns * 1e-9, events);
+        diff_events(last, r->datagram, since_first(r->datagram), events);
       }
       last = r->datagram;
+      since_first(last);
       have = true;
       ++window_count;
       last_heard = clock::now();
@@ -227,8 +242,8 @@ int run(ftimu::cli::Args& args) {
       std::printf(
           "t %8.3f  %-15s src %-5s faulty 0x%x  roll %7.2f  pitch %7.2f  yaw %7.2f deg  accel %s "
           "gyro %s mag %s link %s\n",
-          last.sample_time_ns * 1e-9, status_name(last.status), source_name(last.source),
-          last.faulty_mask, last.euler[0] * kDeg, last.euler[1] * kDeg, last.euler[2] * kDeg,
+          since_first(last), status_name(last.status), source_name(last.source), last.faulty_mask,
+          last.euler[0] * kDeg, last.euler[1] * kDeg, last.euler[2] * kDeg,
           state_name(last.accel_state), state_name(last.gyro_state), state_name(last.mag_state),
           state_name(last.link_state));
       std::fflush(stdout);
