@@ -237,9 +237,11 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
     }
     if (unexplained && !vouching && outvoted(s, active, i)) {
       // The others agree among themselves and vouch together: each passing the same
-      // check of the models as a single voucher, and not all of them less explained
-      // by their own filters than i (two IMUs that fail alike agree, and outvote
-      // the healthy third, whose filter explains its reading best).
+      // check of the models as a single voucher, and not every one of them within
+      // the δ_Z3 − δ_Z4 band below i's statistic, or above it. Two IMUs that fail
+      // alike agree and would outvote the healthy third; its own filter then explains
+      // its reading about as well as theirs, or better (a slow accelerometer drift
+      // on two of three in the simulator: all three statistics within 0.04).
       vouching = true;
       const double band = cfg.fault_threshold - cfg.recover_threshold;
       bool all_worse = true;
@@ -259,9 +261,8 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
 // agree among themselves within δ_Z2. On a vibrating airframe every filter's residual
 // wanders, so often none stays below δ_Z4 to vouch alone (on real four-IMU flights a
 // 0.5 rad/s gyro bias was then left Undecidable in most runs); two units that agree
-// with each other are the voucher instead. It convicts only an IMU that its own
-// filter does not explain (the caller's δ_Z3 test): two IMUs that fail alike at one
-// instant agree, and outvote the healthy third, whose filter explains it.
+// with each other are the voucher instead. The caller convicts only an IMU that its
+// own filter does not explain (δ_Z3), clearly worse than the two (the band test).
 bool FaultTolerantVoter::outvoted(Sensor s, ImuSet active, int i) const {
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   if (active.size() < 3) return false;
