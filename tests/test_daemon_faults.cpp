@@ -6,6 +6,8 @@
 // good CRC (issue 23) never reaches the controller.
 #include <catch2/catch.hpp>
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -170,12 +172,14 @@ double largest_step_deg(const DaemonHarness& h, const std::vector<Received>& rx)
   return worst;
 }
 
-// One frame of IMU 2 at t = 2 s carries gyro y + `value` (rad/s), with a good CRC.
-void one_bad_gyro_sample(double value, const char* reason) {
+// One frame of IMU 2 at t = 2 s carries `sensor` y + `value` (its unit), with a good
+// CRC (the magnetometer: for 10 ms, one sample of it at 100 Hz). `refused`: the sample
+// is refused whole; else only its magnetometer is dropped.
+void one_bad_sample(const char* sensor, double value, const char* reason, bool refused = true) {
   sim::Scenario s = flight(4.0);
   char fault[128];
-  std::snprintf(fault, sizeof fault, "imu=2,sensor=gyro,axis=y,type=bias,t=2,t_end=2.004,value=%g",
-                value);
+  std::snprintf(fault, sizeof fault, "imu=2,sensor=%s,axis=y,type=bias,t=2,t_end=%s,value=%g",
+                sensor, std::strcmp(sensor, "mag") == 0 ? "2.009" : "2.004", value);
   s.faults.push_back(sim::parse_fault(fault));
   DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   h.run(1.0);
@@ -206,7 +210,8 @@ void one_bad_gyro_sample(double value, const char* reason) {
   CHECK(degraded_otherwise == 0);
   CHECK(no_output == 0);
   // Counted in the health record and named in the log, with the device.
-  CHECK(rx.back().d.imu[1].rejected == 1);
+  CHECK(rx.back().d.imu[1].rejected == (refused ? 1 : 0));
+  CHECK(h.daemon().link(1).mag_dropped.load() == (refused ? 0u : 1u));
   CHECK(rx.back().d.imu[0].rejected == 0);
   const std::string& path = h.config().daemon.devices[1].path;
   CHECK(log.find("imu 2 (" + path + ") ingress check: " + reason) != std::string::npos);
@@ -217,11 +222,23 @@ void one_bad_gyro_sample(double value, const char* reason) {
 TEST_CASE("daemon e2e: one absurd gyro sample is refused at ingress, not published",
           "[daemon_e2e]") {
   // Before the ingress checks: pitch +75° for 25 ms with status ok, then a stepped reset.
-  one_bad_gyro_sample(1e30, "sample out of range");
+  one_bad_sample("gyro", 1e30, "sample out of range");
+}
+
+TEST_CASE("daemon e2e: one absurd accelerometer sample is refused at ingress, not published",
+          "[daemon_e2e]") {
+  // Before: IMU 2 isolated by the accelerometer automaton, never re-admitted.
+  one_bad_sample("accel", 1e30, "sample out of range");
+}
+
+TEST_CASE("daemon e2e: one absurd magnetometer sample drops that magnetometer reading only",
+          "[daemon_e2e]") {
+  // Before: IMU 2 isolated by the magnetometer automaton, never re-admitted.
+  one_bad_sample("mag", 1e30, "magnetometer reading not finite or out of range", false);
 }
 
 TEST_CASE("daemon e2e: one in-range gyro spike is refused at ingress, not published",
           "[daemon_e2e]") {
   // Before: 30 rad/s for one frame moved the published pitch by 4°, silently, for good.
-  one_bad_gyro_sample(30.0, "gyro step faster than a vehicle turns");
+  one_bad_sample("gyro", 30.0, "gyro step faster than a vehicle turns");
 }
