@@ -6,11 +6,10 @@
 // good CRC (issue 23) never reaches the controller.
 #include <catch2/catch.hpp>
 
-#include <cstring>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "daemon_harness.hpp"
