@@ -289,6 +289,15 @@ int body(cli::Args& args) {
                   tot_faults[z], tot_undec[z], tot_nvo[z], tot_bad_sets[z]);
     md += buf;
   }
+  // The faulted runs of fault class `c` in sets of `size`, on `axis` (-1: every axis).
+  auto tally = [&](int c, int size, int axis) {
+    FaultTally n;
+    for (std::size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].fault == c && static_cast<int>(jobs[j].members.size()) == size &&
+          (axis < 0 || jobs[j].axis == axis))
+        n.add(outcomes[j], limit);
+    return n;
+  };
   // Faulted runs, per fault class and kind of set.
   md +=
       "\n### One fault injected into one IMU's copy\n\n| fault | set | runs | isolated ≤ "
@@ -296,10 +305,7 @@ int body(cli::Args& args) {
       "| alerted ≤ limit | Undecidable |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
-      FaultTally n;
-      for (std::size_t j = 0; j < jobs.size(); ++j)
-        if (jobs[j].fault == c && static_cast<int>(jobs[j].members.size()) == size)
-          n.add(outcomes[j], limit);
+      const FaultTally n = tally(c, size, -1);
       if (!n.runs) continue;
       std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
                     kFaults[c].label, to_string(io::set_vote_mode(static_cast<std::size_t>(size))),
@@ -319,11 +325,7 @@ int body(cli::Args& args) {
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
       for (int axis = 0; axis < 3; ++axis) {
-        FaultTally n;
-        for (std::size_t j = 0; j < jobs.size(); ++j)
-          if (jobs[j].fault == c && jobs[j].axis == axis &&
-              static_cast<int>(jobs[j].members.size()) == size)
-            n.add(outcomes[j], limit);
+        const FaultTally n = tally(c, size, axis);
         if (!n.runs) continue;
         std::snprintf(buf, sizeof buf, "| %s | %s | %c | %d | %d | %d | %d | %d |\n",
                       kFaults[c].label,
