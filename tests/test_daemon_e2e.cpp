@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
@@ -406,6 +408,8 @@ TEST_CASE("daemon e2e: the datagrams before the first voted sample are as PROTOC
   const std::vector<Received> rx = h.received();
   REQUIRE(!rx.empty());
   std::size_t before = 0;
+  std::size_t silent = 0;  // datagrams sent before either board delivered a frame
+  std::array<bool, 2> heard{};
   for (const Received& r : rx) {
     if (r.d.sample_time_ns != 0) break;
     ++before;
@@ -420,8 +424,21 @@ TEST_CASE("daemon e2e: the datagrams before the first voted sample are as PROTOC
     CHECK(d.faulty_mask == 0);
     CHECK(d.reset_counter == 0);
     CHECK(d.delta_q_reset == std::array<double, 4>{1, 0, 0, 0});
-    for (int i = 0; i < 2; ++i) CHECK(d.imu[static_cast<std::size_t>(i)].last_sample_age_ns == -1);
+    // An IMU's age is -1 until its first good frame; a loaded machine can send
+    // an idle datagram after the first frames were read and before the first
+    // set is voted, and from then on the age is that of a real frame.
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::int64_t age = d.imu[i].last_sample_age_ns;
+      if (heard[i]) {
+        CHECK(age >= 0);
+      } else if (age != -1) {
+        CHECK(age >= 0);
+        CHECK(age < 1'000'000'000);
+        heard[i] = true;
+      }
+    }
+    if (!heard[0] && !heard[1]) ++silent;
   }
-  CHECK(before >= 3);         // 0.5 s at 0.1 s, less the start-up
+  CHECK(silent >= 3);         // 0.5 s at 0.1 s, less the start-up
   CHECK(before < rx.size());  // and then voted samples
 }

@@ -1,6 +1,12 @@
 // Rotations under the conventions of CONVENTIONS.md: Hamilton quaternion, scalar
 // first, body (FRD) to earth (NED): v_E = q ⊗ v_B ⊗ q*. The paper's C_BE(q)
 // (eq. 1, earth to body) is therefore R(q)ᵀ.
+//
+// What runs every step stays inline here. The constructions from Euler angles and
+// from an accelerometer (and magnetometer) run at start-up, in re-admission and in
+// the simulator, and live in rotation.cpp: inline, Eigen's matrix-to-quaternion and
+// FromTwoVectors (its SVD) were instantiated in every translation unit that sees
+// this header, 4 of the 5.6 s each took to compile (docs/BENCHMARKS.md §7).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -110,12 +116,8 @@ inline Vec3 euler_zyx(const Quat& q) {
   return {roll, pitch, yaw};
 }
 
-inline Quat quat_from_euler_zyx(double roll, double pitch, double yaw) {
-  const Quat qz(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
-  const Quat qy(Eigen::AngleAxisd(pitch, Vec3::UnitY()));
-  const Quat qx(Eigen::AngleAxisd(roll, Vec3::UnitX()));
-  return (qz * qy * qx).normalized();
-}
+// The inverse of euler_zyx: q = qz(yaw) ⊗ qy(pitch) ⊗ qx(roll).
+Quat quat_from_euler_zyx(double roll, double pitch, double yaw);
 
 // Wrap an angle to (−π, π].
 inline double wrap_pi(double a) {
@@ -127,23 +129,9 @@ inline double wrap_pi(double a) {
 // pitch from the accelerometer (it reads −g, so body "down" is −a/|a|), heading
 // from the magnetometer's horizontal part (magnetic north), then turned by the
 // declination to true north. Needs a and m not parallel.
-inline Quat attitude_from_accel_mag(const Vec3& accel, const Vec3& mag, double declination_rad) {
-  const Vec3 down = -accel.normalized();
-  const Vec3 east = down.cross(mag).normalized();
-  const Vec3 north = east.cross(down);
-  Mat3 r;  // rows: earth axes in body coordinates, so r maps body to earth
-  r.row(0) = north.transpose();
-  r.row(1) = east.transpose();
-  r.row(2) = down.transpose();
-  const Quat q_mag(r);
-  return (Quat(Eigen::AngleAxisd(declination_rad, Vec3::UnitZ())) * q_mag).normalized();
-}
+Quat attitude_from_accel_mag(const Vec3& accel, const Vec3& mag, double declination_rad);
 
 // Attitude from the accelerometer alone: roll and pitch, heading zero.
-inline Quat attitude_from_accel(const Vec3& accel) {
-  const Vec3 down_body = -accel.normalized();  // earth down in body coordinates
-  // Minimal rotation taking body-frame `down_body` onto earth z, as body to earth.
-  return canonical(Quat::FromTwoVectors(down_body, Vec3::UnitZ()));
-}
+Quat attitude_from_accel(const Vec3& accel);
 
 }  // namespace ftimu
