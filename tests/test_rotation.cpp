@@ -98,3 +98,20 @@ TEST_CASE("wrap_pi folds angles into the half-open interval", "[rotation]") {
   CHECK(wrap_pi(-kPi / 2) == Approx(-kPi / 2));
   CHECK(wrap_pi(2 * kPi + 0.1) == Approx(0.1));
 }
+
+TEST_CASE("tilt from the accelerometer brings body down onto earth down, upside down too",
+          "[rotation]") {
+  // Eigen's FromTwoVectors is the reference (the same digits) for a board near level;
+  // upside down, exactly and a hair off it, is the opposite-vector branch, where
+  // only the result is checked (Eigen's SVD may pick another axis normal to both).
+  for (const Vec3& f : {Vec3(0.3, -0.2, -9.7), Vec3(0, 0, -kStandardGravity), Vec3(4, 5, 6),
+                        Vec3(0, 0, kStandardGravity), Vec3(1e-7, 0, kStandardGravity)}) {
+    const Quat q = attitude_from_accel(f);
+    INFO("f = " << f.transpose());
+    CHECK(std::abs(q.norm() - 1.0) < 1e-15);
+    CHECK(q.w() >= 0.0);
+    CHECK(angle_between(body_to_earth(q) * (-f), Vec3::UnitZ()) < 1e-6);
+    const Quat eigen = Quat::FromTwoVectors(Vec3(-f.normalized()), Vec3::UnitZ());
+    if (f.z() < 0) CHECK(q.coeffs() == canonical(eigen).coeffs());  // the same digits
+  }
+}
