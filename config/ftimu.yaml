@@ -72,6 +72,16 @@ filter:
                               # this, at any rate.
     max_step_rejects: 2       # samples, [0, 100]: gyro steps refused in a row before the new level
                               # is taken (a step that stays is the fault monitor's to judge).
+    spike_angle: 0.0035       # rad, > 0: a gyro change that would turn the attitude by more than
+                              # this in its sample period is held back one sample, and dropped if
+                              # the next sample takes it back (0.2 deg).
+    spike_sigmas: 6.0         # 1, > 0: and is more than this many times the IMU's own learned
+                              # sample-to-sample change (vibration).
+    spike_learn_time: 2.0     # s, > 0: time constant over which the sample-to-sample change is
+                              # learned.
+    spike_max_samples: 2      # samples, [1, 4]: longest run of such samples held; not back after
+                              # it, they are taken as they read (the fault monitor judges a change
+                              # that stays).
 
 # Time pairing of the IMUs' frames (struct PairingConfig): frames closer than the tolerance form one
 # set; a set waits at most max_wait for a late IMU. Both in sample periods, so they hold at any IMU

@@ -7,10 +7,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <sstream>
+#include <vector>
 
 #include "daemon_harness.hpp"
 
@@ -240,4 +243,59 @@ TEST_CASE("daemon e2e: one in-range gyro spike is refused at ingress, not publis
           "[daemon_e2e]") {
   // Before: 30 rad/s for one frame moved the published pitch by 4°, silently, for good.
   one_bad_sample("gyro", 30.0, "gyro step faster than a vehicle turns");
+}
+
+namespace {
+
+// The published attitude of each emulator step (the datagram whose sample is that step's).
+std::map<std::int64_t, std::array<double, 4>> attitude_by_step(const DaemonHarness& h,
+                                                               const std::vector<Received>& rx) {
+  std::map<std::int64_t, std::array<double, 4>> q;
+  for (const Received& r : rx)
+    if (r.d.status != Datagram::SystemStatus::no_valid_output) q[h.step_of(r.d)] = r.d.q;
+  return q;
+}
+
+double angle_deg(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  const double dot = std::abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+  return 2.0 * std::acos(std::min(1.0, dot)) * 180.0 / 3.141592653589793;
+}
+
+}  // namespace
+
+TEST_CASE("daemon e2e: a gyro spike below the step bound leaves the published attitude",
+          "[daemon_e2e]") {
+  // One frame of IMU 2 with y gyro + 5 rad/s at t = 2 s: in range, and below the ingress
+  // step bound (10 rad/s per sample). Before the spike guard it turned IMU 2's filter by
+  // 1.4° and the blended output by 0.7°, which the accelerometer took back over seconds.
+  // The same flight without the spike is the reference, step by step.
+  DaemonHarness clean(VoteMode::kDuplex, ImuProtocol::kMavlink, flight(4.0));
+  clean.run(1.0);
+  sim::Scenario s = flight(4.0);
+  s.faults.push_back(
+      sim::parse_fault("imu=2,sensor=gyro,axis=y,type=bias,t=2,t_end=2.004,value=5"));
+  DaemonHarness spiked(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
+  spiked.run(1.0);
+  const auto ref = attitude_by_step(clean, clean.received());
+  const std::vector<Received> rx = spiked.received();
+  INFO(spiked.daemon().stats_line() << "\n" << spiked.log_text());
+  std::vector<double> moved;
+  bool faulty = false, gyro_alert = false;
+  for (const Received& r : rx) {
+    const std::int64_t k = spiked.step_of(r.d);
+    if (k < 300 || k > 780) continue;
+    faulty = faulty || r.d.faulty_mask != 0;
+    gyro_alert = gyro_alert || r.d.gyro_state != Datagram::AutomatonState::normal;
+    const auto it = ref.find(k);
+    if (k >= 400 && it != ref.end() && r.d.status != Datagram::SystemStatus::no_valid_output)
+      moved.push_back(angle_deg(it->second, r.d.q));
+  }
+  REQUIRE(moved.size() > 300);
+  std::sort(moved.begin(), moved.end());
+  // A set that one daemon voted from both frames and the other from one (a frame late on a
+  // loaded machine) differs by the two filters' difference: the percentile, not the largest.
+  CHECK(moved[moved.size() * 95 / 100] < 0.2);
+  CHECK(moved[moved.size() / 2] < 0.05);
+  CHECK_FALSE(faulty);
+  CHECK_FALSE(gyro_alert);  // the monitor saw the reading used in its place
 }

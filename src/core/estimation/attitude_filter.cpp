@@ -76,6 +76,7 @@ bool AttitudeFilter::set_state(const State& s) {
   st_ = s;
   pending_ = 0;
   rest_pending_ = false;
+  held_count_ = 0;  // a hold belongs to the state it was taken from
   set_mag_reference(st_.mag_reference.view());
   // The estimate as the filter the state was taken from published it: its a-posteriori
   // fields follow from the state, the innovation figures are recorded in it. (A state
@@ -101,6 +102,7 @@ void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   st_.ukf.reset(x, P);
   st_.rest.reset();
   rest_pending_ = false;
+  held_count_ = 0;
   est_ = AttitudeEstimate{};
   est_.initialized = st_.initialized = true;
   est_.t_ns = t_ns;
@@ -431,12 +433,88 @@ void AttitudeFilter::finish() {
   copy_published(est_, st_.published);
 }
 
-const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s) {
+void AttitudeFilter::step_once(const ImuSample& s) {
   if (predict(s)) {
     innovation(s);
     update();
   }
+}
+
+const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s, bool guard) {
+  bool spike = false;
+  if (!guard) {  // a level the caller knows is real: whatever is held was real too
+    if (held_count_ > 0 && continues(s)) replay_held(nullptr);
+    step_once(s);
+    est_.gyro_held = est_.gyro_spike = false;
+    return est_;
+  }
+  if (held_count_ > 0 && continues(s)) {
+    // Over the held samples the filter stepped with the level from before them.
+    const Vec3 level = before_hold_.last_gyro.view();
+    const double dt = ns_to_seconds(s.t_ns - st_.last_t_ns);
+    const double threshold = spike_threshold(config_.ingress, st_.spike, dt);
+    const bool gap = dt > config_.max_sample_gap;
+    if (!gap && gyro_change(s.gyro, level) <= threshold) {
+      // Back at the level: the held samples were spikes, out for good.
+      spike = true;
+      const int n = held_count_;
+      replay_held(&s.gyro);  // restores the state from before them: count after
+      st_.events.gyro_spikes += static_cast<std::uint32_t>(n);
+    } else if (gap || held_count_ == config_.ingress.spike_max_samples) {
+      replay_held(nullptr);  // not back within the run the guard holds: it was real
+    } else {
+      hold_in_place(s);  // not back yet: one more sample decides
+      est_.gyro_held = true;
+      est_.gyro_spike = false;
+      return est_;
+    }
+  }
+  const bool held = held_count_ == 0 && hold(s);
+  if (!held) step_once(s);
+  est_.gyro_held = held;
+  est_.gyro_spike = spike;
   return est_;
 }
 
+bool AttitudeFilter::continues(const ImuSample& s) const {
+  return st_.initialized && s.gyro.allFinite() && s.t_ns > st_.last_t_ns;
+}
+
+bool AttitudeFilter::hold(const ImuSample& s) {
+  if (!continues(s)) return false;
+  const double dt = ns_to_seconds(s.t_ns - st_.last_t_ns);
+  if (dt > config_.max_sample_gap) return false;  // predict() re-initialises
+  const double change = gyro_change(s.gyro, st_.last_gyro.view());
+  const double threshold = spike_threshold(config_.ingress, st_.spike, dt);
+  learn_change(config_.ingress, st_.spike, change, threshold, dt);
+  if (change <= threshold) return false;
+  before_hold_ = st_;
+  hold_in_place(s);
+  return true;
+}
+
+void AttitudeFilter::hold_in_place(const ImuSample& s) {
+  held_[static_cast<std::size_t>(held_count_++)] = s;
+  ImuSample in_its_place = s;
+  in_its_place.gyro = before_hold_.last_gyro.view();
+  step_once(in_its_place);
+}
+
+void AttitudeFilter::replay_held(const Vec3* back_at) {
+  st_ = before_hold_;  // valid: it is the state this filter had
+  pending_ = 0;
+  rest_pending_ = false;
+  est_.at_rest = st_.at_rest;
+  set_mag_reference(st_.mag_reference.view());  // the held steps may have learned M_E
+  const Vec3 level = st_.last_gyro.view();
+  const int n = held_count_;
+  held_count_ = 0;
+  for (int i = 0; i < n; ++i) {
+    ImuSample h = held_[static_cast<std::size_t>(i)];
+    // Spikes: the gyro of each held sample is the line from the level to the sample that
+    // came back, the best guess at what it read under the spike; otherwise as it read.
+    if (back_at) h.gyro = level + (*back_at - level) * (static_cast<double>(i + 1) / (n + 1));
+    step_once(h);
+  }
+}
 }  // namespace ftimu

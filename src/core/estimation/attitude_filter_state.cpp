@@ -52,6 +52,9 @@ bool is_valid(const AttitudeFilterState& s) {
   if (!s.mag_reference.all_finite() || (s.mag_learned && !(s.mag_reference.view().norm() > 0.0)))
     return false;
   if (!(s.mag_disturbed_s >= 0.0) || !std::isfinite(s.mag_disturbed_s)) return false;
+  if (!(s.spike.mean_change >= 0.0) || !std::isfinite(s.spike.mean_change) ||
+      !(s.spike.learned_s >= 0.0) || !std::isfinite(s.spike.learned_s))
+    return false;
   return s.rest.valid() && published(s.published);
 }
 

@@ -38,6 +38,7 @@
 // restored whole, so that a restarted daemon goes on where it stopped.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "ftimu/core/estimation/attitude_filter_coefficients.hpp"
@@ -72,6 +73,9 @@ struct AttitudeEstimate {
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
   bool at_rest = false;         // the last stillness window was still (rest_detector.hpp)
+  bool gyro_held = false;       // this sample's gyro is held back as a suspected spike: the
+                                // step used the last reading (spike_guard.hpp)
+  bool gyro_spike = false;      // the sample held back before this one was a spike: dropped
 
   // Roll, pitch, yaw of q, rad: on demand, since the step itself and the voter never
   // need them (three libm calls a step).
@@ -96,11 +100,13 @@ class AttitudeFilter {
   bool set_state(const State& s);
 
   // One sample: predict to its time with the gyro, then fuse accelerometer and
-  // magnetometer. Initialises on the first sample and after a long gap.
-  const AttitudeEstimate& step(const ImuSample& sample);
+  // magnetometer. Initialises on the first sample and after a long gap. A gyro change
+  // beyond the spike guard's threshold is held back (spike_guard.hpp) unless `guard`
+  // is false: the caller knows the new level is real (the ingress gate took a step).
+  const AttitudeEstimate& step(const ImuSample& sample, bool guard = true);
 
   // The same step in its three parts, for callers that inspect the innovation
-  // before it is applied: predict() → innovation() → update().
+  // before it is applied: predict() → innovation() → update(). Without the spike guard.
   // predict() returns false when the sample was consumed otherwise (first sample,
   // re-initialisation after a gap, or out of order): then skip the other two.
   bool predict(const ImuSample& sample);
@@ -119,7 +125,16 @@ class AttitudeFilter {
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
   void finish();  // fills the a-posteriori fields of est_ and records est_ in st_.published
-  void zero_rate_update();  // fuses rest_window_: true rate = 0
+  void zero_rate_update();             // fuses rest_window_: true rate = 0
+  void step_once(const ImuSample& s);  // predict → innovation → update
+  // The spike guard (spike_guard.hpp): whether `s` continues the stream (the guard
+  // judges it); whether it starts a hold; stepping a held sample with the level in its
+  // place; and ending a hold: back to the state from before it, then the held samples
+  // stepped again, on the line to `back_at` (spikes) or as they read (null).
+  bool continues(const ImuSample& s) const;
+  bool hold(const ImuSample& s);
+  void hold_in_place(const ImuSample& s);
+  void replay_held(const Vec3* back_at);
 
   // The steps of innovation(), in the order it runs them (attitude_filter.cpp).
   struct AccelInput {
@@ -158,6 +173,12 @@ class AttitudeFilter {
   int pending_ = 0;         // innovation pending: 0 none, 3 accelerometer, 4 + heading
   RestWindow rest_window_;  // the still window closed by predict()
   bool rest_pending_ = false;
+
+  // The spike guard's held samples and the state from before the first was stepped in
+  // its place (fixed size: no allocation on the step path).
+  int held_count_ = 0;
+  std::array<ImuSample, kMaxSpikeSamples> held_{};
+  State before_hold_;
 };
 
 }  // namespace ftimu

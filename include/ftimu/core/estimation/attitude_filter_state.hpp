@@ -14,6 +14,7 @@
 #include "ftimu/core/estimation/attitude_model.hpp"
 #include "ftimu/core/estimation/plain_matrix.hpp"
 #include "ftimu/core/estimation/rest_detector.hpp"
+#include "ftimu/core/estimation/spike_guard.hpp"
 #include "ftimu/core/estimation/ukf.hpp"
 
 namespace ftimu {
@@ -37,6 +38,7 @@ struct AttitudeFilterEvents {
   std::uint32_t mag_relearned = 0;
   std::uint32_t accel_gated = 0;   // accelerometer innovations beyond the gate
   std::uint32_t rest_updates = 0;  // zero-rate updates of the gyro bias (still windows)
+  std::uint32_t gyro_spikes = 0;   // gyro samples the spike guard dropped (spike_guard.hpp)
 };
 
 // What AttitudeFilter::counters() reports: its counts and the UKF's rescues.
@@ -62,6 +64,8 @@ struct AttitudeFilterState {
 
   bool at_rest = false;  // the last closed stillness window was still
   RestDetector rest;     // the open window
+
+  SpikeGuardState spike;  // what the spike guard has learned
 
   AttitudeFilterEvents events;
 

@@ -49,7 +49,19 @@ namespace ftimu {
     "the gyro's change per sample is refused only beyond this, at any rate", 10.0)                 \
   X(int, max_step_rejects, "samples", in_closed(0, 100), kLive,                                    \
     "gyro steps refused in a row before the new level is taken (a step that stays is the "         \
-    "fault monitor's to judge)", 2)
+    "fault monitor's to judge)", 2)                                                                \
+  /* Below the step bound, the filter's spike guard (spike_guard.hpp). */                          \
+  X(double, spike_angle, "rad", kPositive, kLive,                                                  \
+    "a gyro change that would turn the attitude by more than this in its sample period is held "   \
+    "back one sample, and dropped if the next sample takes it back (0.2 deg)", 0.0035)             \
+  X(double, spike_sigmas, "1", kPositive, kLive,                                                   \
+    "and is more than this many times the IMU's own learned sample-to-sample change "              \
+    "(vibration)", 6.0)                                                                            \
+  X(double, spike_learn_time, "s", kPositive, kLive,                                               \
+    "time constant over which the sample-to-sample change is learned", 2.0)                        \
+  X(int, spike_max_samples, "samples", in_closed(1, 4), kLive,                                     \
+    "longest run of such samples held; not back after it, they are taken as they read (the "     \
+    "fault monitor judges a change that stays)", 2)
 // clang-format on
 
 struct IngressConfig {

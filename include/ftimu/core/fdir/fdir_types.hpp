@@ -35,7 +35,12 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
   ImuSample s = sample;
   if (gate.check(s) != SampleVerdict::kAccepted) return false;
   frame.sample = s;
-  frame.estimate = filter.step(s);
+  // A step the gate took after refusing it is real to the gate: not the guard's to hold.
+  frame.estimate = filter.step(s, !gate.took_step());
+  // A gyro sample the spike guard holds back is not shown to the fault monitor either:
+  // the frame carries the reading the filter used in its place (spike_guard.hpp). One
+  // sample that the next takes back must not switch the output.
+  if (frame.estimate.gyro_held) frame.sample.gyro = frame.estimate.rate + frame.estimate.bias;
   frame.filter_resets = filter.counters().initialisations;
   frame.gyro_step = gate.took_step();
   return true;
