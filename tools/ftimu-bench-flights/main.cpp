@@ -17,7 +17,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <thread>
@@ -33,7 +32,6 @@
 #include "ftimu/sim/fault.hpp"
 
 using namespace ftimu;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -73,28 +71,6 @@ struct Job {
 
 using Flight = io::RecordedFlight;
 using Outcome = io::SetOutcome;
-
-// A flight whose logs break the CSV contract is left out, and named in the report.
-std::vector<Flight> load_flights(const std::string& root, std::vector<std::string>& skipped) {
-  if (!fs::is_directory(root)) throw std::runtime_error(root + ": not a directory");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_directory() && fs::exists(e.path() / "imu1.csv.gz") &&
-        fs::exists(e.path() / "imu2.csv.gz"))
-      dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw std::runtime_error(root + ": no flight folder with imu1..imuN.csv.gz");
-  std::vector<Flight> flights;
-  for (const auto& d : dirs) {
-    try {
-      flights.push_back(io::load_recorded_flight(
-          d.string(), fs::relative(d, d.parent_path().parent_path()).string()));
-    } catch (const io::InputError& e) {
-      skipped.push_back(e.what());
-    }
-  }
-  return flights;
-}
 
 // One set of IMUs of one flight, with the job's fault (if any) from fault_at of the
 // flight on; `trace` prints the transitions and, around the fault, the statistics.
@@ -187,7 +163,7 @@ int body(cli::Args& args) {
   }
   const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
   std::vector<std::string> skipped;
-  const std::vector<Flight> flights = load_flights(data, skipped);
+  const std::vector<Flight> flights = io::load_recorded_flights(data, skipped);
 
   if (!trace.empty()) {
     // One run, its transitions and (around the fault) its statistics on stderr.

@@ -21,7 +21,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -35,7 +34,6 @@
 #include "ftimu/sim/fault.hpp"
 
 using namespace ftimu;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -73,21 +71,6 @@ struct Result {
   bool healthy_isolated = false;
   std::uint64_t dropped = 0;  // gyro samples the spiking IMU's guard dropped
 };
-
-std::vector<io::RecordedFlight> load_flights(const std::string& root) {
-  if (!fs::is_directory(root)) throw std::runtime_error(root + ": not a directory");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_directory() && fs::exists(e.path() / "imu1.csv.gz") &&
-        fs::exists(e.path() / "imu2.csv.gz"))
-      dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw std::runtime_error(root + ": no flight folder with imu1..imuN.csv.gz");
-  std::vector<io::RecordedFlight> flights;
-  for (const auto& d : dirs)
-    flights.push_back(io::load_recorded_flight(d.string(), fs::relative(d, root).string()));
-  return flights;
-}
 
 std::vector<double> parse_list(const std::string& text) {
   std::vector<double> v;
@@ -236,7 +219,10 @@ int body(cli::Args& args) {
       args.unknown();
   }
   const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
-  const std::vector<io::RecordedFlight> flights = load_flights(data);
+  std::vector<std::string> skipped;
+  const std::vector<io::RecordedFlight> flights = io::load_recorded_flights(data, skipped);
+  for (const std::string& e : skipped)
+    std::fprintf(stderr, "ftimu-bench-spikes: skipped %s\n", e.c_str());
 
   // Healthy references first (one per set and guard), then the spiked runs against them.
   std::vector<Job> refs, jobs;

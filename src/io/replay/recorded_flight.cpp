@@ -47,6 +47,29 @@ std::vector<std::vector<int>> imu_sets(int imus, int size) {
 
 // As ftimu-replay: the logs share their rows' times, so each IMU's row at the next
 // time steps its filter, then the pairer releases what it can.
+std::vector<RecordedFlight> load_recorded_flights(const std::string& root,
+                                                  std::vector<std::string>& skipped) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(root)) throw InputError(root, 0, "not a directory");
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_directory() && fs::exists(e.path() / "imu1.csv.gz") &&
+        fs::exists(e.path() / "imu2.csv.gz"))
+      dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  if (dirs.empty()) throw InputError(root, 0, "no flight folder with imu1..imuN.csv.gz");
+  std::vector<RecordedFlight> flights;
+  for (const auto& d : dirs) {
+    try {
+      flights.push_back(load_recorded_flight(
+          d.string(), fs::relative(d, d.parent_path().parent_path()).string()));
+    } catch (const InputError& e) {
+      skipped.push_back(e.what());
+    }
+  }
+  return flights;
+}
+
 SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const Config& config) {
   const int n = static_cast<int>(run.members.size());
   std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));

@@ -28,6 +28,13 @@ struct RecordedFlight {
 // Reads `dir`/imu1.csv.gz, imu2.csv.gz, ... (at least two); throws InputError.
 RecordedFlight load_recorded_flight(const std::string& dir, const std::string& name);
 
+// Every folder under `root` (recursively, in name order) that holds imu1.csv.gz and
+// imu2.csv.gz, each named by its last two path components ("horizontal/path_1").
+// A folder whose logs break the CSV contract is left out and its error appended to
+// `skipped`; throws InputError when `root` is not a folder or holds no flight.
+std::vector<RecordedFlight> load_recorded_flights(const std::string& root,
+                                                  std::vector<std::string>& skipped);
+
 // What one set of IMUs did over the flight. Times in s after `t_fault`.
 struct SetOutcome {
   int false_faults = 0;      // transitions into Fault naming a healthy IMU
