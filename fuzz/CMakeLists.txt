@@ -20,8 +20,9 @@ file(GLOB_RECURSE config_sources ${src}/core/*config.cpp)
 ftimu_fuzz_lib(ftimu_fuzz_config ${src}/io/formats/config_loader.cpp ${src}/io/formats/yaml_config.cpp
                ${src}/core/config/setting_checks.cpp ${config_sources})
 target_link_libraries(ftimu_fuzz_config PUBLIC yaml-cpp)
+# profile.cpp builds attitudes from Euler angles (core/estimation/rotation.cpp).
 ftimu_fuzz_lib(ftimu_fuzz_scenario ${src}/io/sim/sim_scenario.cpp ${src}/sim/scenario.cpp
-               ${src}/sim/fault.cpp ${src}/sim/profile.cpp)
+               ${src}/sim/fault.cpp ${src}/sim/profile.cpp ${src}/core/estimation/rotation.cpp)
 target_link_libraries(ftimu_fuzz_scenario PUBLIC yaml-cpp)
 # csv.cpp writes through output_target (where an output goes) and tmp_cleanup.
 ftimu_fuzz_lib(ftimu_fuzz_csv ${src}/io/formats/csv.cpp ${src}/io/formats/output_target.cpp
