@@ -1,7 +1,6 @@
 #include "ftimu/core/estimation/spike_guard.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 namespace ftimu {
 
@@ -13,11 +12,11 @@ double spike_threshold(const IngressConfig& c, const SpikeGuardState& s, double 
 
 void learn_change(const IngressConfig& c, SpikeGuardState& s, double change, double threshold,
                   double dt) {
-  // The weight of this sample: its share of the time learned so far while that is short
-  // of the time constant (the running mean), then a first-order low-pass over time, not
-  // samples, so the memory is the same at any rate.
+  // The weight of this sample: its share of the time learned so far, which grows to the
+  // time constant and stays there: the running mean of the first spike_learn_time, then
+  // a first-order low-pass over time (not samples), so the memory is the same at any rate.
   s.learned_s = std::min(s.learned_s + dt, c.spike_learn_time);
-  const double a = std::max(dt / s.learned_s, -std::expm1(-dt / c.spike_learn_time));
+  const double a = std::min(dt / s.learned_s, 1.0);
   s.mean_change += a * (std::min(change, threshold) - s.mean_change);
 }
 
