@@ -160,3 +160,25 @@ TEST_CASE("spike guard: what it learned is part of the saved state", "[spike_gua
   bad.spike.mean_change = std::nan("");
   CHECK_FALSE(is_valid(bad));
 }
+
+TEST_CASE("spike guard: a reload that shortens the run ends a longer hold at once",
+          "[spike_guard]") {
+  // Held two samples with spike_max_samples 4, then reloaded to 1: the next sample that
+  // is not back ends the hold (taken as read), and the filter is the unguarded one.
+  FilterConfig c;
+  c.ingress.spike_max_samples = 4;
+  AttitudeFilter guarded(c), plain(unguarded());
+  StaticImu imu;
+  for (int k = 0; k < 1100; ++k) {
+    ImuSample s = imu.sample(k);
+    if (k >= 1000) s.gyro.z() += 2.0;
+    if (k == 1002) {
+      c.ingress.spike_max_samples = 1;
+      guarded.set_config(c);
+    }
+    guarded.step(s);
+    plain.step(s);
+  }
+  CHECK(guarded.counters().gyro_spikes == 0);
+  CHECK(guarded.estimate().q.coeffs() == plain.estimate().q.coeffs());
+}

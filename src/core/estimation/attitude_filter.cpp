@@ -460,8 +460,10 @@ const AttitudeEstimate& AttitudeFilter::step(const ImuSample& s, bool guard) {
       const int n = held_count_;
       replay_held(&s.gyro);  // restores the state from before them: count after
       st_.events.gyro_spikes += static_cast<std::uint32_t>(n);
-    } else if (gap || held_count_ == config_.ingress.spike_max_samples) {
-      replay_held(nullptr);  // not back within the run the guard holds: it was real
+    } else if (gap || held_count_ >= config_.ingress.spike_max_samples) {
+      // Not back within the run the guard holds: it was real. (≥: a reload may have
+      // shortened the run below what is held.)
+      replay_held(nullptr);
     } else {
       hold_in_place(s);  // not back yet: one more sample decides
       est_.gyro_held = true;
