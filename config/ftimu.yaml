@@ -195,6 +195,15 @@ fdir:
     slow_time_constant: 0.25  # s, > 0: eqs. 24-35 also judge the differences and residuals
                               # low-passed with this time constant, each against the spread of that
                               # low-pass (a bias hidden in vibration shows in its mean).
+  # The IMUs' positions relative to each other, learned in flight (docs/FDIR.md).
+  lever_arm:
+    time_constant: 30.0       # s, >= 0: memory of the learned positions of the IMUs relative to
+                              # each other, whose rotation terms are removed from every
+                              # accelerometer before it is compared (0: not compensated).
+    rate_time_constant: 0.02  # s, > 0: low-pass of the body rate before it is differentiated into
+                              # the angular acceleration.
+    max_offset: 0.5           # m, > 0: prior sigma and bound of a learned position (an IMU farther
+                              # from the others than this is not on one rigid body).
   # The link automaton of each IMU: missing and stalled samples.
   link:
     timeout: 0.05             # s, > 0, <= daemon.link_timeout: no sample this long: fault of that

@@ -4,6 +4,8 @@
 // right IMU, and fault-free flights must raise no alarm.
 #include <catch2/catch.hpp>
 
+#include <array>
+
 #include "ftimu/core/config/config.hpp"
 #include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/fdir/voter.hpp"
@@ -19,14 +21,26 @@ struct Outcome {
   bool alarm = false;  // anything declared, or Undecidable
 };
 
-Outcome fly(std::uint64_t seed, const std::string& fault, double duration) {
+// Options beyond the paper's flight: another profile, units off the centre of mass,
+// another configuration.
+struct Variant {
+  sim::ProfileKind profile = sim::ProfileKind::paper;
+  std::array<Vec3, 2> position{Vec3::Zero(), Vec3::Zero()};
+  Config config;
+};
+
+Outcome fly(std::uint64_t seed, const std::string& fault, double duration,
+            const Variant& variant = {}) {
   sim::Scenario s;
   s.seed = seed;
   s.imus = 2;
   s.duration = duration;
+  s.profile.kind = variant.profile;
+  s.layout.position[0] = variant.position[0];
+  s.layout.position[1] = variant.position[1];
   if (!fault.empty()) s.faults.push_back(sim::parse_fault(fault));
   sim::Flight flight(s);
-  const Config config;
+  const Config& config = variant.config;
   AttitudeFilter f0(config.filter), f1(config.filter);
   AttitudeFilter* filters[2] = {&f0, &f1};
   SampleGate gates[2];
@@ -89,4 +103,26 @@ TEST_CASE("fdir regression: fault-free flights raise no alarm", "[fdir_regressio
     INFO(seed);
     CHECK_FALSE(fly(seed, "", 20.0).alarm);
   }
+}
+
+TEST_CASE("fdir regression: IMUs at different points of a manoeuvring airframe raise no alarm",
+          "[fdir_regression]") {
+  // Two units 0.2 m apart (lever arm): in the aggressive profile's manoeuvres their
+  // accelerometers part by the rotation's terms. Learned and removed (fdir.lever_arm),
+  // no alarm; with the compensation off the same flights alarm.
+  Variant v;
+  v.profile = sim::ProfileKind::aggressive;
+  v.position = {Vec3(0.06, -0.08, 0.02), Vec3(-0.05, 0.09, -0.03)};
+  Variant off = v;
+  off.config.fdir.lever_arm.time_constant = 0.0;
+  int alarms = 0, alarms_off = 0;
+  for (std::uint64_t seed : {921u, 922u, 923u, 924u}) {
+    INFO(seed);
+    const bool with = fly(seed, "", 60.0, v).alarm;
+    CHECK_FALSE(with);
+    alarms += with;
+    alarms_off += fly(seed, "", 60.0, off).alarm;
+  }
+  CHECK(alarms == 0);
+  CHECK(alarms_off >= 1);
 }

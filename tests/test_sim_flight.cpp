@@ -277,3 +277,35 @@ TEST_CASE("sim flight: an invalid scenario is refused with every problem named",
     CHECK(msg.find("rate") != std::string::npos);
   }
 }
+
+TEST_CASE("sim flight: a unit off the centre of mass reads the rotation's terms (layout)",
+          "[sim][flight]") {
+  // Two error-free units, the second 0.2 m forward and 0.1 m right: in a steady turn
+  // (ω̇ = 0) they differ by the centripetal term ω × (ω × r) alone.
+  Scenario s = quiet_scenario();
+  s.imus = 2;
+  s.vibration.accel_1p = s.vibration.accel_2p = Vec3::Zero();
+  s.vibration.gyro_1p = s.vibration.gyro_2p = Vec3::Zero();
+  ImuParams& p = s.imu;
+  p.accel_noise_density = p.accel_bias_sigma = p.accel_bias_walk = 0.0;
+  p.accel_scale_sigma = p.accel_cross_sigma = p.mounting_sigma = 0.0;
+  p.accel_lsb = 0.0;
+  s.layout.position[1] = Vec3(0.2, 0.1, 0.0);
+  s.profile.kind = ProfileKind::setpoints;
+  s.profile.setpoints = {{0.0, 0.0, 0.0, 0.0, {}, {}, {}},
+                         {2.0, 30.0, 0.0, 90.0, {}, {}, 90.0},
+                         {200.0, 30.0, 0.0, 90.0 + 198.0 * 90.0, {}, {}, 90.0}};
+  s.duration = 20.0;
+  Flight flight(s);
+  FlightStep step;
+  while (flight.next(step)) {
+  }
+  REQUIRE(step.imu[0].has_value());
+  REQUIRE(step.imu[1].has_value());
+  const Vec3 w = step.truth.rates, r = s.layout.position[1];
+  const Vec3 expected = w.cross(w.cross(r));
+  const Vec3 got = step.imu[1]->accel - step.imu[0]->accel;
+  INFO("difference " << got.transpose() << ", centripetal " << expected.transpose());
+  CHECK(expected.norm() > 0.3);
+  CHECK((got - expected).norm() < 1e-6);
+}

@@ -57,6 +57,9 @@ void Flight::build() {
     faults_.emplace_back(s.faults, u, s.seed, s.earth.gravity, s.earth.field, s.rate,
                          m.accel_sigma(), m.gyro_sigma(), m.mag_sigma());
   }
+  has_lever_arm_ = false;
+  for (int u = 0; u < s.imus; ++u)
+    has_lever_arm_ = has_lever_arm_ || !s.layout.position[static_cast<std::size_t>(u)].isZero();
   state_ = VehicleState{};
   rotor_phase_ = 0.0;
   last_rotor_hz_ = 0.0;
@@ -110,13 +113,24 @@ bool Flight::next(FlightStep& out) {
   in.current = std::pow(std::max(f.thrust, 0.0) / g, 1.5);
   const VibrationState vib{rotor_phase_, rotor_hz, f.thrust / g};
 
+  // The angular acceleration for the lever arms: the profile is analytic, so a central
+  // difference over 0.1 ms is exact to round-off at any sample rate.
+  Vec3 rate_dot = Vec3::Zero();
+  if (has_lever_arm_) {
+    constexpr double h = 1e-4;
+    rate_dot = (profile_.evaluate(t + h).rates - profile_.evaluate(std::max(t - h, 0.0)).rates) /
+               (t + h - std::max(t - h, 0.0));
+  }
   for (std::size_t u = 0; u < out.imu.size(); ++u) {
     if (u >= imus_.size()) {
       out.imu[u].reset();
       continue;
     }
     ImuSample s;
-    imus_[u].sample(in, vib, s);
+    SensorTruth at_unit = in;
+    const Vec3& r = scenario_.layout.position[u];
+    at_unit.specific_force += rate_dot.cross(r) + a.rates.cross(a.rates.cross(r));
+    imus_[u].sample(at_unit, vib, s);
     if (faults_[u].apply(s)) {
       out.imu[u] = s;
     } else {

@@ -37,6 +37,12 @@ std::vector<ParamField> vibration_fields(VibrationParams& p) {
           {"gyro_2p", p.gyro_2p.data(), 3, 0.0, 5.0, "rad/s"}};
 }
 
+std::vector<ParamField> layout_fields(LayoutParams& p) {
+  return {{"imu1", p.position[0].data(), 3, -2.0, 2.0, "m"},
+          {"imu2", p.position[1].data(), 3, -2.0, 2.0, "m"},
+          {"imu3", p.position[2].data(), 3, -2.0, 2.0, "m"}};
+}
+
 std::vector<ParamField> imu_fields(ImuParams& p) {
   return {{"accel_noise_density", &p.accel_noise_density, 1, 0.0, 1.0, "m/s²/√Hz"},
           {"accel_bias_sigma", &p.accel_bias_sigma, 1, 0.0, 10.0, "m/s²"},
@@ -140,6 +146,7 @@ std::vector<ScenarioIssue> validate(const Scenario& in) {
   check_fields("vehicle", vehicle_fields(s.vehicle), out);
   check_fields("vibration", vibration_fields(s.vibration), out);
   check_fields("imu", imu_fields(s.imu), out);
+  check_fields("layout", layout_fields(s.layout), out);
   for (std::size_t i = 0; i < s.faults.size(); ++i) {
     for (const FieldIssue& e : validate_fault(s.faults[i], s.imus)) {
       out.push_back({"faults[" + std::to_string(i) + "]." + e.key, e.message});

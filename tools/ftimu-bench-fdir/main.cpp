@@ -30,6 +30,7 @@
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
 #include "ftimu/sim/recorded_unit.hpp"
+#include "ftimu/sim/rng.hpp"
 #include "pipeline.hpp"
 
 using namespace ftimu;
@@ -140,6 +141,21 @@ sim::Scenario scenario(sim::ProfileKind kind, std::uint64_t seed) {
   s.rate = 200.0;
   s.profile.kind = kind;
   return sim::resolve(s);
+}
+
+// The widened fault-free flights (aggressive and hover profiles): each unit placed at its
+// own point of the airframe, uniform within ±kLayoutSpread per axis from the centre of
+// mass (the ANSFL Phantom's DOTs sit 0.10 m apart, a flight controller's IMUs
+// centimetres; sim layout, docs/SIMULATOR.md). The paper profile's flights keep every
+// unit at the centre: they are the references of the fault rows, as the paper flew.
+constexpr double kLayoutSpread = 0.12;  // m
+constexpr std::uint64_t kStreamLayout = 0x300;
+void draw_layout(sim::Scenario& s) {
+  sim::Rng rng(sim::mix_seed(s.seed, kStreamLayout));
+  for (int u = 0; u < s.imus; ++u)
+    for (int a = 0; a < 3; ++a)
+      s.layout.position[static_cast<std::size_t>(u)][a] =
+          rng.uniform(-kLayoutSpread, kLayoutSpread);
 }
 
 // Fault times spread over the paper profile's 40 s in the air, manoeuvres (5-11, 15-21,
@@ -353,6 +369,7 @@ int run(ftimu::cli::Args& args) {
         spec.scenario =
             scenario(profiles[p], (p == 0 ? seed0 : seed0 + 100000u * static_cast<unsigned>(p)) +
                                       static_cast<std::uint64_t>(k));
+        if (p > 0) draw_layout(spec.scenario);
         clean_res[static_cast<std::size_t>(k)][static_cast<std::size_t>(p)] = bench::run_flight(
             spec, config, nullptr,
             p == 0 && k < n_ref ? &refs[static_cast<std::size_t>(k)] : nullptr, nullptr);
@@ -567,7 +584,9 @@ int run(ftimu::cli::Args& args) {
       "false alarms: flights with any IMU declared faulty or any automaton Undecidable. alerts: "
       "Normal → Alert "
       "transitions (no output change beyond the Alert policy). Error: angle of the voted attitude "
-      "to truth after 2 s.\n\n"
+      "to truth after 2 s. The aggressive and hover flights place each unit at its own point of "
+      "the airframe (lever arm, within ±0.12 m per axis of the centre of mass); the paper "
+      "flights keep them at the centre.\n\n"
       "| profile | flights | mode | false alarms | alerts | RMS error [rad] | max error [rad] |\n| "
       "--- | --- | --- | --- | --- | --- | --- |\n");
   int total_fa = 0;

@@ -39,6 +39,7 @@ constexpr const char* kUsage =
     "usage: ftimu-bench-flights [--data DIR] [--config FILE] [--report FILE]\n"
     "                           [--threads N] [--fault-at FRACTION] [--limit S]\n"
     "                           [--trace FLIGHT:SET[:FAULT:MEMBER:AXIS]]\n"
+    "                           [--trace-window FROM:TO]\n"
     "Replays every duplex pair and triplex-ukf set of the multi-IMU flights under DIR\n"
     "(default: the data folder's ansfl-mimu/), healthy and with one fault injected into\n"
     "one IMU's copy, and prints (or writes) the markdown tables of docs/FDIR.md.\n";
@@ -72,10 +73,16 @@ struct Job {
 using Flight = io::RecordedFlight;
 using Outcome = io::SetOutcome;
 
+// The window of the trace's statistics, s from the fault time (--trace-window).
+struct TraceWindow {
+  double from = -0.3, to = 2.0;
+};
+
 // One set of IMUs of one flight, with the job's fault (if any) from fault_at of the
-// flight on; `trace` prints the transitions and, around the fault, the statistics.
+// flight on; `trace` prints the transitions and, in `window`, the statistics, and at
+// the end the lever arms the monitor learned.
 Outcome run(const Flight& fl, const Job& job, const Config& config, double fault_at,
-            bool trace = false) {
+            bool trace = false, TraceWindow window = {}) {
   io::SetRun r;
   r.members = job.members;
   r.t_fault = fl.t0 + fault_at * (fl.t1 - fl.t0);
@@ -90,11 +97,15 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
     r.faults.push_back(spec);
   }
   double last_print = -1e9;
+  std::array<Vec3, kMaxImus> lever{};  // the learned positions at the end (trace)
   if (trace)
     r.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
                     const FaultTolerantVoter& voter) {
+      for (int m = 0; m < voter.imu_count(); ++m)
+        lever[static_cast<std::size_t>(m)] = voter.lever_arm(m);
       const double t = ns_to_seconds(v.t_ns) - r.t_fault;
-      if (voter.events().empty() && !(t > -0.3 && t < 2.0 && t - last_print >= 0.05)) return;
+      if (voter.events().empty() && !(t > window.from && t < window.to && t - last_print >= 0.05))
+        return;
       last_print = t;
       std::fprintf(stderr, "t %7.3f states %d%d%d%d faulty %d |", t, state_code(v.automata[0]),
                    state_code(v.automata[1]), state_code(v.automata[2]), state_code(v.automata[3]),
@@ -112,7 +123,12 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
                      static_cast<int>(e.from), static_cast<int>(e.to), e.imu);
       std::fprintf(stderr, "\n");
     };
-  return io::run_recorded_set(fl, r, config);
+  const Outcome o = io::run_recorded_set(fl, r, config);
+  if (trace)
+    for (std::size_t m = 0; m < job.members.size(); ++m)
+      std::fprintf(stderr, "lever arm of member %zu: %.3f %.3f %.3f m\n", m + 1, lever[m].x(),
+                   lever[m].y(), lever[m].z());
+  return o;
 }
 
 // The faulted runs of one row of a table, counted one way for every table.
@@ -142,6 +158,7 @@ int body(cli::Args& args) {
   std::string report;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double fault_at = 0.5, limit = 1.0;
+  TraceWindow window;
   std::string trace;  // FLIGHT:SET:FAULT:MEMBER:AXIS, e.g. horizontal/path_1:12:0:1:0
   while (args.next()) {
     if (args.is("--data"))
@@ -158,7 +175,13 @@ int body(cli::Args& args) {
       limit = args.number(0.01, 60.0);
     else if (args.is("--trace"))
       trace = args.value();
-    else
+    else if (args.is("--trace-window")) {
+      // s from the fault time (mid-flight when healthy): the statistics printed.
+      const std::string w = args.value();
+      if (std::sscanf(w.c_str(), "%lf:%lf", &window.from, &window.to) != 2 ||
+          !(window.from < window.to))
+        throw cli::UsageError("--trace-window takes FROM:TO in seconds, FROM < TO");
+    } else
       args.unknown();
   }
   const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
@@ -177,7 +200,8 @@ int body(cli::Args& args) {
       if (flights[static_cast<std::size_t>(fi)].name != name) continue;
       Job j{fi, {}, fault, member, axis};
       for (const char* c = set; *c; ++c) j.members.push_back(*c - '1');
-      const Outcome o = run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, true);
+      const Outcome o =
+          run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, true, window);
       std::printf("faults %d undecidable %d no_output %ld t_alert %.3f t_isolated %.3f wrong %d\n",
                   o.false_faults, o.undecidable, o.no_output, o.t_alert, o.t_isolated, o.wrong);
       return 0;

@@ -72,6 +72,7 @@ class Flight {
   VehicleState state_;
   double rotor_phase_ = 0.0;
   double last_rotor_hz_ = 0.0;
+  bool has_lever_arm_ = false;  // some unit off the centre of mass (layout)
   std::int64_t k_ = 0;
   std::int64_t count_ = 0;
 };

@@ -2,6 +2,7 @@
 // Scenario (seed included) the simulator produces the same samples bit for bit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,6 +16,15 @@ namespace ftimu::sim {
 
 inline constexpr int kMaxImus = 3;
 
+// Where each unit sits on the airframe (body axes, m, from the centre of mass): a unit
+// off the centre reads the rotation's terms ω̇ × r + ω × (ω × r) on top of the specific
+// force. On the ANSFL Phantom (four Xsens DOTs, ../shared/data/ansfl-mimu) two pairs
+// of units sit 0.10 m apart along y (lever_arm.hpp); on a flight controller with
+// several IMUs on one board they are centimetres apart. Default: all at the centre.
+struct LayoutParams {
+  std::array<Vec3, kMaxImus> position{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+};
+
 struct Scenario {
   std::uint64_t seed = 1;
   int imus = 2;            // 2 or 3 (1 allowed for tests of a single filter)
@@ -25,6 +35,7 @@ struct Scenario {
   VehicleParams vehicle;
   WindParams wind;
   VibrationParams vibration;
+  LayoutParams layout;
   ImuParams imu;  // the same part on every unit; the units differ by their draws
   std::vector<FaultSpec> faults;
 };
@@ -54,5 +65,6 @@ std::vector<ParamField> earth_fields(EarthParams& p);
 std::vector<ParamField> vehicle_fields(VehicleParams& p);
 std::vector<ParamField> vibration_fields(VibrationParams& p);
 std::vector<ParamField> imu_fields(ImuParams& p);
+std::vector<ParamField> layout_fields(LayoutParams& p);
 
 }  // namespace ftimu::sim

@@ -148,6 +148,46 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
   }
 }
 
+// The body rate the lever-arm terms use: the mean of the gyros the gyro automaton has
+// not isolated, of filters that run. A faulty gyro not yet isolated moves every IMU's
+// terms alike, so it parts no pair of accelerometers by more than the lever arm between
+// them times its error.
+void FaultTolerantVoter::update_body_rate(const AlignedFrames& frames) {
+  const ImuSet isolated = automata_[static_cast<std::size_t>(Sensor::kGyro)].faulty;
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (int i = 0; i < imu_count_; ++i) {
+    const ImuFrame* f = frames.frame[static_cast<std::size_t>(i)];
+    if (f == nullptr || !f->estimate.initialized || isolated.contains(i)) continue;
+    sum += f->sample.gyro;
+    ++n;
+  }
+  lever_.update_rate(n > 0 ? Vec3(sum / n) : sum, n > 0, t_ns_, config_.lever_arm);
+}
+
+// The positions are learned from the accelerometers the automaton compares, while it
+// is Normal and every pair of them agrees within the clear threshold δ_A2: a fault
+// that grows towards the alert threshold (a slow drift) is never learned as a lever
+// arm. Before the second rule a drift of 0.2 g/s on two IMUs of three, learned for
+// the 0.36 s before its alert, moved the healthy one's terms enough that the test in
+// Undecidable isolated it (1 double fault of 450).
+void FaultTolerantVoter::learn_lever_arms() {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(Sensor::kAccel)];
+  const ImuSet m = (usable_imus() & link_healthy_imus()) - a.faulty;
+  for (int i = 0; i < imu_count_; ++i)
+    if (!m.contains(i) || ch_[static_cast<std::size_t>(i)].filter_reset_now) lever_.forget(i);
+  if (a.state != MonitorState::kNormal) return;
+  for (int i = 0; i < imu_count_; ++i)
+    for (int j = i + 1; j < imu_count_; ++j)
+      if (m.contains(i) && m.contains(j) &&
+          pair_disagreement(Sensor::kAccel, i, j) > config_.accel.clear_threshold)
+        return;
+  std::array<Vec3, kMaxImus> accel{};
+  for (int i = 0; i < imu_count_; ++i)
+    accel[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.sample.accel;
+  lever_.learn(accel, m, config_.lever_arm);
+}
+
 bool FaultTolerantVoter::in_startup() const {
   return started_ns_ < 0 || t_ns_ - started_ns_ < seconds_to_ns(config_.startup_time);
 }
@@ -155,6 +195,7 @@ bool FaultTolerantVoter::in_startup() const {
 const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   event_count_ = 0;
   t_ns_ = frames.t_ns;
+  update_body_rate(frames);
   for (int i = 0; i < imu_count_; ++i)
     update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
   if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
@@ -170,6 +211,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
     }
     restart_offsets_on_motion();
     update_offsets();
+    learn_lever_arms();
     update_biases();
     learn_alignment();
   }

@@ -50,6 +50,7 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     c.align_valid = false;
   }
   const ImuSample& s = f->sample;
+  c.accel = config_.lever_arm.time_constant > 0.0 ? lever_.compensate(i, s.accel) : s.accel;
   const MagFdirConfig& M = config_.mag;
   const auto stuck = [&](Sensor z, const Vec3& reading) {
     detail::SensorTrack& k = c.track(z);
@@ -82,13 +83,12 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
 // the filter's prefiltered, de-weighted input (eq. 34) — at both time scales.
 void FaultTolerantVoter::update_accel_residuals(detail::ImuChannel& c,
                                                 const std::array<double, detail::kPaths>& gain) {
-  const ImuSample& s = c.frame.sample;
-  const Vec3 ra = s.accel - c.frame.estimate.accel_predicted;
+  const Vec3 ra = c.accel - c.frame.estimate.accel_predicted;
   for (int p = 0; p < detail::kPaths; ++p) {
     detail::ResidualPath& r = c.res[static_cast<std::size_t>(p)];
     const double g = gain[static_cast<std::size_t>(p)];
     r.accel = c.res_valid ? Vec3(r.accel + g * (ra - r.accel)) : ra;
-    r.raw = c.res_valid ? Vec3(r.raw + g * (s.accel - r.raw)) : s.accel;
+    r.raw = c.res_valid ? Vec3(r.raw + g * (c.accel - r.raw)) : c.accel;
     if (!c.res_valid) {
       r.accel_base = r.gyro_accel_base = r.accel;
       r.raw_base = r.raw;

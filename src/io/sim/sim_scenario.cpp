@@ -64,6 +64,8 @@ class Reader {
         read_fields(v, key, sim::vibration_fields(s_.vibration));
       } else if (key == "imu") {
         read_fields(v, key, sim::imu_fields(s_.imu));
+      } else if (key == "layout") {
+        read_fields(v, key, sim::layout_fields(s_.layout));
       } else if (key == "wind") {
         read_wind(v);
       } else if (key == "faults") {
@@ -71,7 +73,7 @@ class Reader {
       } else {
         unknown(kv.first, "",
                 "seed, imus, rate, duration, profile, earth, vehicle, wind, "
-                "vibration, imu, faults");
+                "vibration, imu, layout, faults");
       }
     }
   }
@@ -470,6 +472,7 @@ std::string sim_scenario_to_yaml(const sim::Scenario& in) {
     << num(s.wind.mean.z()) << "]  # m/s NED\n  gust: " << num(s.wind.gust) << "  # m/s rms\n";
   write_fields(o, "vibration", sim::vibration_fields(s.vibration));
   write_fields(o, "imu", sim::imu_fields(s.imu));
+  write_fields(o, "layout", sim::layout_fields(s.layout));
   if (s.faults.empty()) {
     o << "faults: []\n";
   } else {

@@ -52,6 +52,22 @@ namespace ftimu {
     "constant, each against the spread of that low-pass (a bias hidden in vibration shows "        \
     "in its mean)", 0.25)
 
+// The lever arm between the IMUs (lever_arm.hpp): their positions relative to each
+// other, learned in flight, move every accelerometer to one common point.
+#define FTIMU_LEVER_ARM_SETTINGS(X)                                                                \
+  X(double, time_constant, "s", kNonNegative, kLive,                                               \
+    "memory of the learned positions of the IMUs relative to each other, whose rotation "         \
+    "terms are removed from every accelerometer before it is compared (0: not compensated)",      \
+    30.0)                                                                                          \
+  /* At 0.02 s a 0.1 m lever arm's term falls from 0.9 to 0.4 m/s^2 (p99, 0.25 s low-pass)      \
+     on the ANSFL flights; 0.1 s leaves 0.6 (the compensation lags the manoeuvre). */             \
+  X(double, rate_time_constant, "s", kPositive, kLive,                                             \
+    "low-pass of the body rate before it is differentiated into the angular acceleration",        \
+    0.02)                                                                                          \
+  X(double, max_offset, "m", kPositive, kLive,                                                     \
+    "prior sigma and bound of a learned position (an IMU farther from the others than this "      \
+    "is not on one rigid body)", 0.5)
+
 // The link automaton of each IMU: missing and stalled samples.
 #define FTIMU_LINK_FDIR_SETTINGS(X)                                                                \
   /* At most daemon.link_timeout (rule in config.cpp). */                                          \
@@ -116,6 +132,8 @@ namespace ftimu {
     "constant while the gyros agree (frozen otherwise)", 1.0)                                      \
   X(SpreadConfig, spread, "", kAnyValue, kLive,                                                    \
     "Thresholds from the vehicle's own data (docs/FDIR.md, \"Real flights\").")                    \
+  X(LeverArmConfig, lever_arm, "", kAnyValue, kLive,                                              \
+    "The IMUs' positions relative to each other, learned in flight (docs/FDIR.md).")             \
   X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
     "The link automaton of each IMU: missing and stalled samples.")                                \
   X(TriplexFdirConfig, triplex, "", kAnyValue, kLive,                                              \
@@ -135,6 +153,12 @@ struct SpreadConfig {
   bool operator==(const SpreadConfig&) const = default;
 };
 FTIMU_SETTINGS(SpreadConfig, FTIMU_SPREAD_SETTINGS)
+
+struct LeverArmConfig {
+  FTIMU_LEVER_ARM_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const LeverArmConfig&) const = default;
+};
+FTIMU_SETTINGS(LeverArmConfig, FTIMU_LEVER_ARM_SETTINGS)
 
 struct LinkFdirConfig {
   FTIMU_LINK_FDIR_SETTINGS(FTIMU_SETTING_FIELD)

@@ -33,6 +33,7 @@
 
 #include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/fdir/fdir_types.hpp"
+#include "ftimu/core/fdir/lever_arm.hpp"
 #include "ftimu/core/fdir/vote_mode.hpp"
 #include "ftimu/core/fdir/voter_detail.hpp"
 
@@ -101,6 +102,8 @@ class FaultTolerantVoter {
   double isolation_statistic(Sensor s, int imu) const {
     return automata_[static_cast<int>(s)].statistic[static_cast<std::size_t>(imu)];
   }
+  // IMU i's learned position from the centroid of the others (m, lever_arm.hpp).
+  const Vec3& lever_arm(int imu) const { return lever_.position(imu); }
   // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
   std::uint64_t events_dropped() const { return events_dropped_; }
 
@@ -110,6 +113,8 @@ class FaultTolerantVoter {
                               const std::array<double, detail::kPaths>& gain);
   void update_mag_residuals(detail::ImuChannel& c, const std::array<double, detail::kPaths>& gain);
   void update_links(const AlignedFrames& frames);
+  void update_body_rate(const AlignedFrames& frames);  // the lever arm's motion terms
+  void learn_lever_arms();
   void update_offsets();
   void restart_offsets_on_motion();
   void update_residuals();
@@ -181,6 +186,7 @@ class FaultTolerantVoter {
   std::array<detail::ImuChannel, kMaxImus> ch_{};
   std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
   std::array<detail::LinkAutomaton, kMaxImus> links_{};
+  detail::LeverArmEstimator lever_;
   detail::OutputState out_state_;
   VotedAttitude out_;
   std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};

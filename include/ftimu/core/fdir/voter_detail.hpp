@@ -69,6 +69,9 @@ struct ImuChannel {
   bool present = false;  // this IMU has a frame in the current set
   bool usable = false;   // filter initialised, frame present
   ImuFrame frame;        // the latest frame (copy: the pairer's buffer moves on)
+  // Its accelerometer moved to the IMUs' common point (lever_arm.hpp): what the
+  // accelerometer automaton compares.
+  Vec3 accel = Vec3::Zero();
   std::int64_t last_t_ns = -1;
   double dt = 0.0;  // s since this IMU's previous frame
   std::uint32_t filter_resets = 0;
@@ -112,7 +115,7 @@ struct ImuChannel {
 inline bool comparable_reading(const ImuChannel& c, Sensor s, Vec3& z) {
   switch (s) {
     case Sensor::kAccel:
-      z = c.frame.sample.accel;
+      z = c.accel;
       return true;
     case Sensor::kGyro:
       z = c.frame.sample.gyro;
