@@ -204,6 +204,13 @@ fdir:
                               # the angular acceleration.
     max_offset: 0.5           # m, > 0: prior sigma and bound of a learned position (an IMU farther
                               # from the others than this is not on one rigid body).
+  # Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).
+  mag_scale:
+    time_constant: 60.0       # s, >= 0: memory of each magnetometer's learned scale relative to the
+                              # others' (0: compared over each filter's |M_E|, which holds the
+                              # unit's hard iron).
+    max_ratio: 3.0            # 1, [1, 100]: bound of a learned scale against the set's mean, either
+                              # way.
   # The link automaton of each IMU: missing and stalled samples.
   link:
     timeout: 0.05             # s, > 0, <= daemon.link_timeout: no sample this long: fault of that

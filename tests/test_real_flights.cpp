@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <vector>
 
 #include "ftimu/io/replay/evaluation.hpp"
 #include "ftimu/io/replay/recorded_flight.hpp"
@@ -63,10 +64,28 @@ TEST_CASE("real flight: a frozen gyro axis or a zeroed accelerometer axis is iso
         CHECK(o.t_isolated >= 0.0);
         CHECK(o.t_isolated <= 0.2);
         // Isolated first and alone: no healthy IMU declared before or with it.
-        // (straight-1111's magnetometers, one poorly calibrated, isolate a healthy unit
-        // seconds later in some pairs, faulted or not: docs/FDIR.md, "Real flights".)
         CHECK((o.t_wrong < 0.0 || o.t_wrong > o.t_isolated));
       }
     }
   }
+}
+
+TEST_CASE("real flight: magnetometers whose hard iron differs are compared in one unit",
+          "[fdir][data][real]") {
+  // straight-1111's DOTs 1 and 2 read field norms of 1.25 and 0.78 while a pitch
+  // manoeuvre at 36 s changes their raw readings alike: over their own norms the
+  // changes part by 0.3 |M_E| and, before the learned scales (fdir.mag_scale), the
+  // magnetometer automaton isolated a healthy unit of pairs 1-2 and 2-4.
+  const io::RecordedFlight f = flight("straight-1111");
+  Config off;
+  off.fdir.mag_scale.time_constant = 0.0;
+  int faults_off = 0;
+  for (const std::vector<int>& members : {std::vector<int>{0, 1}, std::vector<int>{1, 3}}) {
+    io::SetRun run;
+    run.members = members;
+    INFO("IMUs " << members[0] + 1 << " and " << members[1] + 1);
+    CHECK(io::run_recorded_set(f, run, Config{}).false_faults == 0);
+    faults_off += io::run_recorded_set(f, run, off).false_faults;
+  }
+  CHECK(faults_off >= 1);
 }

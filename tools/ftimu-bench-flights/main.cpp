@@ -97,12 +97,14 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
     r.faults.push_back(spec);
   }
   double last_print = -1e9;
-  std::array<Vec3, kMaxImus> lever{};  // the learned positions at the end (trace)
+  std::array<Vec3, kMaxImus> lever{};        // the learned positions at the end (trace)
+  std::array<double, kMaxImus> mag_scale{};  // the magnetometers' learned scales
   if (trace)
     r.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
                     const FaultTolerantVoter& voter) {
       for (int m = 0; m < voter.imu_count(); ++m)
-        lever[static_cast<std::size_t>(m)] = voter.lever_arm(m);
+        lever[static_cast<std::size_t>(m)] = voter.lever_arm(m),
+        mag_scale[static_cast<std::size_t>(m)] = voter.mag_scale(m);
       const double t = ns_to_seconds(v.t_ns) - r.t_fault;
       if (voter.events().empty() && !(t > window.from && t < window.to && t - last_print >= 0.05))
         return;
@@ -126,8 +128,8 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
   const Outcome o = io::run_recorded_set(fl, r, config);
   if (trace)
     for (std::size_t m = 0; m < job.members.size(); ++m)
-      std::fprintf(stderr, "lever arm of member %zu: %.3f %.3f %.3f m\n", m + 1, lever[m].x(),
-                   lever[m].y(), lever[m].z());
+      std::fprintf(stderr, "lever arm of member %zu: %.3f %.3f %.3f m; magnetometer scale %.3f\n",
+                   m + 1, lever[m].x(), lever[m].y(), lever[m].z(), mag_scale[m]);
   return o;
 }
 

@@ -188,6 +188,50 @@ void FaultTolerantVoter::learn_lever_arms() {
   lever_.learn(accel, m, config_.lever_arm);
 }
 
+// The magnetometers' relative scales are learned while the magnetometer automaton is
+// Normal and every pair agrees within δ_M2, from the IMUs with a new sample. The offset
+// and operating point of each magnetometer move by the change of its compared reading,
+// so the compared differences are continuous across every update.
+void FaultTolerantVoter::learn_mag_scales() {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(Sensor::kMag)];
+  const ImuSet compared = (usable_imus() & link_healthy_imus()) - a.faulty;
+  ImuSet m;  // compared, with a new sample
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!compared.contains(i))
+      mag_scale_.forget(i);
+    else if (has_new_sample(Sensor::kMag, i) && ch_[static_cast<std::size_t>(i)].field_norm > 0.0)
+      m.insert(i);
+  }
+  if (m.size() < 2) return;
+  const double dt =
+      mag_learned_ns_ < 0 ? 0.0 : std::clamp(ns_to_seconds(t_ns_ - mag_learned_ns_), 0.0, 1.0);
+  mag_learned_ns_ = t_ns_;
+  if (a.state != MonitorState::kNormal) return;
+  for (int i = 0; i < imu_count_; ++i)
+    for (int j = i + 1; j < imu_count_; ++j)
+      if (m.contains(i) && m.contains(j) &&
+          pair_disagreement(Sensor::kMag, i, j) > config_.mag.clear_threshold)
+        return;
+  std::array<Vec3, kMaxImus> raw{};
+  std::array<double, kMaxImus> norm{};
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (!m.contains(i)) continue;
+    raw[static_cast<std::size_t>(i)] = c.frame.sample.mag / c.field_norm;
+    norm[static_cast<std::size_t>(i)] = c.field_norm;
+  }
+  mag_scale_.learn(raw, norm, m, dt, config_.mag_scale);
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!m.contains(i)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    const Vec3 now = raw[static_cast<std::size_t>(i)] / mag_scale_.gain(i);
+    detail::SensorTrack& k = c.track(Sensor::kMag);
+    k.offset += now - c.mag;
+    k.op += now - c.mag;
+    c.mag = now;
+  }
+}
+
 bool FaultTolerantVoter::in_startup() const {
   return started_ns_ < 0 || t_ns_ - started_ns_ < seconds_to_ns(config_.startup_time);
 }
@@ -212,6 +256,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
     restart_offsets_on_motion();
     update_offsets();
     learn_lever_arms();
+    learn_mag_scales();
     update_biases();
     learn_alignment();
   }

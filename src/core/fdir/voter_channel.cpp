@@ -62,7 +62,10 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   if (s.mag_valid) stuck(Sensor::kMag, s.mag);
   if (!c.usable) return;
 
+  // A filter that learned a new field (or a new filter) starts a new high-pass.
+  if (e.mag_reference.norm() != c.field_norm) mag_scale_.forget(i);
   c.field_norm = e.mag_reference.norm();
+  if (s.mag_valid && c.field_norm > 0.0) c.mag = s.mag / (c.field_norm * mag_scale_.gain(i));
   if (!c.bias_ref_valid) {
     c.bias_ref = e.bias;
     c.bias_ref_valid = true;

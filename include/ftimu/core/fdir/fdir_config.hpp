@@ -68,6 +68,16 @@ namespace ftimu {
     "prior sigma and bound of a learned position (an IMU farther from the others than this "      \
     "is not on one rigid body)", 0.5)
 
+// Each magnetometer's scale relative to the others (mag_scale.hpp), learned in flight
+// from how the readings change: the magnetometers are compared as m / (|M_E| g_i).
+#define FTIMU_MAG_SCALE_SETTINGS(X)                                                                \
+  X(double, time_constant, "s", kNonNegative, kLive,                                               \
+    "memory of each magnetometer's learned scale relative to the others' (0: compared over "      \
+    "each filter's |M_E|, which holds the unit's hard iron)",                                      \
+    60.0)                                                                                          \
+  X(double, max_ratio, "1", in_closed(1.0, 100.0), kLive,                                          \
+    "bound of a learned scale against the set's mean, either way", 3.0)
+
 // The link automaton of each IMU: missing and stalled samples.
 #define FTIMU_LINK_FDIR_SETTINGS(X)                                                                \
   /* At most daemon.link_timeout (rule in config.cpp). */                                          \
@@ -134,6 +144,8 @@ namespace ftimu {
     "Thresholds from the vehicle's own data (docs/FDIR.md, \"Real flights\").")                    \
   X(LeverArmConfig, lever_arm, "", kAnyValue, kLive,                                              \
     "The IMUs' positions relative to each other, learned in flight (docs/FDIR.md).")             \
+  X(MagScaleConfig, mag_scale, "", kAnyValue, kLive,                                              \
+    "Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).")        \
   X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
     "The link automaton of each IMU: missing and stalled samples.")                                \
   X(TriplexFdirConfig, triplex, "", kAnyValue, kLive,                                              \
@@ -159,6 +171,12 @@ struct LeverArmConfig {
   bool operator==(const LeverArmConfig&) const = default;
 };
 FTIMU_SETTINGS(LeverArmConfig, FTIMU_LEVER_ARM_SETTINGS)
+
+struct MagScaleConfig {
+  FTIMU_MAG_SCALE_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const MagScaleConfig&) const = default;
+};
+FTIMU_SETTINGS(MagScaleConfig, FTIMU_MAG_SCALE_SETTINGS)
 
 struct LinkFdirConfig {
   FTIMU_LINK_FDIR_SETTINGS(FTIMU_SETTING_FIELD)

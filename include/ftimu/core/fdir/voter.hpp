@@ -34,6 +34,7 @@
 #include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/lever_arm.hpp"
+#include "ftimu/core/fdir/mag_scale.hpp"
 #include "ftimu/core/fdir/vote_mode.hpp"
 #include "ftimu/core/fdir/voter_detail.hpp"
 
@@ -104,6 +105,8 @@ class FaultTolerantVoter {
   }
   // IMU i's learned position from the centroid of the others (m, lever_arm.hpp).
   const Vec3& lever_arm(int imu) const { return lever_.position(imu); }
+  // IMU i's magnetometer scale against the others' (mag_scale.hpp).
+  double mag_scale(int imu) const { return mag_scale_.gain(imu); }
   // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
   std::uint64_t events_dropped() const { return events_dropped_; }
 
@@ -115,6 +118,7 @@ class FaultTolerantVoter {
   void update_links(const AlignedFrames& frames);
   void update_body_rate(const AlignedFrames& frames);  // the lever arm's motion terms
   void learn_lever_arms();
+  void learn_mag_scales();
   void update_offsets();
   void restart_offsets_on_motion();
   void update_residuals();
@@ -187,6 +191,8 @@ class FaultTolerantVoter {
   std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
   std::array<detail::LinkAutomaton, kMaxImus> links_{};
   detail::LeverArmEstimator lever_;
+  detail::MagScaleEstimator mag_scale_;
+  std::int64_t mag_learned_ns_ = -1;  // the set the scales last learned from
   detail::OutputState out_state_;
   VotedAttitude out_;
   std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};

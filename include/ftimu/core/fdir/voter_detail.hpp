@@ -81,6 +81,9 @@ struct ImuChannel {
   Vec3 bias_ref = Vec3::Zero();
   bool bias_ref_valid = false;
   double field_norm = 0.0;  // |M_E| of this IMU's filter (magnetometer units)
+  // Its latest magnetometer reading over field_norm and its learned relative scale:
+  // what the automata compare (mag_scale.hpp).
+  Vec3 mag = Vec3::Zero();
 
   std::array<SensorTrack, 3> sensors{};  // indexed by Sensor (kAccel, kGyro, kMag)
   SensorTrack& track(Sensor s) { return sensors[static_cast<std::size_t>(s)]; }
@@ -125,7 +128,7 @@ inline bool comparable_reading(const ImuChannel& c, Sensor s, Vec3& z) {
       break;
   }
   if (s != Sensor::kMag || !(c.field_norm > 0.0)) return false;
-  z = c.frame.sample.mag / c.field_norm;
+  z = c.mag;
   return true;
 }
 
