@@ -211,6 +211,13 @@ fdir:
                               # unit's hard iron).
     max_ratio: 3.0            # 1, [1, 100]: bound of a learned scale against the set's mean, either
                               # way.
+  # A run of gyro spikes is a fault of that gyro (docs/FDIR.md).
+  intermittent:
+    spikes: 5.0               # samples, [1, 1000]: gyro spikes dropped within about
+                              # fdir.intermittent.window (a count that decays with that time
+                              # constant) that make the gyro's own evidence of a fault: isolated at
+                              # once.
+    window: 2.0               # s, > 0: time constant of that count.
   # The link automaton of each IMU: missing and stalled samples.
   link:
     timeout: 0.05             # s, > 0, <= daemon.link_timeout: no sample this long: fault of that

@@ -226,3 +226,37 @@ TEST_CASE("duplex: a set without the healthy IMU's frame holds the output until 
   CHECK(lost.status == OutputStatus::kNoValidOutput);
   CHECK(lost.source == OutputSource::kNone);
 }
+
+TEST_CASE("duplex: a run of gyro spikes on one IMU isolates its gyro, and it comes back after",
+          "[duplex]") {
+  // IMU 2's spike guard drops a sample every 0.2 s for 3 s (a loose connector): each
+  // one harmless, the run an intermittent fault (fdir.intermittent: 5 within ~2 s).
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  const double start = h.t();
+  int k = 0;
+  h.run(3.0, [&](VoterHarness& v) { v.frame(1).estimate.gyro_spike = (k++ % 40) == 0; });
+  const MonitorEvent* fault = h.find_fault(Sensor::kGyro, 2);
+  REQUIRE(fault != nullptr);
+  const double t_d = ns_to_seconds(fault->t_ns) - start;
+  INFO("isolated " << t_d << " s after the first spike");
+  CHECK(t_d > 0.5);
+  CHECK(t_d < 1.5);
+  CHECK(h.find_fault(Sensor::kGyro, 1) == nullptr);
+  // Healthy again: re-admitted once the count has decayed and the probation held.
+  h.run(10.0, [](VoterHarness& v) { v.frame(1).estimate.gyro_spike = false; });
+  bool back = false;
+  for (const MonitorEvent& e : h.log())
+    back = back || (e.sensor == Sensor::kGyro && e.to == MonitorState::kNormal);
+  CHECK(back);
+}
+
+TEST_CASE("duplex: a gyro spike now and then isolates nothing", "[duplex]") {
+  // One dropped sample a second for a minute: each is the spike guard's, none a fault.
+  VoterHarness h(2, VoteMode::kDuplex);
+  h.run(3.0);
+  int k = 0;
+  h.run(60.0, [&](VoterHarness& v) { v.frame(1).estimate.gyro_spike = (k++ % 200) == 0; });
+  CHECK(h.find(Sensor::kGyro, MonitorState::kFault) == nullptr);
+  CHECK(h.find(Sensor::kGyro, MonitorState::kUndecidable) == nullptr);
+}

@@ -42,6 +42,8 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   c.filter_resets = f->filter_resets;
   c.frame = *f;
   c.gyro_stepped = c.gyro_stepped || f->gyro_step;
+  c.spike_load = c.spike_load * std::exp(-c.dt / config_.intermittent.window) +
+                 (f->estimate.gyro_spike ? 1.0 : 0.0);
   const AttitudeEstimate& e = f->estimate;
   c.usable = e.initialized;
   if (!c.usable || c.filter_reset_now) {

@@ -145,7 +145,7 @@ void FaultTolerantVoter::add_tilt_witness(ImuSet active, int path,
 ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet active,
                                            bool& fresh) const {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
-  ImuSet stuck, norm;
+  ImuSet stuck, norm, spiking;
   fresh = true;
   for (int i = 0; i < imu_count_; ++i) {
     if (!usable.contains(i)) continue;
@@ -159,6 +159,10 @@ ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet activ
         t_ns_ - c.mag_norm_bad.since_ns >= seconds_to_ns(config_.mag.norm_fault_window);
     if (repeats) stuck.insert(i);
     if (norm_bad) norm.insert(i);
+    // An intermittent gyro: a run of samples its spike guard dropped. Each one is
+    // harmless to the attitude; as a run the part is failing (a loose connector, a
+    // damaged MEMS), and nothing else would isolate it.
+    if (s == Sensor::kGyro && c.spike_load >= config_.intermittent.spikes) spiking.insert(i);
     if (active.contains(i) && !has_new_sample(s, i)) fresh = false;
   }
   // The field norm convicts a candidate only beside another whose norm is right: an
@@ -166,7 +170,7 @@ ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet activ
   // about which one is wrong. Without this, with IMU 2 out, a common anomaly isolated
   // IMU 1 too and the blame moved from one unit to the other (issue 18, item 7).
   if ((active - norm).empty()) norm -= active;
-  return stuck | norm;
+  return stuck | norm | spiking;
 }
 
 // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
@@ -279,7 +283,8 @@ bool FaultTolerantVoter::outvoted(Sensor s, ImuSet active, int i) const {
 // The re-admission guard of each IMU this automaton isolated (eqs. 31, 33, 35): a
 // usable frame without direct evidence, its attitude back beside the healthy ones,
 // its reading within δ_Z2 of every candidate (and, for the magnetometer, its field
-// norm back). `stale`: a magnetometer without a new sample.
+// norm back; for the gyro, its run of spikes over). `stale`: a magnetometer without a
+// new sample.
 void FaultTolerantVoter::readmission_guards(Sensor s, ImuSet usable, detail::Evidence& e) const {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
@@ -288,6 +293,10 @@ void FaultTolerantVoter::readmission_guards(Sensor s, ImuSet usable, detail::Evi
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     bool ok = usable.contains(i) && !e.direct.contains(i) && readmittable(i);
     if (s == Sensor::kMag) ok = ok && c.mag_norm_ok;
+    // An intermittent gyro comes back only once its run has ended (the count below one
+    // spike, ~window·ln(spikes) after the last): back at the threshold, a part spiking
+    // twice a second went in and out every few seconds.
+    if (s == Sensor::kGyro) ok = ok && c.spike_load < 1.0;
     double di = 0.0;
     int others = 0;
     for (int j = 0; j < imu_count_; ++j) {

@@ -78,6 +78,17 @@ namespace ftimu {
   X(double, max_ratio, "1", in_closed(1.0, 100.0), kLive,                                          \
     "bound of a learned scale against the set's mean, either way", 3.0)
 
+// Intermittent gyro faults: samples the spike guard dropped (spike_guard.hpp), one at a
+// time harmless, as a run direct evidence against that IMU's gyro.
+#define FTIMU_INTERMITTENT_SETTINGS(X)                                                             \
+  /* A healthy board drops none on the DOT flights and the PX4 log, at most 0.1 % of its          \
+     samples in BROAD's tapping trial (0.2 per second at 200 Hz). */                               \
+  X(double, spikes, "samples", in_closed(1.0, 1000.0), kLive,                                      \
+    "gyro spikes dropped within about fdir.intermittent.window (a count that decays with "         \
+    "that time constant) that make the gyro's own evidence of a fault: isolated at once",          \
+    5.0)                                                                                           \
+  X(double, window, "s", kPositive, kLive, "time constant of that count", 2.0)
+
 // The link automaton of each IMU: missing and stalled samples.
 #define FTIMU_LINK_FDIR_SETTINGS(X)                                                                \
   /* At most daemon.link_timeout (rule in config.cpp). */                                          \
@@ -146,6 +157,8 @@ namespace ftimu {
     "The IMUs' positions relative to each other, learned in flight (docs/FDIR.md).")             \
   X(MagScaleConfig, mag_scale, "", kAnyValue, kLive,                                              \
     "Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).")        \
+  X(IntermittentConfig, intermittent, "", kAnyValue, kLive,                                        \
+    "A run of gyro spikes is a fault of that gyro (docs/FDIR.md).")                                \
   X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
     "The link automaton of each IMU: missing and stalled samples.")                                \
   X(TriplexFdirConfig, triplex, "", kAnyValue, kLive,                                              \
@@ -177,6 +190,12 @@ struct MagScaleConfig {
   bool operator==(const MagScaleConfig&) const = default;
 };
 FTIMU_SETTINGS(MagScaleConfig, FTIMU_MAG_SCALE_SETTINGS)
+
+struct IntermittentConfig {
+  FTIMU_INTERMITTENT_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const IntermittentConfig&) const = default;
+};
+FTIMU_SETTINGS(IntermittentConfig, FTIMU_INTERMITTENT_SETTINGS)
 
 struct LinkFdirConfig {
   FTIMU_LINK_FDIR_SETTINGS(FTIMU_SETTING_FIELD)

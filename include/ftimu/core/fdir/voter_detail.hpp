@@ -93,6 +93,9 @@ struct ImuChannel {
   // last agreed: this IMU is left out of the output until they agree again or the gyro
   // automaton has decided (update_suspects).
   bool gyro_stepped = false;
+  // The gyro spikes its spike guard dropped lately: +1 per spike, decaying with
+  // fdir.intermittent.window (a run of them is direct evidence, eq. 30's kind).
+  double spike_load = 0.0;
 
   // Isolation residuals (eqs. 32-35) at two time scales (ResidualPath), valid once
   // the filter has produced one.
