@@ -165,6 +165,16 @@ void FaultTolerantVoter::update_body_rate(const AlignedFrames& frames) {
   lever_.update_rate(n > 0 ? Vec3(sum / n) : sum, n > 0, t_ns_, config_.lever_arm);
 }
 
+// Every pair of `imus` within the clear threshold δ_Z2 of automaton `s`: the sets the
+// learned models (lever arm, magnetometer scales) may learn from.
+bool FaultTolerantVoter::pairs_agree(Sensor s, ImuSet imus) const {
+  const double bound = detail::sensor_config(config_, s).clear_threshold;
+  for (int i = 0; i < imu_count_; ++i)
+    for (int j = i + 1; j < imu_count_; ++j)
+      if (imus.contains(i) && imus.contains(j) && pair_disagreement(s, i, j) > bound) return false;
+  return true;
+}
+
 // The positions are learned from the accelerometers the automaton compares, while it
 // is Normal and every pair of them agrees within the clear threshold δ_A2: a fault
 // that grows towards the alert threshold (a slow drift) is never learned as a lever
@@ -176,12 +186,7 @@ void FaultTolerantVoter::learn_lever_arms() {
   const ImuSet m = (usable_imus() & link_healthy_imus()) - a.faulty;
   for (int i = 0; i < imu_count_; ++i)
     if (!m.contains(i) || ch_[static_cast<std::size_t>(i)].filter_reset_now) lever_.forget(i);
-  if (a.state != MonitorState::kNormal) return;
-  for (int i = 0; i < imu_count_; ++i)
-    for (int j = i + 1; j < imu_count_; ++j)
-      if (m.contains(i) && m.contains(j) &&
-          pair_disagreement(Sensor::kAccel, i, j) > config_.accel.clear_threshold)
-        return;
+  if (a.state != MonitorState::kNormal || !pairs_agree(Sensor::kAccel, m)) return;
   std::array<Vec3, kMaxImus> accel{};
   for (int i = 0; i < imu_count_; ++i)
     accel[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.sample.accel;
@@ -206,12 +211,7 @@ void FaultTolerantVoter::learn_mag_scales() {
   const double dt =
       mag_learned_ns_ < 0 ? 0.0 : std::clamp(ns_to_seconds(t_ns_ - mag_learned_ns_), 0.0, 1.0);
   mag_learned_ns_ = t_ns_;
-  if (a.state != MonitorState::kNormal) return;
-  for (int i = 0; i < imu_count_; ++i)
-    for (int j = i + 1; j < imu_count_; ++j)
-      if (m.contains(i) && m.contains(j) &&
-          pair_disagreement(Sensor::kMag, i, j) > config_.mag.clear_threshold)
-        return;
+  if (a.state != MonitorState::kNormal || !pairs_agree(Sensor::kMag, m)) return;
   std::array<Vec3, kMaxImus> raw{};
   std::array<double, kMaxImus> norm{};
   for (int i = 0; i < imu_count_; ++i) {

@@ -119,6 +119,7 @@ class FaultTolerantVoter {
   void update_body_rate(const AlignedFrames& frames);  // the lever arm's motion terms
   void learn_lever_arms();
   void learn_mag_scales();
+  bool pairs_agree(Sensor s, ImuSet imus) const;  // every pair within δ_Z2
   void update_offsets();
   void restart_offsets_on_motion();
   void update_residuals();
