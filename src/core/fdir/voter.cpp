@@ -207,7 +207,8 @@ void FaultTolerantVoter::learn_mag_scales() {
     else if (has_new_sample(Sensor::kMag, i) && ch_[static_cast<std::size_t>(i)].field_norm > 0.0)
       m.insert(i);
   }
-  if (m.size() < 2) return;
+  // Off (time_constant 0): compared over each filter's |M_E| (update_channel).
+  if (m.size() < 2 || !(config_.mag_scale.time_constant > 0.0)) return;
   const double dt =
       mag_learned_ns_ < 0 ? 0.0 : std::clamp(ns_to_seconds(t_ns_ - mag_learned_ns_), 0.0, 1.0);
   mag_learned_ns_ = t_ns_;

@@ -42,8 +42,11 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   c.filter_resets = f->filter_resets;
   c.frame = *f;
   c.gyro_stepped = c.gyro_stepped || f->gyro_step;
-  c.spike_load = c.spike_load * std::exp(-c.dt / config_.intermittent.window) +
-                 (f->estimate.gyro_spike ? 1.0 : 0.0);
+  if (c.spike_load > 0.0) {  // no exp per sample for the healthy majority
+    c.spike_load *= std::exp(-c.dt / config_.intermittent.window);
+    if (c.spike_load < 1e-3) c.spike_load = 0.0;
+  }
+  if (f->estimate.gyro_spike) c.spike_load += 1.0;
   const AttitudeEstimate& e = f->estimate;
   c.usable = e.initialized;
   if (!c.usable || c.filter_reset_now) {
@@ -67,7 +70,8 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   // A filter that learned a new field (or a new filter) starts a new high-pass.
   if (e.mag_reference.norm() != c.field_norm) mag_scale_.forget(i);
   c.field_norm = e.mag_reference.norm();
-  if (s.mag_valid && c.field_norm > 0.0) c.mag = s.mag / (c.field_norm * mag_scale_.gain(i));
+  const double mag_gain = config_.mag_scale.time_constant > 0.0 ? mag_scale_.gain(i) : 1.0;
+  if (s.mag_valid && c.field_norm > 0.0) c.mag = s.mag / (c.field_norm * mag_gain);
   if (!c.bias_ref_valid) {
     c.bias_ref = e.bias;
     c.bias_ref_valid = true;

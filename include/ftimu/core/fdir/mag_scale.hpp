@@ -50,7 +50,6 @@ class MagScaleEstimator {
   double gain(int i) const { return unit_[static_cast<std::size_t>(i)].gain; }
   // Ends the high-pass history of IMU i (it left the set, or its filter restarted).
   void forget(int i) { unit_[static_cast<std::size_t>(i)].age = 0.0; }
-  void reset() { *this = MagScaleEstimator{}; }
 
  private:
   struct Unit {
