@@ -28,6 +28,7 @@
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/flight_bench_options.hpp"
 #include "ftimu/io/replay/recorded_flight.hpp"
 #include "ftimu/sim/fault.hpp"
 
@@ -155,23 +156,13 @@ std::string set_name(const std::vector<int>& members) {
 }
 
 int body(cli::Args& args) {
-  std::string data = io::default_data_dir() + "/ansfl-mimu";
-  std::string config_path;  // default: the built-in defaults (= config/ftimu.yaml)
-  std::string report;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  io::FlightBenchOptions opt;
   double fault_at = 0.5, limit = 1.0;
   TraceWindow window;
   std::string trace;  // FLIGHT:SET:FAULT:MEMBER:AXIS, e.g. horizontal/path_1:12:0:1:0
   while (args.next()) {
-    if (args.is("--data"))
-      data = args.value();
-    else if (args.is("--config"))
-      config_path = args.value();
-    else if (args.is("--report"))
-      report = args.value();
-    else if (args.is("--threads"))
-      threads = static_cast<int>(args.integer(1, 64));
-    else if (args.is("--fault-at"))
+    if (opt.take(args)) continue;
+    if (args.is("--fault-at"))
       fault_at = args.number(0.1, 0.9);
     else if (args.is("--limit"))
       limit = args.number(0.01, 60.0);
@@ -186,9 +177,9 @@ int body(cli::Args& args) {
     } else
       args.unknown();
   }
-  const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
+  const Config config = opt.config();
   std::vector<std::string> skipped;
-  const std::vector<Flight> flights = io::load_recorded_flights(data, skipped);
+  const std::vector<Flight> flights = io::load_recorded_flights(opt.data, skipped);
 
   if (!trace.empty()) {
     // One run, its transitions and (around the fault) its statistics on stderr.
@@ -226,7 +217,7 @@ int body(cli::Args& args) {
   std::vector<Outcome> outcomes(jobs.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
+  for (int t = 0; t < opt.threads; ++t)
     pool.emplace_back([&] {
       for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();)
         outcomes[j] =
@@ -239,8 +230,8 @@ int body(cli::Args& args) {
   std::snprintf(buf, sizeof buf,
                 "Flights: %zu under `%s`; fault injected at %.0f %% of each flight; "
                 "isolation limit %.2f s; config `%s`.\n\n",
-                flights.size(), data.c_str(), fault_at * 100.0, limit,
-                config_path.empty() ? "built-in defaults" : config_path.c_str());
+                flights.size(), opt.data.c_str(), fault_at * 100.0, limit,
+                opt.config_path.empty() ? "built-in defaults" : opt.config_path.c_str());
   md += buf;
   for (const Flight& fl : flights)
     if (fl.dropped_repeats) {
@@ -337,15 +328,15 @@ int body(cli::Args& args) {
       }
     }
   }
-  if (report.empty()) {
+  if (opt.report.empty()) {
     std::fputs(md.c_str(), stdout);
   } else {
-    std::FILE* f = std::fopen(report.c_str(), "w");
-    if (!f) throw std::runtime_error(report + ": cannot write");
+    std::FILE* f = std::fopen(opt.report.c_str(), "w");
+    if (!f) throw std::runtime_error(opt.report + ": cannot write");
     std::fputs(md.c_str(), f);
     std::fclose(f);
     std::fprintf(stderr, "ftimu-bench-flights: %zu runs of %zu flights, report in %s\n",
-                 jobs.size(), flights.size(), report.c_str());
+                 jobs.size(), flights.size(), opt.report.c_str());
   }
   return 0;
 }

@@ -30,6 +30,7 @@
 #include "ftimu/io/common/cli.hpp"
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/flight_bench_options.hpp"
 #include "ftimu/io/replay/recorded_flight.hpp"
 #include "ftimu/sim/fault.hpp"
 
@@ -197,30 +198,21 @@ std::string table(const std::vector<Job>& jobs, const std::vector<Result>& resul
 }
 
 int body(cli::Args& args) {
-  std::string data = io::default_data_dir() + "/ansfl-mimu";
-  std::string config_path, report;
-  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  io::FlightBenchOptions opt;
   double rate = 1.0;
   std::vector<double> amplitudes = {0.5, 1.0, 2.0, 5.0, 9.0};
   while (args.next()) {
-    if (args.is("--data"))
-      data = args.value();
-    else if (args.is("--config"))
-      config_path = args.value();
-    else if (args.is("--report"))
-      report = args.value();
-    else if (args.is("--threads"))
-      threads = static_cast<int>(args.integer(1, 64));
-    else if (args.is("--rate"))
+    if (opt.take(args)) continue;
+    if (args.is("--rate"))
       rate = args.number(0.01, 20.0);
     else if (args.is("--amplitudes"))
       amplitudes = parse_list(args.value());
     else
       args.unknown();
   }
-  const Config config = config_path.empty() ? Config{} : io::load_config(config_path);
+  const Config config = opt.config();
   std::vector<std::string> skipped;
-  const std::vector<io::RecordedFlight> flights = io::load_recorded_flights(data, skipped);
+  const std::vector<io::RecordedFlight> flights = io::load_recorded_flights(opt.data, skipped);
   for (const std::string& e : skipped)
     std::fprintf(stderr, "ftimu-bench-spikes: skipped %s\n", e.c_str());
 
@@ -244,7 +236,7 @@ int body(cli::Args& args) {
     results.assign(list.size(), {});
     std::atomic<std::size_t> next{0};
     std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
+    for (int t = 0; t < opt.threads; ++t)
       pool.emplace_back([&] {
         for (std::size_t j; (j = next++) < list.size();) {
           const Job& job = list[j];
@@ -264,16 +256,16 @@ int body(cli::Args& args) {
   run_all(refs, healthy, nullptr);
   run_all(jobs, spiked, &healthy);
   const std::string text = table(jobs, spiked, amplitudes, rate, flights.size());
-  if (report.empty()) {
+  if (opt.report.empty()) {
     std::fputs(text.c_str(), stdout);
     return 0;
   }
-  std::FILE* f = std::fopen(report.c_str(), "w");
-  if (!f) throw std::runtime_error(report + ": cannot write");
+  std::FILE* f = std::fopen(opt.report.c_str(), "w");
+  if (!f) throw std::runtime_error(opt.report + ": cannot write");
   std::fputs(text.c_str(), f);
   std::fclose(f);
   std::fprintf(stderr, "ftimu-bench-spikes: %zu runs of %zu flights, report in %s\n",
-               refs.size() + jobs.size(), flights.size(), report.c_str());
+               refs.size() + jobs.size(), flights.size(), opt.report.c_str());
   return 0;
 }
 

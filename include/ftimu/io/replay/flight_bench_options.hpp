@@ -1,0 +1,27 @@
+// The options both recorded-flight benchmarks take (ftimu-bench-flights,
+// ftimu-bench-spikes): where the flights are, the configuration, the report and the
+// threads. One parser, so the two tools read them alike.
+#pragma once
+
+#include <string>
+
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/io/common/cli.hpp"
+
+namespace ftimu::io {
+
+struct FlightBenchOptions {
+  FlightBenchOptions();
+  std::string data;         // folder of flights (default: the data folder's ansfl-mimu/)
+  std::string config_path;  // empty: the built-in defaults (= config/ftimu.yaml)
+  std::string report;       // empty: standard output
+  int threads = 1;          // default: every hardware thread
+
+  // Takes the current option of `args` if it is --data, --config, --report or
+  // --threads (its value too); false for any other.
+  bool take(cli::Args& args);
+  // The configuration to run: config_path loaded (start-up errors throw), or defaults.
+  Config config() const;
+};
+
+}  // namespace ftimu::io
