@@ -218,6 +218,14 @@ fdir:
                               # constant) that make the gyro's own evidence of a fault: isolated at
                               # once.
     window: 2.0               # s, > 0: time constant of that count.
+  # A fault costs one sensor, not the attitude (docs/FDIR.md, "Reconfiguration").
+  reconfiguration:
+    enabled: true             # true | false: the filter of an IMU whose accelerometer or
+                              # magnetometer is isolated goes on with another IMU's healthy one,
+                              # turned into its frame, and stays in the output while its gyro is
+                              # healthy (off: any isolated sensor takes its IMU out of the output).
+    max_source_age: 0.05      # s, (0, 1]: a source IMU's reading older than this is not fed: that
+                              # step goes on without the sensor.
   # The link automaton of each IMU: missing and stalled samples.
   link:
     timeout: 0.05             # s, > 0, <= daemon.link_timeout: no sample this long: fault of that

@@ -31,7 +31,8 @@ target_link_libraries(ftimu_fuzz_csv PUBLIC ZLIB::ZLIB)
 
 # The ingress path: frames → samples → plausibility gate → attitude filter.
 file(GLOB estimation_sources ${src}/core/estimation/*.cpp)
-ftimu_fuzz_lib(ftimu_fuzz_ingress ${src}/core/protocol/mavlink.cpp ${estimation_sources})
+ftimu_fuzz_lib(ftimu_fuzz_ingress ${src}/core/protocol/mavlink.cpp ${src}/core/fdir/sensor_feed.cpp
+               ${estimation_sources})
 
 # fuzz_<name>.cpp → executable fuzz_<name>, corpus fuzz/corpus/<name>/.
 foreach(pair mavlink:frames native_frame:frames config:config scenario:scenario csv:csv

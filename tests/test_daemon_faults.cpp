@@ -299,3 +299,41 @@ TEST_CASE("daemon e2e: a gyro spike below the step bound leaves the published at
   CHECK_FALSE(faulty);
   CHECK_FALSE(gyro_alert);  // the monitor saw the reading used in its place
 }
+
+TEST_CASE(
+    "daemon e2e: an accelerometer fault on IMU 1 and a magnetometer fault on IMU 2 "
+    "cost those sensors, not the output",
+    "[daemon_e2e]") {
+  // Issue 19. Before the reconfiguration: both IMUs out of the output once the second
+  // fault was isolated, "no valid output" with a healthy gyro, accelerometer and
+  // magnetometer on the airframe.
+  sim::Scenario s = flight(13.0);
+  s.faults.push_back(sim::parse_fault("imu=1,sensor=accel,axis=x,type=bias,t=5,value=0.2"));
+  s.faults.push_back(sim::parse_fault("imu=2,sensor=mag,axis=x,type=bias,t=8,value=0.2"));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
+  h.run(1.0);
+  const std::vector<Received> rx = h.received();
+  const std::string log = h.log_text();
+  INFO(h.daemon().stats_line() << "\n" << log);
+  REQUIRE(rx.size() > 2000);
+  int no_output = 0;
+  Datagram last;  // the last voted datagram of the flight (then the emulator stops)
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 1000 || k > 2550) continue;
+    no_output += r.d.status == Datagram::SystemStatus::no_valid_output;
+    last = r.d;
+  }
+  CHECK(no_output == 0);
+  CHECK(last.status == Datagram::SystemStatus::degraded);
+  CHECK(last.faulty_mask == 0x3);  // a sensor isolated on each
+  CHECK(last.source == Datagram::Source::blend);
+  CHECK(last.accel_state == Datagram::AutomatonState::fault_on_imu_1);
+  CHECK(last.mag_state == Datagram::AutomatonState::fault_on_imu_2);
+  const std::string& p1 = h.config().daemon.devices[0].path;
+  const std::string& p2 = h.config().daemon.devices[1].path;
+  CHECK(log.find("imu 1 (" + p1 + ") filter: accelerometer isolated, fed from imu 2's") !=
+        std::string::npos);
+  CHECK(log.find("imu 2 (" + p2 + ") filter: magnetometer isolated, fed from imu 1's") !=
+        std::string::npos);
+}

@@ -7,9 +7,7 @@
 #include <array>
 
 #include "ftimu/core/config/config.hpp"
-#include "ftimu/core/estimation/attitude_filter.hpp"
-#include "ftimu/core/fdir/voter.hpp"
-#include "ftimu/sim/flight.hpp"
+#include "ftimu/io/replay/simulated_set.hpp"
 
 using namespace ftimu;
 
@@ -39,36 +37,19 @@ Outcome fly(std::uint64_t seed, const std::string& fault, double duration,
   s.layout.position[0] = variant.position[0];
   s.layout.position[1] = variant.position[1];
   if (!fault.empty()) s.faults.push_back(sim::parse_fault(fault));
-  sim::Flight flight(s);
-  const Config& config = variant.config;
-  AttitudeFilter f0(config.filter), f1(config.filter);
-  AttitudeFilter* filters[2] = {&f0, &f1};
-  SampleGate gates[2];
-  FramePairer pairer(2, config.pairing, 1.0 / s.rate);
-  FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   Outcome o;
-  sim::FlightStep step;
-  while (flight.next(step)) {
-    for (int i = 0; i < 2; ++i) {
-      if (!step.imu[static_cast<std::size_t>(i)]) continue;
-      ImuFrame fr;
-      fr.imu = static_cast<std::uint8_t>(i);
-      if (step_frame(gates[i], *filters[i], *step.imu[static_cast<std::size_t>(i)], fr))
-        pairer.push(fr);
+  io::SimulatedRun run;
+  run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter&,
+                    const sim::TruthState&) {
+    bool und = false;
+    for (const AutomatonReport& a : v.automata) und = und || a.state == MonitorState::kUndecidable;
+    if ((v.faulty.bits() || und) && !o.alarm) {
+      o.alarm = true;
+      o.first_faulty = v.faulty.bits();
+      o.t_isolated = ns_to_seconds(v.t_ns);
     }
-    AlignedFrames set;
-    while (pairer.pop(step.truth.t_ns, set)) {
-      const VotedAttitude& v = voter.step(set);
-      bool und = false;
-      for (const AutomatonReport& a : v.automata)
-        und = und || a.state == MonitorState::kUndecidable;
-      if ((v.faulty.bits() || und) && !o.alarm) {
-        o.alarm = true;
-        o.first_faulty = v.faulty.bits();
-        o.t_isolated = ns_to_seconds(v.t_ns);
-      }
-    }
-  }
+  };
+  io::run_simulated_set(s, variant.config, run);
   return o;
 }
 

@@ -10,9 +10,7 @@
 #include <cmath>
 
 #include "ftimu/core/config/config.hpp"
-#include "ftimu/core/estimation/attitude_filter.hpp"
-#include "ftimu/core/fdir/voter.hpp"
-#include "ftimu/sim/flight.hpp"
+#include "ftimu/io/replay/simulated_set.hpp"
 
 using namespace ftimu;
 
@@ -39,43 +37,27 @@ BurstRun fly(const std::string& fault) {
   s.imus = 2;
   s.duration = 14.0;
   s.faults.push_back(sim::parse_fault(fault));
-  sim::Flight flight(s);
-  const Config config;
-  AttitudeFilter filters[2] = {AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  SampleGate gates[2] = {SampleGate(config.filter.ingress), SampleGate(config.filter.ingress)};
-  FramePairer pairer(2, config.pairing, 1.0 / s.rate);
-  FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   BurstRun r;
   bool started = false;
   Quat last = Quat::Identity();
-  sim::FlightStep step;
-  while (flight.next(step)) {
-    for (int i = 0; i < 2; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (!step.imu[k]) continue;
-      ImuFrame fr;
-      fr.imu = static_cast<std::uint8_t>(i);
-      if (step_frame(gates[k], filters[k], *step.imu[k], fr)) pairer.push(fr);
+  io::SimulatedRun run;
+  run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter& voter,
+                    const sim::TruthState& truth) {
+    for (const MonitorEvent& e : voter.events()) {
+      if (e.to != MonitorState::kFault) continue;
+      if (e.sensor == Sensor::kGyro) r.isolated_by_gyro |= e.faulty;
+      if (e.sensor == Sensor::kLink) r.isolated_by_link |= e.faulty;
     }
-    AlignedFrames set;
-    while (pairer.pop(step.truth.t_ns, set)) {
-      const VotedAttitude& v = voter.step(set);
-      for (const MonitorEvent& e : voter.events()) {
-        if (e.to != MonitorState::kFault) continue;
-        if (e.sensor == Sensor::kGyro) r.isolated_by_gyro |= e.faulty;
-        if (e.sensor == Sensor::kLink) r.isolated_by_link |= e.faulty;
-      }
-      if (v.status != OutputStatus::kNoValidOutput && v.t_ns > seconds_to_ns(3.0)) {
-        if (started) r.largest_step_deg = std::max(r.largest_step_deg, angle_deg(last, v.q));
-        r.worst_error_deg = std::max(r.worst_error_deg, angle_deg(v.q, step.truth.q));
-        started = true;
-        last = v.q;
-      }
-      r.no_output = r.no_output || (started && v.status == OutputStatus::kNoValidOutput);
-      r.faulty_at_end = v.faulty;
+    if (v.status != OutputStatus::kNoValidOutput && v.t_ns > seconds_to_ns(3.0)) {
+      if (started) r.largest_step_deg = std::max(r.largest_step_deg, angle_deg(last, v.q));
+      r.worst_error_deg = std::max(r.worst_error_deg, angle_deg(v.q, truth.q));
+      started = true;
+      last = v.q;
     }
-  }
-  r.rejected = gates[1].counters().rejected();
+    r.no_output = r.no_output || (started && v.status == OutputStatus::kNoValidOutput);
+    r.faulty_at_end = v.faulty;
+  };
+  r.rejected = io::run_simulated_set(s, Config{}, run).ingress[1].rejected();
   return r;
 }
 

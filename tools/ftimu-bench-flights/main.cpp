@@ -328,16 +328,9 @@ int body(cli::Args& args) {
       }
     }
   }
-  if (opt.report.empty()) {
-    std::fputs(md.c_str(), stdout);
-  } else {
-    std::FILE* f = std::fopen(opt.report.c_str(), "w");
-    if (!f) throw std::runtime_error(opt.report + ": cannot write");
-    std::fputs(md.c_str(), f);
-    std::fclose(f);
-    std::fprintf(stderr, "ftimu-bench-flights: %zu runs of %zu flights, report in %s\n",
-                 jobs.size(), flights.size(), opt.report.c_str());
-  }
+  opt.write_report(
+      md, "ftimu-bench-flights",
+      std::to_string(jobs.size()) + " runs of " + std::to_string(flights.size()) + " flights");
   return 0;
 }
 

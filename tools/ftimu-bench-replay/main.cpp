@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ftimu/core/config/config.hpp"
+#include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/io/common/cli.hpp"
 #include "ftimu/io/formats/csv.hpp"
@@ -55,18 +56,16 @@ std::vector<Pair> make_flight(double seconds) {
 double core_pairs_per_second(const std::vector<Pair>& flight, const ftimu::Config& config,
                              double& sink) {
   using namespace ftimu;
-  AttitudeFilter filters[2] = {AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  SampleGate gates[2] = {SampleGate(config.filter.ingress), SampleGate(config.filter.ingress)};
+  ImuFilterSet filters(2, config.filter, config.fdir.reconfiguration);
   // The flight's own period: the simulator's default rate, as make_flight uses it.
   FramePairer pairer(2, config.pairing, 1.0 / ftimu::sim::Scenario{}.rate);
   FaultTolerantVoter voter(2, VoteMode::kDuplex, config.fdir);
   ImuFrame frame[2];
-  frame[1].imu = 1;
   std::size_t voted = 0;
   const auto t0 = Clock::now();
   for (const Pair& p : flight) {
     for (int i = 0; i < 2; ++i) {
-      if (step_frame(gates[i], filters[i], p.s[i], frame[i])) pairer.push(frame[i]);
+      if (filters.step(i, p.s[i], frame[i], &voter.output())) pairer.push(frame[i]);
     }
     AlignedFrames set;
     while (pairer.pop(std::max(p.s[0].t_ns, p.s[1].t_ns), set)) {

@@ -256,16 +256,9 @@ int body(cli::Args& args) {
   run_all(refs, healthy, nullptr);
   run_all(jobs, spiked, &healthy);
   const std::string text = table(jobs, spiked, amplitudes, rate, flights.size());
-  if (opt.report.empty()) {
-    std::fputs(text.c_str(), stdout);
-    return 0;
-  }
-  std::FILE* f = std::fopen(opt.report.c_str(), "w");
-  if (!f) throw std::runtime_error(opt.report + ": cannot write");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  std::fprintf(stderr, "ftimu-bench-spikes: %zu runs of %zu flights, report in %s\n",
-               refs.size() + jobs.size(), flights.size(), opt.report.c_str());
+  opt.write_report(text, "ftimu-bench-spikes",
+                   std::to_string(refs.size() + jobs.size()) + " runs of " +
+                       std::to_string(flights.size()) + " flights");
   return 0;
 }
 

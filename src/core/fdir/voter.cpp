@@ -81,16 +81,7 @@ ImuSet FaultTolerantVoter::healthy_imus() const {
 bool FaultTolerantVoter::readmittable(int i) const {
   const detail::ImuChannel& ci = ch_[static_cast<std::size_t>(i)];
   if (!ci.present || !ci.usable) return false;
-  const ImuSet h = healthy_imus() & usable_imus();
-  const Vec3 down_i = earth_to_body(ci.frame.estimate.q) * Vec3::UnitZ();
-  for (int j = 0; j < imu_count_; ++j) {
-    if (j == i || !h.contains(j)) continue;
-    const Vec3 down_j =
-        earth_to_body(ch_[static_cast<std::size_t>(j)].frame.estimate.q) * Vec3::UnitZ();
-    const double tilt = angle_between(down_i, down_j);
-    if (tilt > config_.output.readmit_attitude) return false;
-  }
-  return true;
+  return agrees_with(i, healthy_imus() & usable_imus(), config_.output.readmit_attitude, true);
 }
 
 void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
@@ -260,6 +251,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
     learn_mag_scales();
     update_biases();
     learn_alignment();
+    plan_feeds();
   }
   publish();
   return out_;

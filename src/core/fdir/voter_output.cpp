@@ -146,13 +146,14 @@ void FaultTolerantVoter::update_statistic_suspects(Sensor s, ImuSet active) {
 // output" between two good sets. With a healthy IMU in the set the missing one is
 // left out, as always.
 ImuSet FaultTolerantVoter::output_set() const {
-  ImuSet h = healthy_imus() & usable_imus();
+  const ImuSet healthy = filter_healthy_imus();  // voter_feeds.cpp
+  ImuSet h = healthy & usable_imus();
   if (h.empty()) {
     for (int i = 0; i < imu_count_; ++i) {
       const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
       if (!c.present && c.usable) h.insert(i);
     }
-    h &= healthy_imus();
+    h &= healthy;
   }
   return h;
 }
@@ -239,7 +240,7 @@ Quat FaultTolerantVoter::bumpless(const Quat& target, const std::array<double, k
 }
 
 void FaultTolerantVoter::publish() {
-  const ImuSet h = output_set();
+  const ImuSet h = rejoined(output_set());
   const int nh = h.size();
   const std::array<double, kMaxImus> w = output_weights(h);
   VotedAttitude& o = out_;
@@ -250,12 +251,15 @@ void FaultTolerantVoter::publish() {
     undecidable = undecidable || a.state == MonitorState::kUndecidable;
   if (nh == 0) {
     // Nothing healthy: hold the last output, flagged, never a silent guess.
+    if (o.status != OutputStatus::kNoValidOutput) o.no_output_since_ns = t_ns_;
     o.status = OutputStatus::kNoValidOutput;
     o.source = OutputSource::kNone;
     out_state_.weight = {};
     out_state_.last_t_ns = t_ns_;
+    update_heading_aided(out_state_.weight);
     return;
   }
+  o.no_output_since_ns = -1;
   // Degraded (docs/PROTOCOL.md: "a fault is isolated or suspected, output still
   // valid"): any automaton Undecidable, any IMU isolated (redundancy reduced, in
   // every mode: one of two in duplex, one of three in triplex), one IMU left, or a
@@ -286,6 +290,7 @@ void FaultTolerantVoter::publish() {
     only = i;
     restarted = restarted || c.filter_reset_now;
   }
+  update_heading_aided(w);
   o.q = canonical(bumpless(weighted_mean(q, w, imu_count_), w, restarted));
   o.euler = euler_zyx(o.q);
   o.rate = rate / wsum;

@@ -91,6 +91,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
     e.port = d.mavlink.port;
     mavlink_publisher_ = std::make_unique<UdpPublisher>(std::vector<DaemonEndpointConfig>{e});
   }
+  feeds_ = std::make_unique<FeedExchange>();
   std::vector<FrameRing*> rings;
   std::vector<const ImuLinkStatus*> links;
   for (int i = 0; i < n; ++i) {
@@ -104,7 +105,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
     s.backoff_max = d.reopen_backoff_max;
     s.thread = reader_thread;
     readers_.push_back(std::make_unique<ImuReader>(
-        s, *rings_.back(), log_.channel(static_cast<std::size_t>(i)), wake_fd_, stop_fd_));
+        s, *rings_.back(), log_.channel(static_cast<std::size_t>(i)), wake_fd_, stop_fd_, *feeds_));
     rings.push_back(rings_.back().get());
     links.push_back(&readers_.back()->status());
   }
@@ -112,7 +113,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
   vs.thread = voter_thread;
   voter_ = std::make_unique<VoterLoop>(vs, rings, links, *publisher_,
                                        log_.channel(static_cast<std::size_t>(n)), wake_fd_,
-                                       stop_fd_, mavlink_publisher_.get());
+                                       stop_fd_, *feeds_, mavlink_publisher_.get());
   last_beats_.assign(static_cast<std::size_t>(n) + 1, 0);
   last_beat_ns_.assign(static_cast<std::size_t>(n) + 1, 0);
   status_frames_.assign(static_cast<std::size_t>(n), 0);

@@ -25,7 +25,7 @@ MavlinkImuFilter mavlink_filter(const DaemonDeviceConfig& d) {
 }
 
 ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel& log,
-                     int wake_voter, int stop)
+                     int wake_voter, int stop, FeedExchange& feeds)
     : setup_(setup),
       ring_(ring),
       log_(log),
@@ -33,8 +33,22 @@ ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel&
       stop_(stop),
       mavlink_(mavlink_filter(setup.device)),
       filter_(setup.filter),
-      gate_(setup.filter.ingress) {
+      gate_(setup.filter.ingress),
+      exchange_(feeds) {
   frame_.imu = static_cast<std::uint8_t>(setup.index);
+}
+
+// The voter's feeds for this filter, when they changed, and the newest readings of the
+// IMUs they name (two atomic loads and a few words per such IMU: wait-free).
+const FeedInput* ImuReader::take_feeds() {
+  const int i = setup_.index;
+  exchange_.take_feeds(i, feeds_version_, feeds_, max_source_age_s_);
+  if (feeds_.accel.own() && feeds_.mag.own()) return nullptr;
+  for (const SensorFeed* f : {&feeds_.accel, &feeds_.mag})
+    if (f->from >= 0 && f->from < kMaxImus && f->from != i)
+      exchange_.read_source(f->from, sources_[static_cast<std::size_t>(f->from)]);
+  feed_input_ = {&feeds_, std::span<const SourceSample>(sources_), &feeder_, max_source_age_s_};
+  return &feed_input_;
 }
 
 bool ImuReader::wait(std::int64_t ns) {
@@ -154,7 +168,7 @@ void ImuReader::flush_chunk(std::int64_t read_ns) {
 void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
   const std::uint32_t resets_before = filter_.counters().initialisations;
   const IngressCounters before = gate_.counters();
-  const bool accepted = step_frame(gate_, filter_, s, frame_);
+  const bool accepted = step_frame(gate_, filter_, s, frame_, take_feeds());
   note_ingress(before);
   if (!accepted) {
     // The frame arrived (the link is not silent); its sample is missing to the voter.
@@ -166,6 +180,7 @@ void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
     log_.post(RtLogCode::kFilterReset, RtLogLevel::kInfo, frame_.imu, frame_.filter_resets);
   }
   status_.last_frame_ns.store(read_ns, std::memory_order_relaxed);
+  exchange_.publish_source(setup_.index, frame_.sample);
   if (!ring_.push(frame_)) {
     const auto n = status_.ring_full.fetch_add(1, std::memory_order_relaxed) + 1;
     // Power-of-two counts only: a stuck voter must not flood the log ring.

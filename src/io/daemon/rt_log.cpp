@@ -89,6 +89,15 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
              " board clock jumped (its time stamps went back, or ahead by more than 1 s): "
              "the board-to-host time offset is measured afresh (" +
              a + " times so far)";
+    case RtLogCode::kFeedChanged: {
+      const std::string sensor = r.a == 0 ? "accelerometer" : "magnetometer";
+      if (r.b == SensorFeed::kOwn) return imu + " filter: back on its own " + sensor;
+      if (r.b == SensorFeed::kNone)
+        return imu + " filter: no healthy " + sensor + " left, going on without one" +
+               (r.a == 0 ? "" : " (heading on the gyros)");
+      return imu + " filter: " + sensor + " isolated, fed from imu " + std::to_string(r.b + 1) +
+             "'s";
+    }
     case RtLogCode::kEventsDropped:
       return "fault monitor: " + a +
              " transitions not logged so far (more in one step than it holds); the datagram's "

@@ -36,7 +36,8 @@ Wire wire_state(const AutomatonReport& r) {
 
 VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
                      std::span<const ImuLinkStatus* const> links, UdpPublisher& out,
-                     RtLogChannel& log, int wake, int stop, UdpPublisher* mavlink_out)
+                     RtLogChannel& log, int wake, int stop, FeedExchange& feeds,
+                     UdpPublisher* mavlink_out)
     : setup_(setup),
       out_(out),
       log_(log),
@@ -44,6 +45,7 @@ VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
       stop_(stop),
       pairer_(setup.imu_count, setup.pairing, 1.0 / setup.sample_rate),
       voter_(setup.imu_count, setup.mode, setup.fdir),
+      feeds_(feeds),
       mavlink_out_(mavlink_out),
       mavlink_(setup.mavlink) {
   for (std::size_t i = 0; i < rings.size() && i < kMaxImus; ++i) rings_[i] = rings[i];
@@ -143,6 +145,22 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   if (mavlink_out_ != nullptr) publish_mavlink(now);
 }
 
+// Each filter's feeds to its reader thread, and a log line for every change of source.
+void VoterLoop::publish_feeds(const VotedAttitude& v) {
+  feeds_.publish_feeds(v.feeds, voter_.config().reconfiguration.max_source_age);
+  for (int i = 0; i < setup_.imu_count; ++i) {
+    const FilterFeeds& now = v.feeds[static_cast<std::size_t>(i)];
+    FilterFeeds& was = logged_feeds_[static_cast<std::size_t>(i)];
+    if (now.accel.from != was.accel.from)
+      log_.post(RtLogCode::kFeedChanged, RtLogLevel::kWarn, static_cast<std::uint8_t>(i), 0,
+                now.accel.from);
+    if (now.mag.from != was.mag.from)
+      log_.post(RtLogCode::kFeedChanged, RtLogLevel::kWarn, static_cast<std::uint8_t>(i), 2,
+                now.mag.from);
+    was = now;
+  }
+}
+
 void VoterLoop::publish_mavlink(std::int64_t now) {
   const auto rel = std::memory_order_relaxed;
   mavlink_.step(datagram_, now, mavlink_frames_);
@@ -224,6 +242,7 @@ void VoterLoop::run() {
         log_.post(RtLogCode::kEventsDropped, RtLogLevel::kWarn, 0,
                   static_cast<std::int64_t>(events_dropped_));
       }
+      publish_feeds(v);
       publish(&v, now);
       idle_ = false;
       last_voted_ns_ = now;

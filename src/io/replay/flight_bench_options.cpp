@@ -1,6 +1,8 @@
 #include "ftimu/io/replay/flight_bench_options.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
 #include <thread>
 
 #include "ftimu/io/formats/config_loader.hpp"
@@ -24,6 +26,19 @@ bool FlightBenchOptions::take(cli::Args& args) {
   else
     return false;
   return true;
+}
+
+void FlightBenchOptions::write_report(const std::string& text, const char* tool,
+                                      const std::string& what) const {
+  if (report.empty()) {
+    std::fputs(text.c_str(), stdout);
+    return;
+  }
+  std::FILE* f = std::fopen(report.c_str(), "w");
+  if (!f) throw std::runtime_error(report + ": cannot write");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  std::fprintf(stderr, "%s: %s, report in %s\n", tool, what.c_str(), report.c_str());
 }
 
 Config FlightBenchOptions::config() const {

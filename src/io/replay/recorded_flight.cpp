@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/io/formats/csv.hpp"
 
 namespace ftimu::io {
@@ -72,8 +73,7 @@ std::vector<RecordedFlight> load_recorded_flights(const std::string& root,
 
 SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const Config& config) {
   const int n = static_cast<int>(run.members.size());
-  std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(config.filter));
-  std::vector<SampleGate> gates(static_cast<std::size_t>(n), SampleGate(config.filter.ingress));
+  ImuFilterSet filters(n, config.filter, config.fdir.reconfiguration);
   FramePairer pairer(n, config.pairing, 1.0 / fl.rate_hz);
   FaultTolerantVoter voter(n, run.mode.value_or(set_vote_mode(run.members.size())), config.fdir);
   std::vector<sim::FaultInjector> injectors;
@@ -123,8 +123,7 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
       ImuSample s = log[k[km]++];
       if (!injectors[km].apply(s)) continue;
       ImuFrame f;
-      f.imu = static_cast<std::uint8_t>(m);
-      if (step_frame(gates[km], filters[km], s, f)) pairer.push(f);
+      if (filters.step(m, s, f, &voter.output())) pairer.push(f);
     }
     drain(t);
   }

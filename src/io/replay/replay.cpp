@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
+#include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/formats/setting_text.hpp"
@@ -158,8 +159,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   std::unique_ptr<CsvWriter> events;
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
-  std::vector<AttitudeFilter> filters(static_cast<std::size_t>(n), AttitudeFilter(o.config.filter));
-  std::vector<SampleGate> gates(static_cast<std::size_t>(n), SampleGate(o.config.filter.ingress));
+  ImuFilterSet filters(n, o.config.filter, o.config.fdir.reconfiguration);
   // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
   const double period = median_sample_period(o.imu_paths.front());
   FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
@@ -223,8 +223,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       const auto k = static_cast<std::size_t>(i);
       if (!have[k] || head[k].t_ns != t) continue;
       ImuFrame f;
-      f.imu = static_cast<std::uint8_t>(i);
-      if (step_frame(gates[k], filters[k], head[k], f)) pairer.push(f);
+      if (filters.step(i, head[k], f, &voter.output())) pairer.push(f);
       timeline.read(t);
       double ts = 0.0;
       have[k] = readers[k]->next(head[k], ts);
@@ -235,7 +234,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   out.commit();
   if (events) events->commit();
   summary.events_dropped = voter.events_dropped();
-  for (const SampleGate& g : gates) summary.ingress.push_back(g.counters());
+  for (int i = 0; i < n; ++i) summary.ingress.push_back(filters.gate(i).counters());
   return summary;
 }
 

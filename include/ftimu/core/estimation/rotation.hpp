@@ -98,6 +98,13 @@ inline double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+// Angle between the two attitudes' directions of gravity in their body frames (their
+// tilts apart, whatever their headings), rad in [0, π].
+inline double tilt_between(const Quat& a, const Quat& b) {
+  return angle_between(Vec3(earth_to_body(a) * Vec3::UnitZ()),
+                       Vec3(earth_to_body(b) * Vec3::UnitZ()));
+}
+
 // The rotation the fraction t of the way from a to b (unit quaternions) along the
 // shorter arc: Eigen's slerp, a ⊗ (a⁻¹ ⊗ b)^t, computed with quat_log and quat_exp,
 // whose series cover the small rotations the voter interpolates every step without

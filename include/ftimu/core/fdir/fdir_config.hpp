@@ -89,6 +89,19 @@ namespace ftimu {
     5.0)                                                                                           \
   X(double, window, "s", kPositive, kLive, "time constant of that count", 2.0)
 
+// Sensor-level reconfiguration (sensor_feed.hpp): an isolated accelerometer or
+// magnetometer costs its IMU that sensor, not its filter.
+#define FTIMU_RECONFIGURATION_SETTINGS(X)                                                          \
+  X(bool, enabled, "", kAnyValue, kLive,                                                           \
+    "the filter of an IMU whose accelerometer or magnetometer is isolated goes on with another "   \
+    "IMU's healthy one, turned into its frame, and stays in the output while its gyro is "         \
+    "healthy (off: any isolated sensor takes its IMU out of the output)",                          \
+    true)                                                                                          \
+  /* Two sample periods at 100 Hz, ten at 200 Hz: a late frame, not a lost link. */                \
+  X(double, max_source_age, "s", in_left_open(0.0, 1.0), kLive,                                    \
+    "a source IMU's reading older than this is not fed: that step goes on without the sensor",     \
+    0.05)
+
 // The link automaton of each IMU: missing and stalled samples.
 #define FTIMU_LINK_FDIR_SETTINGS(X)                                                                \
   /* At most daemon.link_timeout (rule in config.cpp). */                                          \
@@ -159,6 +172,8 @@ namespace ftimu {
     "Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).")        \
   X(IntermittentConfig, intermittent, "", kAnyValue, kLive,                                        \
     "A run of gyro spikes is a fault of that gyro (docs/FDIR.md).")                                \
+  X(ReconfigurationConfig, reconfiguration, "", kAnyValue, kLive,                                  \
+    "A fault costs one sensor, not the attitude (docs/FDIR.md, \"Reconfiguration\").")              \
   X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
     "The link automaton of each IMU: missing and stalled samples.")                                \
   X(TriplexFdirConfig, triplex, "", kAnyValue, kLive,                                              \
@@ -196,6 +211,12 @@ struct IntermittentConfig {
   bool operator==(const IntermittentConfig&) const = default;
 };
 FTIMU_SETTINGS(IntermittentConfig, FTIMU_INTERMITTENT_SETTINGS)
+
+struct ReconfigurationConfig {
+  FTIMU_RECONFIGURATION_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const ReconfigurationConfig&) const = default;
+};
+FTIMU_SETTINGS(ReconfigurationConfig, FTIMU_RECONFIGURATION_SETTINGS)
 
 struct LinkFdirConfig {
   FTIMU_LINK_FDIR_SETTINGS(FTIMU_SETTING_FIELD)

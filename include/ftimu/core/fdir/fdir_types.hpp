@@ -5,12 +5,14 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/estimation/sample_gate.hpp"
 #include "ftimu/core/fdir/imu_set.hpp"
 #include "ftimu/core/fdir/monitor_state.hpp"
 #include "ftimu/core/fdir/sensor.hpp"
+#include "ftimu/core/fdir/sensor_feed.hpp"
 
 namespace ftimu {
 
@@ -23,6 +25,16 @@ struct ImuFrame {
   AttitudeEstimate estimate;        // after the filter's step on `sample`
   std::uint32_t filter_resets = 0;  // AttitudeFilterCounters::initialisations
   bool gyro_step = false;  // the gate took a gyro step no vehicle makes (SampleGate::took_step)
+  FedFrom fed;             // whose accelerometer and magnetometer fed the filter (sensor_feed.hpp)
+};
+
+// The voter's feeds for one filter as its caller applies them (sensor_feed.hpp): the
+// plan, every IMU's newest readings, the filter's feeder and the age limit of a source.
+struct FeedInput {
+  const FilterFeeds* feeds = nullptr;
+  std::span<const SourceSample> latest;
+  SensorFeeder* feeder = nullptr;
+  double max_source_age_s = 0.05;
 };
 
 // One sample through its IMU's ingress checks (sample_gate.hpp) and filter into
@@ -30,11 +42,17 @@ struct ImuFrame {
 // thread does per sample, and what the replay and the benchmarks do, so that all of
 // them run the same step. False: the gate refused the sample, no frame is made, and
 // the filter predicts through the gap at its next sample, as for a missed one.
+// With `feed`, the filter steps on the sample its feeds make of this one, while the
+// frame carries this IMU's own sample: the fault monitor goes on judging its own
+// sensors, the isolated one included (re-admission), against the filter's prediction.
 inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample& sample,
-                       ImuFrame& frame) {
+                       ImuFrame& frame, const FeedInput* feed = nullptr) {
   ImuSample s = sample;
   if (gate.check(s) != SampleVerdict::kAccepted) return false;
   frame.sample = s;
+  frame.fed = {};
+  if (feed && feed->feeds && feed->feeder)
+    s = feed->feeder->feed(s, *feed->feeds, feed->latest, feed->max_source_age_s, frame.fed);
   // A step the gate took after refusing it is real to the gate: not the guard's to hold.
   frame.estimate = filter.step(s, !gate.took_step());
   // A gyro sample the spike guard holds back is not shown to the fault monitor either:
@@ -84,6 +102,15 @@ struct VotedAttitude {
   std::array<AutomatonReport, kSensorCount> automata{};  // accel, gyro, mag, link
   std::uint32_t reset_counter = 0;  // incremented whenever q steps (as PX4's quat_reset_counter)
   Quat delta_q_reset = Quat::Identity();  // q_after ⊗ q_before⁻¹ of the last step
+
+  // Sensor-level reconfiguration (sensor_feed.hpp): what feeds each IMU's filter from
+  // its next sample on. The filters' callers apply it (step_frame's FeedInput).
+  std::array<FilterFeeds, kMaxImus> feeds{};
+  // Whether a filter of the output fuses a healthy magnetometer; else the heading runs
+  // on the gyros alone (tilt still aided), since the sample time below (-1 while aided).
+  bool heading_aided = false;
+  std::int64_t heading_unaided_since_ns = -1;
+  std::int64_t no_output_since_ns = -1;  // status kNoValidOutput since this sample time
 };
 
 }  // namespace ftimu

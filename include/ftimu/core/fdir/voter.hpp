@@ -20,7 +20,9 @@
 // - Output: Normal — the mean of the healthy filters' attitudes, each mapped by
 //   its learned rotation to the blend; Alert and Undecidable — the blend less the
 //   IMUs whose isolation statistic is clearly the larger once they separate (with
-//   two IMUs, the smaller one alone); Fault on i — IMU j ≠ i only.
+//   two IMUs, the smaller one alone); Fault on i — IMU j ≠ i only, unless the isolated
+//   sensor is an accelerometer or magnetometer: then filter i is fed another IMU's
+//   healthy one and rejoins (voter_feeds.cpp, sensor_feed.hpp).
 //   Every change of source is bumpless (a decaying offset); a step beyond
 //   output.max_step is published with reset_counter / delta_q_reset.
 // - Both IMUs suspect, or isolation undecided → kUndecidable, status kDegraded;
@@ -91,6 +93,9 @@ class FaultTolerantVoter {
   // New thresholds from the next step (live reload); automaton states are kept.
   void set_config(const FdirConfig& config);
   const VotedAttitude& step(const AlignedFrames& frames);
+  // The last step's output (before the first: no valid output, every filter on its own
+  // sensors); its feeds are what the filters apply to their next samples.
+  const VotedAttitude& output() const { return out_; }
   // Transitions produced by the last step() (fixed capacity, no allocation).
   std::span<const MonitorEvent> events() const;
 
@@ -158,6 +163,13 @@ class FaultTolerantVoter {
   void update_statistic_suspects(Sensor s, ImuSet active);
   ImuSet stepped_gyros(ImuSet active);
   void learn_alignment();
+  // Sensor-level reconfiguration (voter_feeds.cpp).
+  void plan_feeds();
+  SensorFeed feed_for(Sensor s, int i, const SensorFeed& current) const;
+  ImuSet filter_healthy_imus() const;  // filters whose gyro and fed sensors are healthy
+  ImuSet rejoined(ImuSet candidates);  // less those still rejoining after a switch
+  bool agrees_with(int i, ImuSet others, double max_angle, bool tilt_only) const;
+  void update_heading_aided(const std::array<double, kMaxImus>& w);
   void publish();
   ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)
   std::array<double, kMaxImus> output_weights(ImuSet h) const;
@@ -195,6 +207,7 @@ class FaultTolerantVoter {
   detail::MagScaleEstimator mag_scale_;
   std::int64_t mag_learned_ns_ = -1;  // the set the scales last learned from
   detail::OutputState out_state_;
+  std::int64_t heading_unaided_ns_ = -1;  // heading on the gyros alone since (-1: aided)
   VotedAttitude out_;
   std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};
   int event_count_ = 0;

@@ -114,6 +114,11 @@ struct ImuChannel {
   // Rotation from this filter's attitude to the blend (learned while all agree).
   Quat align = Quat::Identity();
   bool align_valid = false;
+
+  // What feeds this IMU's filter (sensor_feed.hpp, voter_feeds.cpp), and whether the
+  // filter, switched to another IMU's sensor, waits to agree with the output again.
+  FilterFeeds feeds;
+  bool rejoining = false;
 };
 
 // Sensor `s` of the channel's latest sample in the units the voter compares it in;

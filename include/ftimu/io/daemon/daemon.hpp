@@ -117,6 +117,7 @@ class Daemon {
   int stop_fd_ = -1;            // main → everyone
   RtLog log_;
   std::vector<std::unique_ptr<FrameRing>> rings_;
+  std::unique_ptr<FeedExchange> feeds_;  // before the threads that use it
   std::vector<std::unique_ptr<ImuReader>> readers_;
   std::unique_ptr<UdpPublisher> publisher_;
   std::unique_ptr<UdpPublisher> mavlink_publisher_;  // null unless daemon.mavlink.enabled

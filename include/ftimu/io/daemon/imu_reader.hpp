@@ -19,6 +19,7 @@
 #include "ftimu/core/protocol/mavlink.hpp"
 #include "ftimu/core/protocol/native_frame.hpp"
 #include "ftimu/core/protocol/read_stamps.hpp"
+#include "ftimu/io/daemon/feed_exchange.hpp"
 #include "ftimu/io/daemon/rings.hpp"
 #include "ftimu/io/daemon/rt_log.hpp"
 #include "ftimu/io/daemon/serial_port.hpp"
@@ -74,8 +75,10 @@ class ImuReader {
  public:
   // `wake_voter`: eventfd written after every push; `stop`: eventfd that, once
   // readable, ends run().
+  // `feeds`: where it publishes its IMU's newest samples and takes its filter's feeds
+  // (sensor-level reconfiguration, feed_exchange.hpp).
   ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel& log, int wake_voter,
-            int stop);
+            int stop, FeedExchange& feeds);
   void run();  // the thread body
   const ImuLinkStatus& status() const { return status_; }
   ThreadHealth& health() { return health_; }
@@ -95,8 +98,9 @@ class ImuReader {
   void publish_counters();
   void reset_parsers();
   void note_ingress(const IngressCounters& before);
-  bool wait(std::int64_t ns);  // false when stopping; beats meanwhile
-  void beat();                 // heartbeat, freeze injection, pending tunings
+  const FeedInput* take_feeds();  // the voter's feeds for this sample (null: own sensors)
+  bool wait(std::int64_t ns);     // false when stopping; beats meanwhile
+  void beat();                    // heartbeat, freeze injection, pending tunings
 
   ImuReaderSetup setup_;
   FrameRing& ring_;
@@ -112,6 +116,15 @@ class ImuReader {
   ImuLinkStatus status_;
   ThreadHealth health_;
   TuningRing<ReaderTuning> tunings_;
+  // Sensor-level reconfiguration: the exchange, this filter's feeds as last taken, and
+  // the other IMUs' newest readings as last read.
+  FeedExchange& exchange_;
+  std::uint32_t feeds_version_ = 0;
+  FilterFeeds feeds_;
+  double max_source_age_s_ = 0.05;
+  SensorFeeder feeder_;
+  std::array<SourceSample, kMaxImus> sources_{};
+  FeedInput feed_input_;
   // Totals of the parsers before the current connection (they restart on reopen).
   MavlinkCounters mav_base_{};
   NativeCounters nat_base_{};

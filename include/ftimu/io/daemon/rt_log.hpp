@@ -39,6 +39,7 @@ enum class RtLogCode : std::uint16_t {
   kEventsDropped,   // a: automaton transitions not kept so far (more in one step than held)
   kSampleRejected,  // imu, a: SampleVerdict (kAccepted: magnetometer dropped), b: so far
   kClockJumped,     // imu, a: times so far (the board's time stamps went back or leapt)
+  kFeedChanged,     // imu: whose filter; a: sensor (0 accel, 2 mag), b: SensorFeed::from
 };
 
 struct RtLogRecord {

@@ -15,6 +15,7 @@
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/core/protocol/datagram.hpp"
 #include "ftimu/core/protocol/mavlink_output.hpp"
+#include "ftimu/io/daemon/feed_exchange.hpp"
 #include "ftimu/io/daemon/imu_reader.hpp"
 #include "ftimu/io/daemon/rings.hpp"
 #include "ftimu/io/daemon/rt_log.hpp"
@@ -51,9 +52,10 @@ struct VoterStatus {
 
 class VoterLoop {
  public:
+  // `feeds`: where it publishes each filter's feeds for the reader threads.
   VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
             std::span<const ImuLinkStatus* const> links, UdpPublisher& out, RtLogChannel& log,
-            int wake, int stop, UdpPublisher* mavlink_out = nullptr);
+            int wake, int stop, FeedExchange& feeds, UdpPublisher* mavlink_out = nullptr);
   void run();  // the thread body
   const VoterStatus& status() const { return status_; }
   ThreadHealth& health() { return health_; }
@@ -79,6 +81,9 @@ class VoterLoop {
   int stop_;
   FramePairer pairer_;
   FaultTolerantVoter voter_;
+  FeedExchange& feeds_;
+  std::array<FilterFeeds, kMaxImus> logged_feeds_{};  // the feeds last logged
+  void publish_feeds(const VotedAttitude& v);
   ImuFrame scratch_;
   Datagram datagram_;
   std::array<std::uint8_t, Datagram::kSize> wire_{};

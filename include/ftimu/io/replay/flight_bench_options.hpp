@@ -22,6 +22,9 @@ struct FlightBenchOptions {
   bool take(cli::Args& args);
   // The configuration to run: config_path loaded (start-up errors throw), or defaults.
   Config config() const;
+  // `text` to standard output, or to the report file with one line on stderr saying
+  // what `tool` wrote there (`what`: "312 runs of 13 flights"); throws when it cannot.
+  void write_report(const std::string& text, const char* tool, const std::string& what) const;
 };
 
 }  // namespace ftimu::io

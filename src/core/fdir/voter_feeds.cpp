@@ -1,0 +1,197 @@
+// Sensor-level reconfiguration (sensor_feed.hpp; docs/FDIR.md, "Reconfiguration").
+//
+// The automata isolate sensors, not boards: a fault on IMU i's accelerometer is in the
+// accelerometer automaton's faulty set only. Before, any isolated sensor took IMU i out
+// of the output, so two faults on different sensors of different IMUs (IMU 1's
+// accelerometer, IMU 2's magnetometer) left no valid output with a healthy gyro, a
+// healthy accelerometer and a healthy magnetometer still on the airframe. Now:
+//
+// | isolated on IMU i      | filter i is fed                          | in the output          |
+// |------------------------|------------------------------------------|------------------------|
+// | gyro                   | (its gyro drives the prediction)         | no                     |
+// | accelerometer          | a healthy IMU j's accelerometer          | yes, once it agrees    |
+// | magnetometer           | a healthy IMU j's magnetometer, or none  | yes, once it agrees    |
+// | link                   | —                                        | no                     |
+//
+// "Once it agrees": the filter ran on the faulty sensor until it was isolated, so it
+// rejoins when its attitude, mapped by its learned alignment, is within
+// fdir.output.readmit_attitude of the other filters in the output (the bound of every
+// re-admission: the healthy spread of two filters' attitudes is wide on real airframes,
+// 5-50° of tilt between two strapped DOTs of one ANSFL flight at the median, about 1° in
+// our simulator), or at once when there is none. With no healthy accelerometer left there is no
+// valid output; with no healthy magnetometer left the heading runs on the gyros, published as such.
+#include <algorithm>
+
+#include "ftimu/core/fdir/voter.hpp"
+
+namespace ftimu {
+namespace {
+
+constexpr std::size_t at(int i) {
+  return static_cast<std::size_t>(i);
+}
+constexpr std::size_t at(Sensor s) {
+  return static_cast<std::size_t>(s);
+}
+
+// The IMU whose sensor a feed names (i itself for its own), or a negative number for none.
+int source_of(std::int8_t from, int i) {
+  return from == SensorFeed::kOwn ? i : from;
+}
+
+}  // namespace
+
+// The source of sensor `s` for IMU i's filter: its own while that is not isolated; else
+// the current source while it stays healthy (two healthy sources are not alternated),
+// else the first healthy one whose gyro is healthy too, else any healthy one; with none,
+// no magnetometer at all, and the accelerometer its own (the output then has no healthy
+// accelerometer to rest on: no valid output).
+SensorFeed FaultTolerantVoter::feed_for(Sensor s, int i, const SensorFeed& current) const {
+  const detail::SensorAutomaton& a = automata_[at(s)];
+  if (!config_.reconfiguration.enabled || !a.faulty.contains(i)) return {};
+  const detail::ImuChannel& ci = ch_[at(i)];
+  ImuSet sources;
+  for (int j = 0; j < imu_count_; ++j) {
+    if (j == i || a.faulty.contains(j)) continue;
+    const detail::ImuChannel& cj = ch_[at(j)];
+    if (!cj.frame.estimate.initialized) continue;
+    if (s == Sensor::kMag && !(cj.field_norm > 0.0 && ci.field_norm > 0.0)) continue;
+    sources.insert(j);
+  }
+  sources &= link_healthy_imus();
+  const ImuSet with_gyro = sources - automata_[at(Sensor::kGyro)].faulty;
+  int j = -1;
+  if (current.from >= 0 && sources.contains(current.from))
+    j = current.from;
+  else if (!with_gyro.empty())
+    j = with_gyro.lowest();
+  else if (!sources.empty())
+    j = sources.lowest();
+  SensorFeed f;
+  if (j < 0) {
+    if (s == Sensor::kMag) f.from = SensorFeed::kNone;
+    return f;
+  }
+  const detail::ImuChannel& cj = ch_[at(j)];
+  f.from = static_cast<std::int8_t>(j);
+  if (ci.align_valid && cj.align_valid) f.rotation = (ci.align * cj.align.conjugate()).normalized();
+  if (s == Sensor::kMag)
+    f.gain = ci.field_norm * mag_scale_.gain(i) / (cj.field_norm * mag_scale_.gain(j));
+  return f;
+}
+
+void FaultTolerantVoter::plan_feeds() {
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[at(i)];
+    const FilterFeeds f{feed_for(Sensor::kAccel, i, c.feeds.accel),
+                        feed_for(Sensor::kMag, i, c.feeds.mag)};
+    // A switch to another IMU's sensor: the filter ran on the faulty one until now and
+    // rejoins once it agrees again. Back on its own sensors the re-admission rules of
+    // the automata and the link have judged it (readmittable).
+    const bool switched = (f.accel.from != c.feeds.accel.from && f.accel.from >= 0) ||
+                          (f.mag.from != c.feeds.mag.from && f.mag.from >= 0);
+    if (switched) c.rejoining = true;
+    if (f.accel.own() && f.mag.own()) c.rejoining = false;
+    c.feeds = f;
+    out_.feeds[at(i)] = f;
+  }
+}
+
+// The IMUs whose filter may make the output: link healthy, gyro not isolated, and for
+// the accelerometer and the magnetometer, the one that fed its last step healthy (its
+// own, or another IMU's). Where that was another IMU's that is no longer healthy, the
+// one its feeds now name will do: a lost source's last reading is one sample old, not
+// faulty, and the filter takes the new feed at its next step. Never for its own sensor
+// just isolated: that filter ran on it, and a caller may not apply the feeds at all. A
+// magnetometer feed of none leaves the heading on the gyros (update_heading_aided); an
+// accelerometer feed that missed its source for one step (a gyro-only step) is the
+// planned one's. Off: healthy_imus().
+ImuSet FaultTolerantVoter::filter_healthy_imus() const {
+  if (!config_.reconfiguration.enabled) return healthy_imus();
+  const ImuSet links = link_healthy_imus();
+  const ImuSet accel_ok = links - automata_[at(Sensor::kAccel)].faulty;
+  const ImuSet mag_ok = links - automata_[at(Sensor::kMag)].faulty;
+  const ImuSet gyro_ok = links - automata_[at(Sensor::kGyro)].faulty;
+  ImuSet h;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!gyro_ok.contains(i)) continue;
+    const detail::ImuChannel& c = ch_[at(i)];
+    auto healthy_accel = [&](std::int8_t from) {
+      const int a = source_of(from, i);
+      return a >= 0 && accel_ok.contains(a);
+    };
+    auto healthy_mag = [&](std::int8_t from) {
+      const int m = source_of(from, i);
+      return m < 0 || mag_ok.contains(m);  // none: heading on the gyros
+    };
+    const std::int8_t fed_accel =
+        c.frame.fed.accel == SensorFeed::kNone ? c.feeds.accel.from : c.frame.fed.accel;
+    if (!healthy_accel(fed_accel) && !(fed_accel >= 0 && healthy_accel(c.feeds.accel.from)))
+      continue;
+    const std::int8_t fed_mag = c.frame.fed.mag;
+    if (!healthy_mag(fed_mag) && !(fed_mag >= 0 && healthy_mag(c.feeds.mag.from))) continue;
+    h.insert(i);
+  }
+  return h;
+}
+
+// `candidates` less the filters still rejoining after a switch to another IMU's sensor
+// (plan_feeds): each rejoins once it agrees with the others. When every candidate is
+// rejoining, those in the last output stay in it (else all): the output is never left
+// empty by filters waiting for each other.
+ImuSet FaultTolerantVoter::rejoined(ImuSet candidates) {
+  ImuSet base;
+  for (int i = 0; i < imu_count_; ++i)
+    if (candidates.contains(i) && !ch_[at(i)].rejoining) base.insert(i);
+  if (base.empty())
+    for (int i = 0; i < imu_count_; ++i)
+      if (candidates.contains(i) && out_state_.weight[at(i)] > 0.0) base.insert(i);
+  if (base.empty()) base = candidates;
+  ImuSet out = base;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!candidates.contains(i) || base.contains(i)) continue;
+    if (!agrees_with(i, base, config_.output.readmit_attitude, false)) continue;
+    ch_[at(i)].rejoining = false;
+    out.insert(i);
+  }
+  return out;
+}
+
+// Whether IMU i's filter is within `max_angle` of every filter of `others`: by the tilt
+// alone (the direction of gravity in each body frame), or by the whole attitude mapped
+// by each filter's learned alignment where both have one.
+bool FaultTolerantVoter::agrees_with(int i, ImuSet others, double max_angle, bool tilt_only) const {
+  const detail::ImuChannel& ci = ch_[at(i)];
+  for (int j = 0; j < imu_count_; ++j) {
+    if (j == i || !others.contains(j)) continue;
+    const detail::ImuChannel& cj = ch_[at(j)];
+    double d;
+    if (!tilt_only && ci.align_valid && cj.align_valid)
+      d = angle_between((ci.frame.estimate.q * ci.align).normalized(),
+                        (cj.frame.estimate.q * cj.align).normalized());
+    else
+      d = tilt_between(ci.frame.estimate.q, cj.frame.estimate.q);
+    if (d > max_angle) return false;
+  }
+  return true;
+}
+
+// The heading is aided while a filter of the output (weight > 0) fuses a healthy
+// magnetometer, its own or another IMU's; else it runs on the gyros, since when.
+void FaultTolerantVoter::update_heading_aided(const std::array<double, kMaxImus>& w) {
+  const ImuSet mag_ok = link_healthy_imus() - automata_[at(Sensor::kMag)].faulty;
+  bool aided = false;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!(w[at(i)] > 0.0)) continue;
+    const int m = source_of(ch_[at(i)].frame.fed.mag, i);
+    aided = aided || (m >= 0 && mag_ok.contains(m) && ch_[at(m)].field_norm > 0.0);
+  }
+  if (aided)
+    heading_unaided_ns_ = -1;
+  else if (heading_unaided_ns_ < 0)
+    heading_unaided_ns_ = t_ns_;
+  out_.heading_aided = aided;
+  out_.heading_unaided_since_ns = heading_unaided_ns_;
+}
+
+}  // namespace ftimu
