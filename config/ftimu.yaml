@@ -262,7 +262,7 @@ daemon:
   # One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud --simulate` is
   # used, which supplies virtual devices.
   devices: []
-  # UDP destinations of the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample).
+  # UDP destinations of the output datagram (docs/PROTOCOL.md, one per voted sample).
   outputs:
     - address: 127.0.0.1      # IPv4 unicast address or multicast group (224.0.0.0/4).
       port: 14660             # [1, 65535]: UDP port.
@@ -271,6 +271,10 @@ daemon:
       multicast_ttl: 1        # hops, [0, 255]: multicast only: 1 stays on the LAN.
       multicast_loopback: true  # true | false: multicast only: also deliver to subscribers on this
                                 # host.
+      version: 1              # [1, 2]: datagram version sent there: 1 (264 bytes) or 2 (296:
+                              # version 1 and the output's condition, heading on the gyros and since
+                              # when, since when no valid output, each filter's sensor sources;
+                              # docs/PROTOCOL.md section 1.8).
   sample_rate: 200.0          # Hz, [1, 10000]: nominal IMU rate, set it to the boards' rate:
                               # pairing's tolerance and wait are in its periods. The voter wakes at
                               # least twice per period, so a set waiting for a silent IMU is

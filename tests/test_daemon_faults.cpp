@@ -311,6 +311,7 @@ TEST_CASE(
   s.faults.push_back(sim::parse_fault("imu=1,sensor=accel,axis=x,type=bias,t=5,value=0.2"));
   s.faults.push_back(sim::parse_fault("imu=2,sensor=mag,axis=x,type=bias,t=8,value=0.2"));
   DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
+  h.config().daemon.outputs.front().version = 2;  // with the output's condition
   h.run(1.0);
   const std::vector<Received> rx = h.received();
   const std::string log = h.log_text();
@@ -330,10 +331,60 @@ TEST_CASE(
   CHECK(last.source == Datagram::Source::blend);
   CHECK(last.accel_state == Datagram::AutomatonState::fault_on_imu_1);
   CHECK(last.mag_state == Datagram::AutomatonState::fault_on_imu_2);
+  // Version 2 tells the controller what each filter runs on.
+  REQUIRE(last.version == 2);
+  CHECK(last.condition.accel_source[0] == 2);  // IMU 1's filter: IMU 2's accelerometer
+  CHECK(last.condition.mag_source[0] == DatagramCondition::kOwn);
+  CHECK(last.condition.accel_source[1] == DatagramCondition::kOwn);
+  CHECK(last.condition.mag_source[1] == 1);  // IMU 2's filter: IMU 1's magnetometer
+  CHECK_FALSE(last.condition.heading_unaided);
+  CHECK(last.condition.heading_unaided_since_ns == -1);
+  CHECK(last.condition.no_output_since_ns == -1);
   const std::string& p1 = h.config().daemon.devices[0].path;
   const std::string& p2 = h.config().daemon.devices[1].path;
   CHECK(log.find("imu 1 (" + p1 + ") filter: accelerometer isolated, fed from imu 2's") !=
         std::string::npos);
   CHECK(log.find("imu 2 (" + p2 + ") filter: magnetometer isolated, fed from imu 1's") !=
         std::string::npos);
+}
+
+TEST_CASE(
+    "daemon e2e: with no healthy magnetometer left the datagram says the heading runs "
+    "on the gyros, and since when",
+    "[daemon_e2e]") {
+  // IMU 2's magnetometer isolated at 4 s, IMU 1 unplugged at 7 s for good: IMU 2's filter
+  // goes on with its own gyro and accelerometer, no magnetometer (issue 19).
+  sim::Scenario s = flight(11.0);
+  s.faults.push_back(sim::parse_fault("imu=2,sensor=mag,axis=x,type=bias,t=4,value=0.2"));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
+  h.config().daemon.outputs.front().version = 2;
+  h.run(1.0, [&](io::EmuStep& step) {
+    if (step.k == 1400) h.link(0).unplug();
+  });
+  const std::vector<Received> rx = h.received();
+  INFO(h.daemon().stats_line() << "\n" << h.log_text());
+  int no_output = 0;
+  Datagram last, first_unaided;
+  bool unaided_seen = false;
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 900 || k > 2150) continue;  // from the magnetometer's isolation to the end
+    no_output += r.d.status == Datagram::SystemStatus::no_valid_output;
+    if (r.d.condition.heading_unaided && !unaided_seen) first_unaided = r.d, unaided_seen = true;
+    last = r.d;
+  }
+  CHECK(no_output == 0);
+  REQUIRE(last.version == 2);
+  CHECK(last.status == Datagram::SystemStatus::degraded);
+  CHECK(last.source == Datagram::Source::imu2);
+  CHECK(last.condition.heading_unaided);
+  CHECK(last.condition.mag_source[1] == DatagramCondition::kNone);
+  REQUIRE(unaided_seen);
+  // Since the first datagram that said so, which came within 0.3 s of the unplug (the
+  // link's timeout, then the voter's next set).
+  CHECK(last.condition.heading_unaided_since_ns ==
+        first_unaided.condition.heading_unaided_since_ns);
+  CHECK(first_unaided.condition.heading_unaided_since_ns == first_unaided.sample_time_ns);
+  CHECK(h.step_of(first_unaided) >= 1400);
+  CHECK(h.step_of(first_unaided) < 1400 + 60);
 }

@@ -129,9 +129,104 @@ TEST_CASE("decode rejects a wrong magic", "[datagram]") {
 
 TEST_CASE("decode rejects an unsupported version", "[datagram]") {
   Buffer b = encoded(sample_datagram());
+  for (std::uint16_t v : {0, 3, 0xFFFF}) {
+    le::put_u16(&b[4], v);
+    refresh_crc(b);
+    CHECK(error_of(b) == DatagramError::unsupported_version);
+  }
+  // A version 1 datagram that says 2 has version 2's size wrong.
   le::put_u16(&b[4], 2);
   refresh_crc(b);
-  CHECK(error_of(b) == DatagramError::unsupported_version);
+  CHECK(error_of(b) == DatagramError::bad_size);
+}
+
+namespace {
+
+using BufferV2 = std::array<std::uint8_t, Datagram::kSizeV2>;
+
+Datagram sample_v2() {
+  Datagram d = sample_datagram();
+  d.version = 2;
+  d.condition.heading_unaided = true;
+  d.condition.accel_source = {2, DatagramCondition::kOwn, DatagramCondition::kOwn};
+  d.condition.mag_source = {DatagramCondition::kOwn, DatagramCondition::kNone, 1};
+  d.condition.heading_unaided_since_ns = 1'200'000'000'000LL;
+  d.condition.no_output_since_ns = -1;
+  return d;
+}
+
+BufferV2 encoded_v2(const Datagram& d) {
+  BufferV2 b{};
+  REQUIRE(encode(d, 2, b) == Datagram::kSizeV2);
+  return b;
+}
+
+void refresh_crc_v2(BufferV2& b) {
+  const std::size_t at = Datagram::kSizeV2 - 4;
+  le::put_u32(&b[at], crc32_ieee(std::span<const std::uint8_t>(b.data(), at)));
+}
+
+}  // namespace
+
+TEST_CASE("version 2 carries version 1's fields and the output's condition", "[datagram]") {
+  const Datagram d = sample_v2();
+  const BufferV2 b = encoded_v2(d);
+  CHECK(le::get_u16(&b[4]) == 2);
+  CHECK(le::get_u16(&b[6]) == 296);
+  // Version 1's bytes 8-259 are the same in both.
+  const Buffer v1 = encoded(d);
+  CHECK(std::memcmp(b.data() + 8, v1.data() + 8, 252) == 0);
+  // The condition block at the offsets of PROTOCOL.md §1.8.
+  CHECK(b[260] == 1);
+  CHECK(b[261] == 0x02);  // IMU 1: accelerometer from IMU 2, its own magnetometer
+  CHECK(b[262] == 0xF0);  // IMU 2: its own accelerometer, no magnetometer
+  CHECK(b[263] == 0x10);  // IMU 3: its own accelerometer, IMU 1's magnetometer
+  CHECK(le::get_i64(&b[264]) == 1'200'000'000'000LL);
+  CHECK(le::get_i64(&b[272]) == -1);
+  for (std::size_t i = 280; i < 292; ++i) CHECK(b[i] == 0);
+  CHECK(le::get_u32(&b[292]) == crc32_ieee(std::span<const std::uint8_t>(b.data(), 292)));
+  const auto back = decode_datagram(b);
+  REQUIRE(back);
+  CHECK(*back == d);
+}
+
+TEST_CASE("a version 1 datagram decodes with version 1 and the default condition", "[datagram]") {
+  Datagram d = sample_v2();
+  const auto back = decode_datagram(encoded(d));
+  REQUIRE(back);
+  CHECK(back->version == 1);
+  CHECK(back->condition == DatagramCondition{});
+  d.version = 1;
+  d.condition = {};
+  CHECK(*back == d);
+}
+
+TEST_CASE("version 2: a sensor source out of range is refused, reserved bits are ignored",
+          "[datagram]") {
+  BufferV2 b = encoded_v2(sample_v2());
+  b[262] = 0x04;  // IMU 4
+  refresh_crc_v2(b);
+  DatagramError e = DatagramError::none;
+  CHECK_FALSE(decode_datagram(b, &e));
+  CHECK(e == DatagramError::bad_field);
+  b = encoded_v2(sample_v2());
+  b[260] |= 0xFE;  // flags of a later addition to version 2
+  b[285] = 7;      // a reserved byte
+  refresh_crc_v2(b);
+  const auto d = decode_datagram(b);
+  REQUIRE(d);
+  CHECK(d->condition == sample_v2().condition);
+  // Its size is its own: 264 bytes that say version 2 are refused.
+  b = encoded_v2(sample_v2());
+  CHECK_FALSE(decode_datagram(std::span<const std::uint8_t>(b.data(), Datagram::kSize), &e));
+  CHECK(e == DatagramError::bad_size);
+}
+
+TEST_CASE("encode writes nothing for an unknown version or a short buffer", "[datagram]") {
+  BufferV2 b{};
+  CHECK(encode(sample_v2(), 3, b) == 0);
+  CHECK(encode(sample_v2(), 2, std::span<std::uint8_t>(b.data(), Datagram::kSize)) == 0);
+  CHECK(encode(sample_v2(), 1, b) == Datagram::kSize);
 }
 
 TEST_CASE("decode rejects a wrong size: short, long, or size field", "[datagram]") {

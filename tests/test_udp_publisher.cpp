@@ -21,15 +21,22 @@ std::array<std::uint8_t, Datagram::kSize> wire(std::uint32_t seq) {
   encode(d, b);
   return b;
 }
+// Two subscribers on this host and an endpoint for each (version 1 unless changed).
+struct TwoSubscribers {
+  boost::asio::io_context io;
+  client::Subscriber a{io, {"127.0.0.1", 0, "", "0.0.0.0"}};
+  client::Subscriber b{io, {"127.0.0.1", 0, "", "0.0.0.0"}};
+  DaemonEndpointConfig ea, eb;
+  TwoSubscribers() {
+    ea.port = a.local_port();
+    eb.port = b.local_port();
+  }
+};
 }  // namespace
 
 TEST_CASE("udp publisher: every endpoint receives every datagram", "[udp_publisher]") {
-  boost::asio::io_context io;
-  client::Subscriber a(io, {"127.0.0.1", 0, "", "0.0.0.0"});
-  client::Subscriber b(io, {"127.0.0.1", 0, "", "0.0.0.0"});
-  DaemonEndpointConfig ea, eb;
-  ea.port = a.local_port();
-  eb.port = b.local_port();
+  TwoSubscribers s;
+  auto& [io, a, b, ea, eb] = s;
   io::UdpPublisher pub({ea, eb});
   REQUIRE(pub.size() == 2);
   for (std::uint32_t i = 0; i < 50; ++i) {
@@ -46,6 +53,36 @@ TEST_CASE("udp publisher: every endpoint receives every datagram", "[udp_publish
   }
   CHECK(pub.stats(0).sent == 50);
   CHECK(pub.stats(1).dropped == 0);
+}
+
+TEST_CASE("udp publisher: each endpoint gets the datagram version it is configured for",
+          "[udp_publisher]") {
+  TwoSubscribers s;
+  s.eb.version = 2;
+  io::UdpPublisher pub({s.ea, s.eb});
+  client::Subscriber& a = s.a;
+  client::Subscriber& b = s.b;
+  CHECK(pub.wants_version(1));
+  CHECK(pub.wants_version(2));
+  Datagram d;
+  d.sequence = 7;
+  d.publish_time_ns = io::monotonic_ns();
+  d.imu_count = 2;
+  d.condition.heading_unaided = true;
+  std::array<std::uint8_t, Datagram::kSize> v1{};
+  std::array<std::uint8_t, Datagram::kSizeV2> v2{};
+  encode(d, v1);
+  REQUIRE(encode(d, 2, v2) == Datagram::kSizeV2);
+  CHECK(pub.send(v1, v2).sent == 2);
+  auto ra = a.receive(500ms);
+  auto rb = b.receive(500ms);
+  REQUIRE(ra);
+  REQUIRE(rb);
+  CHECK(ra->datagram.version == 1);
+  CHECK_FALSE(ra->datagram.condition.heading_unaided);  // version 1 has no room for it
+  CHECK(rb->datagram.version == 2);
+  CHECK(rb->datagram.condition.heading_unaided);
+  CHECK(rb->datagram.sequence == 7);
 }
 
 TEST_CASE("udp publisher: multicast to a group on this host", "[udp_publisher]") {

@@ -72,7 +72,17 @@ void print_csv_header() {
   for (int i = 1; i <= 3; ++i)
     std::printf(",imu%d_present,imu%d_healthy,imu%d_frames,imu%d_crc_errors,imu%d_age", i, i, i, i,
                 i);
+  // Version 2's condition (empty fields for a version 1 datagram).
+  std::printf(",version,heading_unaided,heading_unaided_since,no_output_since");
+  for (int i = 1; i <= 3; ++i) std::printf(",imu%d_accel_source,imu%d_mag_source", i, i);
   std::printf("\n");
+}
+
+// A sensor source as the CSV and the display write it: own, imu N, none.
+std::string source_text(std::uint8_t s) {
+  if (s == ftimu::DatagramCondition::kOwn) return "own";
+  if (s == ftimu::DatagramCondition::kNone) return "none";
+  return "imu " + std::to_string(s);
 }
 
 void print_csv(const ftimu::Datagram& d) {
@@ -88,6 +98,18 @@ void print_csv(const ftimu::Datagram& d) {
   for (const auto& h : d.imu)
     std::printf(",%d,%d,%u,%u,%.6f", h.present, h.healthy, h.frames, h.crc_errors,
                 h.last_sample_age_ns < 0 ? -1.0 : h.last_sample_age_ns * 1e-9);
+  std::printf(",%u", d.version);
+  if (d.version < 2) {
+    std::printf(",,,,,,,,,\n");
+    return;
+  }
+  const ftimu::DatagramCondition& c = d.condition;
+  auto since = [](std::int64_t ns) { return ns < 0 ? -1.0 : ns * 1e-9; };
+  std::printf(",%d,%.6f,%.6f", c.heading_unaided ? 1 : 0, since(c.heading_unaided_since_ns),
+              since(c.no_output_since_ns));
+  for (std::size_t i = 0; i < 3; ++i)
+    std::printf(",%s,%s", source_text(c.accel_source[i]).c_str(),
+                source_text(c.mag_source[i]).c_str());
   std::printf("\n");
 }
 
@@ -116,6 +138,19 @@ void diff_events(const ftimu::Datagram& a, const ftimu::Datagram& b, double t,
       add(what, x.present ? "present" : "absent", y.present ? "present" : "absent");
     else if (x.healthy != y.healthy)
       add(what, x.healthy ? "healthy" : "unhealthy", y.healthy ? "healthy" : "unhealthy");
+  }
+  if (b.version < 2 || a.version < 2) return;
+  const ftimu::DatagramCondition &p = a.condition, &c = b.condition;
+  if (p.heading_unaided != c.heading_unaided)
+    add("heading", p.heading_unaided ? "gyros" : "aided", c.heading_unaided ? "gyros" : "aided");
+  for (std::size_t i = 0; i < 3; ++i) {
+    char what[24];
+    std::snprintf(what, sizeof what, "imu %zu accel", i + 1);
+    if (p.accel_source[i] != c.accel_source[i])
+      add(what, source_text(p.accel_source[i]).c_str(), source_text(c.accel_source[i]).c_str());
+    std::snprintf(what, sizeof what, "imu %zu mag", i + 1);
+    if (p.mag_source[i] != c.mag_source[i])
+      add(what, source_text(p.mag_source[i]).c_str(), source_text(c.mag_source[i]).c_str());
   }
 }
 
@@ -148,14 +183,30 @@ void draw(const ftimu::Datagram& d, double rate, const ftimu::client::Subscriber
                 state_name(d.accel_state), state_name(d.gyro_state), state_name(d.mag_state),
                 state_name(d.link_state));
   s += buf;
-  s += "imu  present healthy   frames  crc err  resync B  seq gaps  age ms\n";
+  const bool v2 = d.version >= 2;
+  if (v2 && d.condition.heading_unaided) {
+    std::snprintf(buf, sizeof buf,
+                  "heading   ON THE GYROS (no healthy magnetometer) since %.3f s\n\n",
+                  d.condition.heading_unaided_since_ns * 1e-9);
+    s += buf;
+  }
+  s += "imu  present healthy   frames  crc err  resync B  seq gaps  age ms";
+  s += v2 ? "  accel from  mag from\n" : "\n";
   for (int i = 0; i < d.imu_count && i < 3; ++i) {
-    const auto& h = d.imu[static_cast<std::size_t>(i)];
-    std::snprintf(buf, sizeof buf, "%3d  %-7s %-7s %8u %8u %9u %9u %7.1f\n", i + 1,
+    const auto k = static_cast<std::size_t>(i);
+    const auto& h = d.imu[k];
+    std::snprintf(buf, sizeof buf, "%3d  %-7s %-7s %8u %8u %9u %9u %7.1f", i + 1,
                   h.present ? "yes" : "NO", h.healthy ? "yes" : "NO", h.frames, h.crc_errors,
                   h.resync_bytes, h.sequence_gaps,
                   h.last_sample_age_ns < 0 ? -1.0 : h.last_sample_age_ns * 1e-6);
     s += buf;
+    if (v2) {
+      std::snprintf(buf, sizeof buf, "  %-10s  %s",
+                    source_text(d.condition.accel_source[k]).c_str(),
+                    source_text(d.condition.mag_source[k]).c_str());
+      s += buf;
+    }
+    s += "\n";
   }
   s += "\nevents (t = sample time, s)\n";
   for (const auto& e : events) s += "  " + e + "\n";

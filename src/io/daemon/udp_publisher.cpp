@@ -15,7 +15,9 @@ namespace ip = boost::asio::ip;
 
 struct UdpPublisher::Endpoint {
   explicit Endpoint(const DaemonEndpointConfig& c)
-      : socket(io), to(ip::make_address_v4(c.address), static_cast<unsigned short>(c.port)) {
+      : socket(io),
+        to(ip::make_address_v4(c.address), static_cast<unsigned short>(c.port)),
+        version(c.version) {
     socket.open(ip::udp::v4());
     socket.non_blocking(true);
     if (to.address().is_multicast()) {
@@ -28,6 +30,7 @@ struct UdpPublisher::Endpoint {
   boost::asio::io_context io;  // never run: sockets are used synchronously, non-blocking
   ip::udp::socket socket;
   ip::udp::endpoint to;
+  int version;  // of the datagram it gets
   std::atomic<std::uint64_t> sent{0}, dropped{0}, errors{0};
   std::atomic<int> last_error{0};
 };
@@ -42,9 +45,21 @@ std::size_t UdpPublisher::size() const {
   return endpoints_.size();
 }
 
+bool UdpPublisher::wants_version(int version) const {
+  for (const auto& e : endpoints_)
+    if (e->version == version) return true;
+  return false;
+}
+
 UdpPublisher::SendResult UdpPublisher::send(std::span<const std::uint8_t> datagram) {
+  return send(datagram, datagram);
+}
+
+UdpPublisher::SendResult UdpPublisher::send(std::span<const std::uint8_t> v1,
+                                            std::span<const std::uint8_t> v2) {
   SendResult r;
   for (auto& e : endpoints_) {
+    const std::span<const std::uint8_t> datagram = e->version == 2 ? v2 : v1;
     boost::system::error_code ec;
     e->socket.send_to(boost::asio::buffer(datagram.data(), datagram.size()), e->to, MSG_DONTWAIT,
                       ec);

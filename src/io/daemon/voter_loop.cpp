@@ -51,6 +51,7 @@ VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
   for (std::size_t i = 0; i < rings.size() && i < kMaxImus; ++i) rings_[i] = rings[i];
   for (std::size_t i = 0; i < links.size() && i < kMaxImus; ++i) links_[i] = links[i];
   datagram_.imu_count = static_cast<std::uint8_t>(setup.imu_count);
+  datagram_.condition.no_output_since_ns = 0;  // no valid output from the start on
 }
 
 void VoterLoop::fill_health(std::int64_t now) {
@@ -90,6 +91,24 @@ static_assert(same_value(Datagram::Source::imu2, OutputSource::kImu2));
 static_assert(same_value(Datagram::Source::imu3, OutputSource::kImu3));
 static_assert(same_value(Datagram::Source::blend, OutputSource::kBlend));
 
+// Version 2's block (docs/PROTOCOL.md §1.8) from the voter's output.
+void VoterLoop::fill_condition(const VotedAttitude& v) {
+  DatagramCondition& c = datagram_.condition;
+  auto source = [](std::int8_t from) {
+    return static_cast<std::uint8_t>(from == SensorFeed::kOwn    ? DatagramCondition::kOwn
+                                     : from == SensorFeed::kNone ? DatagramCondition::kNone
+                                                                 : from + 1);
+  };
+  for (std::size_t k = 0; k < kMaxImus; ++k) {
+    const bool configured = static_cast<int>(k) < setup_.imu_count;
+    c.accel_source[k] = configured ? source(v.feeds[k].accel.from) : DatagramCondition::kOwn;
+    c.mag_source[k] = configured ? source(v.feeds[k].mag.from) : DatagramCondition::kOwn;
+  }
+  c.heading_unaided = !v.heading_aided;
+  c.heading_unaided_since_ns = v.heading_unaided_since_ns;
+  c.no_output_since_ns = v.no_output_since_ns;
+}
+
 void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   Datagram& d = datagram_;
   if (v != nullptr) {
@@ -108,16 +127,20 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
     d.reset_counter = v->reset_counter;
     d.delta_q_reset = {v->delta_q_reset.w(), v->delta_q_reset.x(), v->delta_q_reset.y(),
                        v->delta_q_reset.z()};
+    fill_condition(*v);
   } else {
     // No sample from any IMU: the last attitude stays in the fields but the
     // status tells the controller not to use it.
+    if (d.status != Datagram::SystemStatus::no_valid_output)
+      d.condition.no_output_since_ns = d.sample_time_ns;
     d.status = Datagram::SystemStatus::no_valid_output;
     d.source = Datagram::Source::none;
   }
   fill_health(now);
   d.publish_time_ns = monotonic_ns();
   encode(d, wire_);
-  const UdpPublisher::SendResult r = out_.send(wire_);
+  if (out_.wants_version(2)) encode(d, 2, wire2_);
+  const UdpPublisher::SendResult r = out_.send(wire_, wire2_);
   ++d.sequence;
   last_publish_ns_ = now;
   const auto rel = std::memory_order_relaxed;

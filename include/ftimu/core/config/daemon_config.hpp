@@ -59,7 +59,13 @@ constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtoco
   X(int, multicast_ttl, "hops", in_closed(0, 255), kRestart,                                       \
     "multicast only: 1 stays on the LAN", 1)                                                       \
   X(bool, multicast_loopback, "", kAnyValue, kRestart,                                             \
-    "multicast only: also deliver to subscribers on this host", true)
+    "multicast only: also deliver to subscribers on this host", true)                              \
+  /* 1 by default: a controller built against version 1 rejects any other. */                      \
+  X(int, version, "", in_closed(1, 2), kRestart,                                                   \
+    "datagram version sent there: 1 (264 bytes) or 2 (296: version 1 and the output's "           \
+    "condition, heading on the gyros and since when, since when no valid output, each "           \
+    "filter's sensor sources; docs/PROTOCOL.md section 1.8)",                                      \
+    1)
 
 // Scheduling of one kind of thread. Applied by the thread itself at start; where the
 // system refuses, the daemon warns once (saying why) and runs on. CPU_SETSIZE: the
@@ -117,7 +123,7 @@ constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtoco
     "One entry per IMU, in IMU order (the first is IMU 1). Required unless `ftimud "               \
     "--simulate` is used, which supplies virtual devices.")                                        \
   X(std::vector<DaemonEndpointConfig>, outputs, "", kAnyValue, kRestart,                           \
-    "UDP destinations of the output datagram (docs/PROTOCOL.md, 264 bytes per voted sample).",     \
+    "UDP destinations of the output datagram (docs/PROTOCOL.md, one per voted sample).",           \
     {DaemonEndpointConfig{}})                                                                      \
   X(double, sample_rate, "Hz", in_closed(1.0, 10000.0), kRestart,                                  \
     "nominal IMU rate, set it to the boards' rate: pairing's tolerance and wait are in its "       \

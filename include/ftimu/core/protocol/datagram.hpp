@@ -30,14 +30,34 @@ struct DatagramImuHealth {
   bool operator==(const DatagramImuHealth&) const = default;
 };
 
+// Version 2's block after version 1's records (docs/PROTOCOL.md §1.8): the output's
+// condition, what a filter of the output runs on.
+struct DatagramCondition {
+  static constexpr std::uint8_t kOwn = 0;    // a filter's sensor source: its own IMU's
+  static constexpr std::uint8_t kNone = 15;  // none (else 1..3: IMU n's)
+  bool heading_unaided = false;              // no filter of the output fuses a healthy magnetometer
+  std::array<std::uint8_t, 3> accel_source{};  // IMU n's filter's accelerometer
+  std::array<std::uint8_t, 3> mag_source{};    // IMU n's filter's magnetometer
+  std::int64_t heading_unaided_since_ns = -1;  // sample time it began; −1 while aided
+  std::int64_t no_output_since_ns = -1;        // sample time "no valid output" began; −1
+  bool operator==(const DatagramCondition&) const = default;
+};
+
 struct Datagram {
   static constexpr std::array<std::uint8_t, 4> kMagic{'F', 'T', 'I', 'M'};
-  static constexpr std::uint16_t kVersion = 1;
-  static constexpr std::size_t kSize = 264;
+  static constexpr std::uint16_t kVersion = 1;  // what encode() without a version writes
+  static constexpr std::uint16_t kMaxVersion = 2;
+  static constexpr std::size_t kSize = 264;  // version 1
+  static constexpr std::size_t kSizeV2 = 296;
+  static constexpr std::size_t kMaxSize = kSizeV2;
   static constexpr std::size_t kMaxImus = 3;
   static constexpr std::size_t kImuRecordOffset = 176;
   static constexpr std::size_t kImuRecordSize = 28;
-  static constexpr std::size_t kCrcOffset = kSize - 4;
+  static constexpr std::size_t kCrcOffset = kSize - 4;  // version 1
+  static constexpr std::size_t kConditionOffset = 260;  // version 2
+  static constexpr std::size_t size_of(std::uint16_t version) {
+    return version == 2 ? kSizeV2 : version == 1 ? kSize : 0;
+  }
 
   enum class SystemStatus : std::uint8_t { ok = 0, degraded = 1, no_valid_output = 2 };
   enum class Source : std::uint8_t { none = 0, imu1 = 1, imu2 = 2, imu3 = 3, blend = 4 };
@@ -69,6 +89,8 @@ struct Datagram {
   std::uint32_t reset_counter = 0;                  // +1 at every output discontinuity
   std::array<double, 4> delta_q_reset{1, 0, 0, 0};  // q_new = delta ⊗ q_old at the last reset
   std::array<DatagramImuHealth, kMaxImus> imu{};
+  std::uint16_t version = 1;    // as decoded (encode() is told which to write)
+  DatagramCondition condition;  // version 2; the defaults in a version 1 datagram
 
   bool operator==(const Datagram&) const = default;
 };
@@ -77,16 +99,20 @@ enum class DatagramError : std::uint8_t {
   none = 0,
   bad_magic,
   unsupported_version,
-  bad_size,  // buffer length or size field is not kSize
+  bad_size,  // buffer length or size field is not size_of(version)
   bad_crc,
   bad_field,  // CRC good but an enumeration or flag is out of range
 };
 
-inline void encode(const Datagram& d, std::span<std::uint8_t, Datagram::kSize> out) {
+// Writes `d` as datagram `version` (1 or 2) into `out` (at least size_of(version)
+// bytes) and returns its size; 0 for another version or a short buffer.
+inline std::size_t encode(const Datagram& d, std::uint16_t version, std::span<std::uint8_t> out) {
+  const std::size_t size = Datagram::size_of(version);
+  if (size == 0 || out.size() < size) return 0;
   std::uint8_t* p = out.data();
   for (std::size_t i = 0; i < 4; ++i) p[i] = Datagram::kMagic[i];
-  le::put_u16(p + 4, Datagram::kVersion);
-  le::put_u16(p + 6, static_cast<std::uint16_t>(Datagram::kSize));
+  le::put_u16(p + 4, version);
+  le::put_u16(p + 6, static_cast<std::uint16_t>(size));
   le::put_u32(p + 8, d.sequence);
   p[12] = static_cast<std::uint8_t>(d.status);
   p[13] = static_cast<std::uint8_t>(d.source);
@@ -118,8 +144,24 @@ inline void encode(const Datagram& d, std::span<std::uint8_t, Datagram::kSize> o
     le::put_u32(r + 16, h.sequence_gaps);
     le::put_i64(r + 20, h.last_sample_age_ns);
   }
-  le::put_u32(p + Datagram::kCrcOffset,
-              crc32_ieee(std::span<const std::uint8_t>(p, Datagram::kCrcOffset)));
+  if (version == 2) {
+    const DatagramCondition& c = d.condition;
+    std::uint8_t* x = p + Datagram::kConditionOffset;
+    x[0] = c.heading_unaided ? 1 : 0;
+    for (std::size_t k = 0; k < Datagram::kMaxImus; ++k)
+      x[1 + k] = static_cast<std::uint8_t>((c.accel_source[k] & 0x0F) | (c.mag_source[k] << 4));
+    le::put_i64(x + 4, c.heading_unaided_since_ns);
+    le::put_i64(x + 12, c.no_output_since_ns);
+    for (std::size_t k = 20; k < 32; ++k) x[k] = 0;  // reserved
+  }
+  const std::size_t crc_at = size - 4;
+  le::put_u32(p + crc_at, crc32_ieee(std::span<const std::uint8_t>(p, crc_at)));
+  return size;
+}
+
+// Version 1 (264 bytes), as every release before version 2 wrote it.
+inline void encode(const Datagram& d, std::span<std::uint8_t, Datagram::kSize> out) {
+  encode(d, 1, std::span<std::uint8_t>(out));
 }
 
 // Checks, in this order: header length, magic, version, size, CRC, field
@@ -136,14 +178,13 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
   for (std::size_t i = 0; i < 4; ++i) {
     if (p[i] != Datagram::kMagic[i]) return fail(DatagramError::bad_magic);
   }
-  if (le::get_u16(p + 4) != Datagram::kVersion) return fail(DatagramError::unsupported_version);
-  if (le::get_u16(p + 6) != Datagram::kSize || in.size() != Datagram::kSize) {
-    return fail(DatagramError::bad_size);
-  }
-  if (le::get_u32(p + Datagram::kCrcOffset) !=
-      crc32_ieee(std::span<const std::uint8_t>(p, Datagram::kCrcOffset))) {
+  const std::uint16_t version = le::get_u16(p + 4);
+  const std::size_t size = Datagram::size_of(version);
+  if (size == 0) return fail(DatagramError::unsupported_version);
+  if (le::get_u16(p + 6) != size || in.size() != size) return fail(DatagramError::bad_size);
+  const std::size_t crc_at = size - 4;
+  if (le::get_u32(p + crc_at) != crc32_ieee(std::span<const std::uint8_t>(p, crc_at)))
     return fail(DatagramError::bad_crc);
-  }
 
   // A CRC-valid datagram with an out-of-range enumeration comes from a
   // producer that disagrees with this version of the protocol: refuse it
@@ -155,6 +196,7 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
   }
 
   Datagram d;
+  d.version = version;
   d.sequence = le::get_u32(p + 8);
   d.status = static_cast<Datagram::SystemStatus>(p[12]);
   d.source = static_cast<Datagram::Source>(p[13]);
@@ -187,11 +229,29 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
     h.sequence_gaps = le::get_u32(r + 16);
     h.last_sample_age_ns = le::get_i64(r + 20);
   }
+  if (version == 2) {
+    // Bits 1-7 of the flags and the reserved bytes are left for later additions to
+    // version 2 and ignored here; a source out of range is a producer that disagrees.
+    const std::uint8_t* x = p + Datagram::kConditionOffset;
+    DatagramCondition& c = d.condition;
+    auto source_ok = [](unsigned v) { return v <= 3 || v == DatagramCondition::kNone; };
+    c.heading_unaided = (x[0] & 1u) != 0;
+    for (std::size_t k = 0; k < Datagram::kMaxImus; ++k) {
+      const unsigned a = x[1 + k] & 0x0Fu, m = x[1 + k] >> 4;
+      if (!source_ok(a) || !source_ok(m)) return fail(DatagramError::bad_field);
+      c.accel_source[k] = static_cast<std::uint8_t>(a);
+      c.mag_source[k] = static_cast<std::uint8_t>(m);
+    }
+    c.heading_unaided_since_ns = le::get_i64(x + 4);
+    c.no_output_since_ns = le::get_i64(x + 12);
+  }
   return d;
 }
 
 static_assert(Datagram::kImuRecordOffset + Datagram::kMaxImus * Datagram::kImuRecordSize ==
                   Datagram::kCrcOffset,
-              "the per-IMU records end where the CRC begins");
+              "the per-IMU records end where version 1's CRC begins");
+static_assert(Datagram::kConditionOffset + 32 + 4 == Datagram::kSizeV2,
+              "version 2: the condition block (32 bytes) and the CRC");
 
 }  // namespace ftimu

@@ -36,6 +36,10 @@ class UdpPublisher {
   };
   // To every endpoint; wait-free apart from the sendto() calls (MSG_DONTWAIT).
   SendResult send(std::span<const std::uint8_t> datagram);
+  // The same datagram as versions 1 and 2: each endpoint gets the one it is configured
+  // for (DaemonEndpointConfig::version).
+  SendResult send(std::span<const std::uint8_t> v1, std::span<const std::uint8_t> v2);
+  bool wants_version(int version) const;  // whether an endpoint is configured for it
 
   std::size_t size() const;
   // Safe from any thread (relaxed atomics).

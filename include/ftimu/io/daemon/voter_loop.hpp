@@ -84,10 +84,12 @@ class VoterLoop {
   FeedExchange& feeds_;
   std::array<FilterFeeds, kMaxImus> logged_feeds_{};  // the feeds last logged
   void publish_feeds(const VotedAttitude& v);
+  void fill_condition(const VotedAttitude& v);
   ImuFrame scratch_;
   Datagram datagram_;
-  std::array<std::uint8_t, Datagram::kSize> wire_{};
-  UdpPublisher* mavlink_out_;  // null: MAVLink output off
+  std::array<std::uint8_t, Datagram::kSize> wire_{};     // version 1
+  std::array<std::uint8_t, Datagram::kSizeV2> wire2_{};  // version 2, when an output wants it
+  UdpPublisher* mavlink_out_;                            // null: MAVLink output off
   MavlinkOutput mavlink_;
   MavlinkFrames mavlink_frames_;
   std::int64_t last_publish_ns_ = 0;
