@@ -247,6 +247,10 @@ fdir:
     alignment_time_constant: 10.0  # s, > 0: learns each filter's rotation to the blend.
     readmit_attitude: 0.15    # rad, (0, pi]: a recovered or restarted filter rejoins when its tilt
                               # is within this of a healthy one.
+    rejoin_attitude: 0.02     # rad, (0, pi]: a filter that comes back (re-admitted, restarted,
+                              # switched to another IMU's sensor) rejoins the output when its tilt,
+                              # mapped by its learned alignment, is within this of every filter in
+                              # the output.
     max_step: 0.5             # rad, (0, pi]: a switch offset beyond this is not blended but stepped
                               # (reset_counter / delta_q_reset published).
 

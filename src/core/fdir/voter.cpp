@@ -81,7 +81,7 @@ ImuSet FaultTolerantVoter::healthy_imus() const {
 bool FaultTolerantVoter::readmittable(int i) const {
   const detail::ImuChannel& ci = ch_[static_cast<std::size_t>(i)];
   if (!ci.present || !ci.usable) return false;
-  return agrees_with(i, healthy_imus() & usable_imus(), config_.output.readmit_attitude, true);
+  return agrees_with(i, healthy_imus() & usable_imus(), config_.output.readmit_attitude, false);
 }
 
 void FaultTolerantVoter::update_links(const AlignedFrames& frames) {

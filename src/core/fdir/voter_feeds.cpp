@@ -14,12 +14,9 @@
 // | link                   | —                                        | no                     |
 //
 // "Once it agrees": the filter ran on the faulty sensor until it was isolated, so it
-// rejoins when its attitude, mapped by its learned alignment, is within
-// fdir.output.readmit_attitude of the other filters in the output (the bound of every
-// re-admission: the healthy spread of two filters' attitudes is wide on real airframes,
-// 5-50° of tilt between two strapped DOTs of one ANSFL flight at the median, about 1° in
-// our simulator), or at once when there is none. With no healthy accelerometer left there is no
-// valid output; with no healthy magnetometer left the heading runs on the gyros, published as such.
+// rejoins the output as any filter that comes back does (voter_rejoin.cpp). With no healthy
+// accelerometer left there is no valid output; with no healthy magnetometer left the heading runs
+// on the gyros, published as such.
 #include <algorithm>
 
 #include "ftimu/core/fdir/voter.hpp"
@@ -85,13 +82,6 @@ void FaultTolerantVoter::plan_feeds() {
     detail::ImuChannel& c = ch_[at(i)];
     const FilterFeeds f{feed_for(Sensor::kAccel, i, c.feeds.accel),
                         feed_for(Sensor::kMag, i, c.feeds.mag)};
-    // A switch to another IMU's sensor: the filter ran on the faulty one until now and
-    // rejoins once it agrees again. Back on its own sensors the re-admission rules of
-    // the automata and the link have judged it (readmittable).
-    const bool switched = (f.accel.from != c.feeds.accel.from && f.accel.from >= 0) ||
-                          (f.mag.from != c.feeds.mag.from && f.mag.from >= 0);
-    if (switched) c.rejoining = true;
-    if (f.accel.own() && f.mag.own()) c.rejoining = false;
     c.feeds = f;
     out_.feeds[at(i)] = f;
   }
@@ -133,47 +123,6 @@ ImuSet FaultTolerantVoter::filter_healthy_imus() const {
     h.insert(i);
   }
   return h;
-}
-
-// `candidates` less the filters still rejoining after a switch to another IMU's sensor
-// (plan_feeds): each rejoins once it agrees with the others. When every candidate is
-// rejoining, those in the last output stay in it (else all): the output is never left
-// empty by filters waiting for each other.
-ImuSet FaultTolerantVoter::rejoined(ImuSet candidates) {
-  ImuSet base;
-  for (int i = 0; i < imu_count_; ++i)
-    if (candidates.contains(i) && !ch_[at(i)].rejoining) base.insert(i);
-  if (base.empty())
-    for (int i = 0; i < imu_count_; ++i)
-      if (candidates.contains(i) && out_state_.weight[at(i)] > 0.0) base.insert(i);
-  if (base.empty()) base = candidates;
-  ImuSet out = base;
-  for (int i = 0; i < imu_count_; ++i) {
-    if (!candidates.contains(i) || base.contains(i)) continue;
-    if (!agrees_with(i, base, config_.output.readmit_attitude, false)) continue;
-    ch_[at(i)].rejoining = false;
-    out.insert(i);
-  }
-  return out;
-}
-
-// Whether IMU i's filter is within `max_angle` of every filter of `others`: by the tilt
-// alone (the direction of gravity in each body frame), or by the whole attitude mapped
-// by each filter's learned alignment where both have one.
-bool FaultTolerantVoter::agrees_with(int i, ImuSet others, double max_angle, bool tilt_only) const {
-  const detail::ImuChannel& ci = ch_[at(i)];
-  for (int j = 0; j < imu_count_; ++j) {
-    if (j == i || !others.contains(j)) continue;
-    const detail::ImuChannel& cj = ch_[at(j)];
-    double d;
-    if (!tilt_only && ci.align_valid && cj.align_valid)
-      d = angle_between((ci.frame.estimate.q * ci.align).normalized(),
-                        (cj.frame.estimate.q * cj.align).normalized());
-    else
-      d = tilt_between(ci.frame.estimate.q, cj.frame.estimate.q);
-    if (d > max_angle) return false;
-  }
-  return true;
 }
 
 // The heading is aided while a filter of the output (weight > 0) fuses a healthy

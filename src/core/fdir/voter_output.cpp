@@ -240,7 +240,8 @@ Quat FaultTolerantVoter::bumpless(const Quat& target, const std::array<double, k
 }
 
 void FaultTolerantVoter::publish() {
-  const ImuSet h = rejoined(output_set());
+  const ImuSet candidates = output_set();
+  const ImuSet h = rejoined(candidates);  // voter_rejoin.cpp
   const int nh = h.size();
   const std::array<double, kMaxImus> w = output_weights(h);
   VotedAttitude& o = out_;
@@ -263,9 +264,11 @@ void FaultTolerantVoter::publish() {
   // Degraded (docs/PROTOCOL.md: "a fault is isolated or suspected, output still
   // valid"): any automaton Undecidable, any IMU isolated (redundancy reduced, in
   // every mode: one of two in duplex, one of three in triplex), one IMU left, or a
-  // healthy IMU left out of the output as an automaton's suspect (Alert): the output
-  // then rests on fewer IMUs than the controller was told.
-  o.suspected = {};
+  // healthy IMU left out of the output as an automaton's suspect (Alert) or while its
+  // filter, come back, does not agree yet: the output then rests on fewer IMUs than the
+  // controller was told.
+  o.suspected = candidates - h;
+  o.rejoining = o.suspected;
   for (int i = 0; i < imu_count_; ++i)
     if (h.contains(i) && w[static_cast<std::size_t>(i)] <= 0.0) o.suspected.insert(i);
   o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1) || !o.suspected.empty()

@@ -98,6 +98,9 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
       return imu + " filter: " + sensor + " isolated, fed from imu " + std::to_string(r.b + 1) +
              "'s";
     }
+    case RtLogCode::kRejoin:
+      return imu + (r.a ? " filter: back, out of the output until it agrees with it"
+                        : " filter: agrees with the output, rejoined it");
     case RtLogCode::kEventsDropped:
       return "fault monitor: " + a +
              " transitions not logged so far (more in one step than it holds); the datagram's "

@@ -168,7 +168,8 @@ void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
   if (mavlink_out_ != nullptr) publish_mavlink(now);
 }
 
-// Each filter's feeds to its reader thread, and a log line for every change of source.
+// Each filter's feeds to its reader thread, and a log line for every change of source
+// and every filter that comes back and waits to agree with the output, or rejoins it.
 void VoterLoop::publish_feeds(const VotedAttitude& v) {
   feeds_.publish_feeds(v.feeds, voter_.config().reconfiguration.max_source_age);
   for (int i = 0; i < setup_.imu_count; ++i) {
@@ -182,6 +183,14 @@ void VoterLoop::publish_feeds(const VotedAttitude& v) {
                 now.mag.from);
     was = now;
   }
+  for (int i = 0; i < setup_.imu_count; ++i) {
+    const bool waits = v.rejoining.contains(i), waited = logged_rejoining_.contains(i);
+    if (waits == waited) continue;
+    // Rejoined only if it is in the output now; else it left the candidates (isolated).
+    if (waits || v.source == OutputSource::kBlend || static_cast<int>(v.source) == i + 1)
+      log_.post(RtLogCode::kRejoin, RtLogLevel::kInfo, static_cast<std::uint8_t>(i), waits);
+  }
+  logged_rejoining_ = v.rejoining;
 }
 
 void VoterLoop::publish_mavlink(std::int64_t now) {

@@ -136,6 +136,13 @@ namespace ftimu {
   X(double, readmit_attitude, "rad", in_left_open(0.0, kSettingPi), kLive,                         \
     "a recovered or restarted filter rejoins when its tilt is within this of a healthy one",       \
     0.15)                                                                                          \
+  /* Two healthy filters of our simulator: 0.26 deg of aligned tilt apart at the median,  \
+     so one that agrees is in at once; one 2 deg off (a cleared gyro bias) waits. */         \
+  X(double, rejoin_attitude, "rad", in_left_open(0.0, kSettingPi), kLive,                          \
+    "a filter that comes back (re-admitted, restarted, switched to another IMU's sensor) "        \
+    "rejoins the output when its tilt, mapped by its learned alignment, is within this of "       \
+    "every filter in the output",                                                                  \
+    0.02)                                                                                          \
   X(double, max_step, "rad", in_left_open(0.0, kSettingPi), kLive,                                 \
     "a switch offset beyond this is not blended but stepped (reset_counter / "                     \
     "delta_q_reset published)", 0.5)

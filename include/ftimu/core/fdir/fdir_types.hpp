@@ -97,6 +97,7 @@ struct VotedAttitude {
   Vec3 specific_force = Vec3::Zero();  // voted accelerometer, m/s²
   ImuSet faulty;                       // IMUs declared faulty by any automaton
   ImuSet suspected;  // healthy IMUs left out of the output meanwhile (an automaton's suspect)
+  ImuSet rejoining;  // of them, those come back and waiting to agree (voter_rejoin.cpp)
   OutputStatus status = OutputStatus::kOk;
   OutputSource source = OutputSource::kNone;
   std::array<AutomatonReport, kSensorCount> automata{};  // accel, gyro, mag, link

@@ -167,8 +167,8 @@ class FaultTolerantVoter {
   void plan_feeds();
   SensorFeed feed_for(Sensor s, int i, const SensorFeed& current) const;
   ImuSet filter_healthy_imus() const;  // filters whose gyro and fed sensors are healthy
-  ImuSet rejoined(ImuSet candidates);  // less those still rejoining after a switch
-  bool agrees_with(int i, ImuSet others, double max_angle, bool tilt_only) const;
+  ImuSet rejoined(ImuSet candidates);  // less those come back and not yet agreeing
+  bool agrees_with(int i, ImuSet others, double max_angle, bool aligned) const;
   void update_heading_aided(const std::array<double, kMaxImus>& w);
   void publish();
   ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)

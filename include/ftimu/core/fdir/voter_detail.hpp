@@ -115,9 +115,11 @@ struct ImuChannel {
   Quat align = Quat::Identity();
   bool align_valid = false;
 
-  // What feeds this IMU's filter (sensor_feed.hpp, voter_feeds.cpp), and whether the
-  // filter, switched to another IMU's sensor, waits to agree with the output again.
+  // What feeds this IMU's filter (sensor_feed.hpp, voter_feeds.cpp).
   FilterFeeds feeds;
+  // Whether its filter may make the output (filter_healthy_imus) at the last step, and
+  // whether, having come back, it waits to agree with the output (voter_rejoin.cpp).
+  bool candidate = false;
   bool rejoining = false;
 };
 

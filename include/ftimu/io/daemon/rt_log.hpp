@@ -40,6 +40,7 @@ enum class RtLogCode : std::uint16_t {
   kSampleRejected,  // imu, a: SampleVerdict (kAccepted: magnetometer dropped), b: so far
   kClockJumped,     // imu, a: times so far (the board's time stamps went back or leapt)
   kFeedChanged,     // imu: whose filter; a: sensor (0 accel, 2 mag), b: SensorFeed::from
+  kRejoin,          // imu: whose filter; a: 1 come back and waiting to agree, 0 rejoined
 };
 
 struct RtLogRecord {

@@ -83,6 +83,7 @@ class VoterLoop {
   FaultTolerantVoter voter_;
   FeedExchange& feeds_;
   std::array<FilterFeeds, kMaxImus> logged_feeds_{};  // the feeds last logged
+  ImuSet logged_rejoining_;                           // the filters last logged waiting
   void publish_feeds(const VotedAttitude& v);
   void fill_condition(const VotedAttitude& v);
   ImuFrame scratch_;

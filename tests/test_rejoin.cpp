@@ -1,0 +1,78 @@
+// A filter that comes back waits out of the output until it agrees with it
+// (voter_rejoin.cpp; issue 19, item 5). Simulated duplex flights through the core as the
+// replay runs it (io::run_simulated_set).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "ftimu/core/config/config.hpp"
+#include "ftimu/io/replay/simulated_set.hpp"
+
+using namespace ftimu;
+
+namespace {
+
+struct Run {
+  double t_readmitted = -1.0;        // s: the gyro automaton re-admitted IMU 2
+  double t_rejoined = -1.0;          // s: IMU 2 back in the output after that
+  double filter_tilt = 0.0;          // rad: IMU 2's filter against the truth at re-admission
+  double output_tilt = 0.0;          // rad: RMS output tilt error over 10 s after re-admission
+  bool suspected_meanwhile = false;  // IMU 2 reported as left out while it waited
+};
+
+// A gyro bias of 0.5 rad/s on IMU 2's y axis from 20 to 21 s: isolated, then re-admitted
+// once the bias is gone, its filter still off by what it integrated meanwhile.
+Run fly(double rejoin_attitude) {
+  sim::Scenario s;
+  s.seed = 4343;
+  s.imus = 2;
+  s.duration = 60.0;
+  s.faults.push_back(
+      sim::parse_fault("imu=2,sensor=gyro,axis=y,type=bias,t=20,t_end=21,value=0.5"));
+  Config config;
+  config.fdir.output.rejoin_attitude = rejoin_attitude;
+  Run r;
+  double sq = 0.0;
+  int n = 0;
+  io::SimulatedRun run;
+  run.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
+                    const FaultTolerantVoter& voter, const sim::TruthState& truth) {
+    const double t = ns_to_seconds(v.t_ns);
+    for (const MonitorEvent& e : voter.events())
+      if (e.sensor == Sensor::kGyro && e.from == MonitorState::kFault && !e.faulty.contains(1) &&
+          r.t_readmitted < 0.0) {
+        r.t_readmitted = t;
+        if (set.frame[1]) r.filter_tilt = tilt_between(set.frame[1]->estimate.q, truth.q);
+      }
+    if (r.t_readmitted < 0.0 || v.status == OutputStatus::kNoValidOutput) return;
+    if (t < r.t_readmitted + 10.0) {
+      const double e = tilt_between(v.q, truth.q);
+      sq += e * e;
+      ++n;
+    }
+    if (v.suspected.contains(1)) r.suspected_meanwhile = true;
+    if (r.t_rejoined < 0.0 && v.source == OutputSource::kBlend) r.t_rejoined = t;
+  };
+  io::run_simulated_set(s, config, run);
+  r.output_tilt = n ? std::sqrt(sq / n) : 0.0;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a filter re-admitted after a gyro fault waits out of the output until it agrees",
+          "[rejoin]") {
+  const Run before = fly(kPi);  // any tilt rejoins: what the monitor did before
+  const Run r = fly(Config{}.fdir.output.rejoin_attitude);
+  INFO("readmitted " << r.t_readmitted << " s, filter tilt " << r.filter_tilt << " rad, rejoined "
+                     << r.t_rejoined << " s; output tilt " << r.output_tilt << " (before "
+                     << before.output_tilt << ")");
+  REQUIRE(r.t_readmitted > 21.0);
+  CHECK(r.filter_tilt > 0.03);  // the filter came back off
+  CHECK(before.t_rejoined == Approx(before.t_readmitted).margin(0.05));
+  CHECK(r.suspected_meanwhile);
+  CHECK(r.t_rejoined > r.t_readmitted + 1.0);
+  // Meanwhile the output is IMU 1's alone, not a blend with a filter 4° off.
+  CHECK(r.output_tilt < 0.7 * before.output_tilt);
+}
