@@ -76,3 +76,67 @@ TEST_CASE("a filter re-admitted after a gyro fault waits out of the output until
   // Meanwhile the output is IMU 1's alone, not a blend with a filter 4° off.
   CHECK(r.output_tilt < 0.7 * before.output_tilt);
 }
+
+namespace {
+
+struct Restart {
+  double filter_tilt = -1.0;  // rad: IMU 1's filter against the output, 0.5 s after it returns
+  double output_tilt = 0.0;   // rad: the output against the truth then
+  double truth_tilt = 0.0;    // rad: IMU 1's filter against the truth then
+  double t_rejoined = -1.0;   // s: IMU 1 back in the output
+  double rejoin_tilt = -1.0;  // rad: its filter against the output at that moment
+};
+
+// IMU 1's link lost from 30 to 31 s (its filter re-initialises on the gap), in flight.
+Restart lose_and_return(bool seeded, sim::ProfileKind profile) {
+  sim::Scenario s;
+  s.seed = 4444;
+  s.imus = 2;
+  s.duration = 45.0;
+  s.profile.kind = profile;
+  Config config;
+  config.fdir.reconfiguration.enabled = seeded;
+  Restart r;
+  io::SimulatedRun run;
+  run.withhold = [](int imu, double t) { return imu == 0 && t >= 30.0 && t < 31.0; };
+  run.observe = [&](const AlignedFrames& set, const VotedAttitude& v, const FaultTolerantVoter&,
+                    const sim::TruthState& truth) {
+    const double t = ns_to_seconds(v.t_ns);
+    if (set.frame[0] && t >= 31.5 && r.filter_tilt < 0.0) {
+      r.filter_tilt = tilt_between(set.frame[0]->estimate.q, v.q);
+      r.output_tilt = tilt_between(v.q, truth.q);
+      r.truth_tilt = tilt_between(set.frame[0]->estimate.q, truth.q);
+    }
+    if (t > 31.0 && r.t_rejoined < 0.0 && v.source == OutputSource::kBlend && set.frame[0]) {
+      r.t_rejoined = t;
+      r.rejoin_tilt = tilt_between(set.frame[0]->estimate.q, v.q);
+    }
+  };
+  io::run_simulated_set(s, config, run);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a filter restarted in flight starts from the voted attitude and rejoins aligned",
+          "[rejoin]") {
+  // In the aggressive profile, levelled on one sample of its own accelerometer, the filter
+  // starts 0.5 rad off; seeded, within its healthy spread of the output.
+  const Restart before = lose_and_return(false, sim::ProfileKind::aggressive);
+  const Restart r = lose_and_return(true, sim::ProfileKind::aggressive);
+  INFO("aggressive, 0.5 s after the return: filter " << r.filter_tilt << " rad from the output "
+                                                     << "(levelled: " << before.filter_tilt
+                                                     << "), the output " << r.output_tilt
+                                                     << " from the truth");
+  CHECK(before.filter_tilt > 0.1);
+  CHECK(r.filter_tilt < 0.03);
+  CHECK(r.truth_tilt < r.output_tilt + 0.03);  // it inherits the output's error, no more
+  // In the paper's profile it rejoins as soon as its link is re-admitted (1 s of
+  // probation), within rejoin_attitude of the output.
+  const Restart calm = lose_and_return(true, sim::ProfileKind::paper);
+  INFO("paper: rejoined at " << calm.t_rejoined << " s, " << calm.rejoin_tilt
+                             << " rad from the output");
+  REQUIRE(calm.t_rejoined > 31.0);
+  CHECK(calm.t_rejoined < 32.5);
+  CHECK(calm.rejoin_tilt < 0.03);  // the learned alignment of the two IMUs, ≈ 0.02 rad
+}

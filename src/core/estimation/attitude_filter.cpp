@@ -93,14 +93,35 @@ bool AttitudeFilter::set_state(const State& s) {
 
 void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
                            const Vec3& mag_reference) {
+  restart(t_ns, q, bias, mag_reference, coeffs_.initial_bias_var);
+}
+
+// The bias the filter has, with the uncertainty it has (as a re-initialisation after a
+// gap keeps them): started with the initial bias uncertainty, a seeded filter in an
+// aggressive manoeuvre took the accelerometer's disagreement for bias and drifted 0.27
+// rad from the output in 5 s.
+void AttitudeFilter::seed(std::int64_t t_ns, const Quat& q) {
+  const Vec3 b = st_.ukf.estimate().b;
+  const double bias_var = st_.ukf.covariance().bottomRightCorner<3, 3>().trace() / 3.0;
+  restart(t_ns, q, b, Vec3::Zero(), bias_var);
+}
+
+void AttitudeFilter::restart(std::int64_t t_ns, const Quat& q, const Vec3& bias,
+                             const Vec3& mag_reference, double bias_var) {
   AttitudeState x;
   x.q = q.normalized();
   x.b = bias;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
   P.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.initial_tilt_var);
-  P.bottomRightCorner<3, 3>().diagonal().setConstant(coeffs_.initial_bias_var);
+  P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_var);
   st_.ukf.reset(x, P);
   st_.rest.reset();
+  // The accelerometer prefilter restarts in the new attitude's frame, from gravity: kept,
+  // it would hold the direction of the sample the filter last levelled on and pull the
+  // new attitude back to that tilt (a seeded restart in flight: 0.02 rad off at the
+  // seed, 0.18 rad 50 ms later).
+  st_.strapdown = PlainQuat::of(x.q);
+  st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(coeffs_.gravity_force);
   rest_pending_ = false;
   held_count_ = 0;
   est_ = AttitudeEstimate{};

@@ -2,6 +2,13 @@
 
 namespace ftimu {
 
+void apply_seed(AttitudeFilter& filter, const FilterSeed& seed, std::uint32_t& applied) {
+  if (seed.generation == applied) return;
+  applied = seed.generation;
+  if (seed.generation == 0 || !filter.initialized()) return;
+  filter.seed(seed.t_ns, seed.q);
+}
+
 ImuFilterSet::ImuFilterSet(int imu_count, const FilterConfig& filter,
                            const ReconfigurationConfig& feeds)
     : n_(imu_count),
@@ -14,6 +21,7 @@ bool ImuFilterSet::step(int k, const ImuSample& sample, ImuFrame& frame,
   const auto u = static_cast<std::size_t>(k);
   frame.imu = static_cast<std::uint8_t>(k);
   FeedInput feed;
+  if (voted) apply_seed(filters_[u], voted->feeds[u].seed, seeded_[u]);
   if (voted) {
     feed.feeds = &voted->feeds[u];
     feed.latest = std::span<const SourceSample>(latest_.data(), static_cast<std::size_t>(n_));

@@ -50,8 +50,10 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
   const AttitudeEstimate& e = f->estimate;
   c.usable = e.initialized;
   if (!c.usable || c.filter_reset_now) {
-    // A re-initialised filter starts from scratch: so do its residuals.
+    // A re-initialised filter starts from scratch: so do its residuals. Its alignment is
+    // kept aside: a seed restores the filter into it (voter_feeds.cpp).
     c.res_valid = c.mag_res_valid = c.gyro_pred_valid = false;
+    c.align_before_reset = c.align_valid || c.align_before_reset;
     c.align_valid = false;
   }
   const ImuSample& s = f->sample;

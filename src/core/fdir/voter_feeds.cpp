@@ -81,10 +81,32 @@ void FaultTolerantVoter::plan_feeds() {
   for (int i = 0; i < imu_count_; ++i) {
     detail::ImuChannel& c = ch_[at(i)];
     const FilterFeeds f{feed_for(Sensor::kAccel, i, c.feeds.accel),
-                        feed_for(Sensor::kMag, i, c.feeds.mag)};
+                        feed_for(Sensor::kMag, i, c.feeds.mag), seed_for(i, c.feeds.seed)};
+    // Seeded, the filter starts in the frame of its old alignment at its next sample.
+    if (f.seed.generation != c.feeds.seed.generation) c.align_valid = true;
+    if (c.align_valid) c.align_before_reset = false;
     c.feeds = f;
     out_.feeds[at(i)] = f;
   }
+}
+
+// A new seed (sensor_feed.hpp) for IMU i's filter when it re-initialised since its last
+// frame while other filters made the last output and its alignment was learned before;
+// else the seed it has. Off with the reconfiguration.
+FilterSeed FaultTolerantVoter::seed_for(int i, const FilterSeed& current) const {
+  const detail::ImuChannel& c = ch_[at(i)];
+  if (!config_.reconfiguration.enabled || !c.filter_reset_now || !c.align_before_reset ||
+      !out_state_.valid)
+    return current;
+  bool others = false;
+  for (int j = 0; j < imu_count_; ++j)
+    others = others || (j != i && out_state_.weight[at(j)] > 0.0);
+  if (!others) return current;
+  FilterSeed s;
+  s.generation = current.generation + 1;
+  s.t_ns = out_.t_ns;  // the last output's time (this step's is not made yet)
+  s.q = (out_.q * c.align.conjugate()).normalized();
+  return s;
 }
 
 // The IMUs whose filter may make the output: link healthy, gyro not isolated, and for

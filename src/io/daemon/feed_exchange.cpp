@@ -34,8 +34,10 @@ void FeedExchange::publish_feeds(const std::array<FilterFeeds, kMaxImus>& feeds,
   };
   for (int i = 0; i < kMaxImus; ++i) {
     if (feeds[at(i)] == written_[at(i)] && max_source_age_s == written_age_s_) continue;
+    const FilterSeed& s = feeds[at(i)].seed;
+    const PlainSeed seed{s.t_ns, {s.q.w(), s.q.x(), s.q.y(), s.q.z()}, s.generation};
     feeds_[at(i)].store(
-        PlainFeeds{plain(feeds[at(i)].accel), plain(feeds[at(i)].mag), max_source_age_s});
+        PlainFeeds{plain(feeds[at(i)].accel), plain(feeds[at(i)].mag), seed, max_source_age_s});
     written_[at(i)] = feeds[at(i)];
   }
   written_age_s_ = max_source_age_s;
@@ -57,6 +59,9 @@ bool FeedExchange::take_feeds(int i, std::uint32_t& version, FilterFeeds& feeds,
   };
   feeds.accel = feed(p.accel);
   feeds.mag = feed(p.mag);
+  feeds.seed.t_ns = p.seed.t_ns;
+  feeds.seed.q = Quat(p.seed.q[0], p.seed.q[1], p.seed.q[2], p.seed.q[3]);
+  feeds.seed.generation = p.seed.generation;
   max_age_s = p.max_age_s;
   version = v;
   return true;

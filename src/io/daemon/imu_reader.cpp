@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 
+#include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/io/common/clock.hpp"
 #include "ftimu/io/daemon/thread_setup.hpp"
 
@@ -42,7 +43,8 @@ ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel&
 // IMUs they name (two atomic loads and a few words per such IMU: wait-free).
 const FeedInput* ImuReader::take_feeds() {
   const int i = setup_.index;
-  exchange_.take_feeds(i, feeds_version_, feeds_, max_source_age_s_);
+  if (exchange_.take_feeds(i, feeds_version_, feeds_, max_source_age_s_))
+    apply_seed(filter_, feeds_.seed, seeded_);  // a restarted filter starts aligned
   if (feeds_.accel.own() && feeds_.mag.own()) return nullptr;
   for (const SensorFeed* f : {&feeds_.accel, &feeds_.mag})
     if (f->from >= 0 && f->from < kMaxImus && f->from != i)

@@ -119,9 +119,14 @@ class AttitudeFilter {
 
   // Start from a known state (tests, hot restarts).
   void reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference);
+  // Start from attitude q at t_ns keeping the bias estimate and its uncertainty; M_E is
+  // learned again from the next field sample (a seeded restart, fdir/sensor_feed.hpp).
+  void seed(std::int64_t t_ns, const Quat& q);
 
  private:
   void initialise(const ImuSample& s, bool keep_bias);
+  void restart(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference,
+               double bias_var);
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
   void finish();  // fills the a-posteriori fields of est_ and records est_ in st_.published

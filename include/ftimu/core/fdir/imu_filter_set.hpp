@@ -13,6 +13,11 @@
 
 namespace ftimu {
 
+// Starts `filter` from the voter's seed (sensor_feed.hpp) when it is a new one (its
+// generation differs from `applied`, which it updates): the step the replay and the
+// daemon's reader threads both take before a sample.
+void apply_seed(AttitudeFilter& filter, const FilterSeed& seed, std::uint32_t& applied);
+
 class ImuFilterSet {
  public:
   ImuFilterSet(int imu_count, const FilterConfig& filter, const ReconfigurationConfig& feeds);
@@ -34,6 +39,7 @@ class ImuFilterSet {
   std::array<AttitudeFilter, kMaxImus> filters_;
   std::array<SensorFeeder, kMaxImus> feeders_{};
   std::array<SourceSample, kMaxImus> latest_{};
+  std::array<std::uint32_t, kMaxImus> seeded_{};  // the generation of the last seed applied
 };
 
 }  // namespace ftimu

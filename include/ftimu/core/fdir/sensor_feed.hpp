@@ -52,11 +52,26 @@ struct SensorFeed {
   bool own() const { return from == kOwn; }
 };
 
+// Where a filter that (re)initialised in flight starts from while other filters make the
+// output (issue 19, item 4): the voted attitude mapped into its frame by its learned
+// alignment (q_i = q_out ⊗ align_i⁻¹), at the output's time; the filter keeps the bias
+// it kept through its re-initialisation. Levelled on one vibrating sample instead, a
+// filter restarted in flight read 0.23 rad wrong in roll 9 s later. A new seed has a new
+// generation; the caller applies each once (AttitudeFilter::seed), the magnetometer's
+// reference left to be learned again from the next field sample.
+struct FilterSeed {
+  std::uint32_t generation = 0;  // 0: none yet
+  std::int64_t t_ns = 0;
+  Quat q = Quat::Identity();
+  bool operator==(const FilterSeed&) const = default;
+};
+
 // The feeds of one filter: what the voter decides (VotedAttitude::feeds) and what the
 // filter's caller applies to its next samples.
 struct FilterFeeds {
   SensorFeed accel;
   SensorFeed mag;
+  FilterSeed seed;
   bool operator==(const FilterFeeds&) const = default;
 };
 

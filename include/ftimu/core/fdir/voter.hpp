@@ -166,6 +166,7 @@ class FaultTolerantVoter {
   // Sensor-level reconfiguration (voter_feeds.cpp).
   void plan_feeds();
   SensorFeed feed_for(Sensor s, int i, const SensorFeed& current) const;
+  FilterSeed seed_for(int i, const FilterSeed& current) const;
   ImuSet filter_healthy_imus() const;  // filters whose gyro and fed sensors are healthy
   ImuSet rejoined(ImuSet candidates);  // less those come back and not yet agreeing
   bool agrees_with(int i, ImuSet others, double max_angle, bool aligned) const;

@@ -111,9 +111,11 @@ struct ImuChannel {
   bool mag_norm_ok = true;   // eq. 31
   double mag_norm_dev = 0.0;
 
-  // Rotation from this filter's attitude to the blend (learned while all agree).
+  // Rotation from this filter's attitude to the blend (learned while all agree); and
+  // whether `align` still holds the one learned before the filter re-initialised.
   Quat align = Quat::Identity();
   bool align_valid = false;
+  bool align_before_reset = false;
 
   // What feeds this IMU's filter (sensor_feed.hpp, voter_feeds.cpp).
   FilterFeeds feeds;

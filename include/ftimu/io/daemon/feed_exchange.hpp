@@ -77,8 +77,14 @@ class FeedExchange {
     double gain;
     std::int8_t from;
   };
+  struct PlainSeed {
+    std::int64_t t_ns;
+    double q[4];  // w, x, y, z
+    std::uint32_t generation;
+  };
   struct PlainFeeds {
     PlainFeed accel, mag;
+    PlainSeed seed;
     double max_age_s;
   };
   std::array<SeqSlot<PlainSource>, kMaxImus> sources_{};

@@ -123,6 +123,7 @@ class ImuReader {
   FilterFeeds feeds_;
   double max_source_age_s_ = 0.05;
   SensorFeeder feeder_;
+  std::uint32_t seeded_ = 0;  // the generation of the last seed applied
   std::array<SourceSample, kMaxImus> sources_{};
   FeedInput feed_input_;
   // Totals of the parsers before the current connection (they restart on reopen).
