@@ -140,3 +140,28 @@ TEST_CASE("a filter restarted in flight starts from the voted attitude and rejoi
   CHECK(calm.t_rejoined < 32.5);
   CHECK(calm.rejoin_tilt < 0.03);  // the learned alignment of the two IMUs, ≈ 0.02 rad
 }
+
+TEST_CASE("a missed frame is not a return: the filter stays in the output", "[rejoin]") {
+  sim::Scenario s;
+  s.seed = 4545;
+  s.imus = 2;
+  s.duration = 25.0;
+  bool ever_rejoining = false, blend_after = false;
+  io::SimulatedRun run;
+  // One sample of IMU 1 missing at 20 s (a late frame the pairer left out).
+  run.withhold = [](int imu, double t) { return imu == 0 && t >= 20.0 && t < 20.004; };
+  run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter&,
+                    const sim::TruthState&) {
+    const double t = ns_to_seconds(v.t_ns);
+    if (t < 19.0) return;
+    ever_rejoining = ever_rejoining || !v.rejoining.empty();
+    if (t > 20.02 && t < 20.1) blend_after = v.source == OutputSource::kBlend;
+  };
+  // Any return would wait here: no two filters agree this closely (on the DOT flights a
+  // healthy pair's aligned tilts differ by degrees, so one missed frame kept an IMU out).
+  Config config;
+  config.fdir.output.rejoin_attitude = 1e-9;
+  io::run_simulated_set(s, config, run);
+  CHECK_FALSE(ever_rejoining);
+  CHECK(blend_after);
+}

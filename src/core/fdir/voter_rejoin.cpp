@@ -19,15 +19,18 @@ constexpr std::size_t at(int i) {
 
 }  // namespace
 
-// `candidates` (filter_healthy_imus) less the filters still rejoining. A candidate that
-// was not one at the last step comes back, and rejoins when there was an output to join.
-// When every candidate is rejoining, those in the last output stay in it (else all).
+// `candidates` (output_set) less the filters still rejoining. A filter comes back when it
+// becomes healthy (filter_healthy_imus, its filter initialised) after it was not, and
+// rejoins when there was an output to join: a missed frame (a candidate for none of one
+// set, its link in Alert) is not a return. When every candidate is rejoining, those in
+// the last output stay in it (else all).
 ImuSet FaultTolerantVoter::rejoined(ImuSet candidates) {
   bool had_output = false;
   for (int i = 0; i < imu_count_; ++i) had_output = had_output || out_state_.weight[at(i)] > 0.0;
+  const ImuSet healthy = filter_healthy_imus();
   for (int i = 0; i < imu_count_; ++i) {
     detail::ImuChannel& c = ch_[at(i)];
-    const bool now = candidates.contains(i);
+    const bool now = healthy.contains(i) && c.frame.estimate.initialized;
     if (now && !c.candidate && had_output) c.rejoining = true;
     if (!now) c.rejoining = false;
     c.candidate = now;
