@@ -145,8 +145,7 @@ void FaultTolerantVoter::update_statistic_suspects(Sensor s, ImuSet active) {
 // last frame younger than link.timeout (update_channel), instead of "no valid
 // output" between two good sets. With a healthy IMU in the set the missing one is
 // left out, as always.
-ImuSet FaultTolerantVoter::output_set() const {
-  const ImuSet healthy = filter_healthy_imus();  // voter_feeds.cpp
+ImuSet FaultTolerantVoter::output_set(ImuSet healthy) const {
   ImuSet h = healthy & usable_imus();
   if (h.empty()) {
     for (int i = 0; i < imu_count_; ++i) {
@@ -240,8 +239,9 @@ Quat FaultTolerantVoter::bumpless(const Quat& target, const std::array<double, k
 }
 
 void FaultTolerantVoter::publish() {
-  const ImuSet candidates = output_set();
-  const ImuSet h = rejoined(candidates);  // voter_rejoin.cpp
+  const ImuSet healthy = filter_healthy_imus();  // voter_feeds.cpp
+  const ImuSet candidates = output_set(healthy);
+  const ImuSet h = rejoined(healthy, candidates);  // voter_rejoin.cpp
   const int nh = h.size();
   const std::array<double, kMaxImus> w = output_weights(h);
   VotedAttitude& o = out_;

@@ -6,8 +6,9 @@
 // filter, re-admitted into the blend at once, was 2.3° off in roll, and the output 2.2°
 // off for the rest of the flight. So a filter that comes back waits out of the output
 // until its tilt, mapped by its learned alignment, agrees with every filter in the
-// output within fdir.output.rejoin_attitude, and is a suspect meanwhile (degraded). When it is the
-// only one, it is taken at once: the output is never left empty by filters waiting for each other.
+// output within fdir.output.rejoin_attitude, and is a suspect meanwhile (degraded).
+// When it is the only one, it is taken at once: the output is never left empty by
+// filters waiting for each other.
 #include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu {
@@ -19,15 +20,15 @@ constexpr std::size_t at(int i) {
 
 }  // namespace
 
-// `candidates` (output_set) less the filters still rejoining. A filter comes back when it
-// becomes healthy (filter_healthy_imus, its filter initialised) after it was not, and
+// `candidates` (output_set of `healthy`) less the filters still rejoining. A filter comes
+// back when it becomes healthy (in `healthy`, filter_healthy_imus(), its filter
+// initialised) after it was not, and
 // rejoins when there was an output to join: a missed frame (a candidate for none of one
 // set, its link in Alert) is not a return. When every candidate is rejoining, those in
 // the last output stay in it (else all).
-ImuSet FaultTolerantVoter::rejoined(ImuSet candidates) {
+ImuSet FaultTolerantVoter::rejoined(ImuSet healthy, ImuSet candidates) {
   bool had_output = false;
   for (int i = 0; i < imu_count_; ++i) had_output = had_output || out_state_.weight[at(i)] > 0.0;
-  const ImuSet healthy = filter_healthy_imus();
   for (int i = 0; i < imu_count_; ++i) {
     detail::ImuChannel& c = ch_[at(i)];
     const bool now = healthy.contains(i) && c.frame.estimate.initialized;

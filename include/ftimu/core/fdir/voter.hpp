@@ -168,11 +168,13 @@ class FaultTolerantVoter {
   SensorFeed feed_for(Sensor s, int i, const SensorFeed& current) const;
   FilterSeed seed_for(int i, const FilterSeed& current) const;
   ImuSet filter_healthy_imus() const;  // filters whose gyro and fed sensors are healthy
-  ImuSet rejoined(ImuSet candidates);  // less those come back and not yet agreeing
+  // `candidates` less those come back and not yet agreeing (`healthy`: filter_healthy_imus).
+  ImuSet rejoined(ImuSet healthy, ImuSet candidates);
   bool agrees_with(int i, ImuSet others, double max_angle, bool aligned) const;
   void update_heading_aided(const std::array<double, kMaxImus>& w);
   void publish();
-  ImuSet output_set() const;  // the IMUs the output is made of (voter_output.cpp)
+  // The IMUs of `healthy` (filter_healthy_imus) the output is made of (voter_output.cpp).
+  ImuSet output_set(ImuSet healthy) const;
   std::array<double, kMaxImus> output_weights(ImuSet h) const;
   void report_states();
   Quat bumpless(const Quat& target, const std::array<double, kMaxImus>& w, bool restarted);
