@@ -24,9 +24,11 @@ filter:
   accel_filter_time_constant: 3.0  # s, >= 0: linear acceleration is low-passed (2nd order) in a
                                    # gyro-strapdown frame before fusion; gravity passes with no lag.
                                    # 0 = raw samples.
-  accel_noise_density: 0.05   # m/s^2/sqrt(Hz), > 0: per-sample variance = density^2 * rate.
-  accel_norm_tolerance: 0.05  # fraction of g, > 0: | |a| - g | / g at which the variance doubles
-                              # (it scales with 1 + (dev/tol)^2).
+  accel_noise_density: 0.05   # m/s^2/sqrt(Hz), > 0: sensor noise: per-sample variance = density^2 *
+                              # rate (plus the prefilter's learned spread).
+  accel_norm_tolerance: 0.05  # fraction of g, > 0: | |a| - g | / g of the prefiltered force at
+                              # which the sensor variance doubles (it scales with 1 + (dev/tol)^2);
+                              # times g, the spread assumed before the prefilter learns one.
   accel_gate: 16.27           # NIS, > 0: chi^2 with 3 dof (16.27 = 99.9 %); beyond it the noise is
                               # inflated until NIS equals the gate (robust update).
   mag_noise_density: 0.02     # |M_E|/sqrt(Hz), > 0: per-sample variance = density^2 * rate.
@@ -41,7 +43,8 @@ filter:
   mag_relearn_after: 30.0     # s, >= 0: a field rejected this long, and steady, becomes the new
                               # reference (a new site or a changed airframe); 0 = never.
   declination: 0.0            # rad, [-pi, pi]: magnetic declination, added to the heading.
-  initial_tilt_sigma: 0.05    # rad, (0, pi]: roll/pitch sigma after the accelerometer levelling.
+  initial_tilt_sigma: 0.5     # rad, (0, pi]: roll/pitch sigma after the accelerometer levelling
+                              # (one raw sample).
   initial_heading_sigma: 0.2  # rad, (0, pi]: heading sigma after the magnetometer alignment.
   initial_bias_sigma: 0.05    # rad/s, > 0: gyro bias sigma at start (uncalibrated MEMS: zero-rate
                               # tolerance up to +-5 deg/s = 0.09 rad/s).

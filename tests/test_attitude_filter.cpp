@@ -191,7 +191,7 @@ TEST_CASE("a magnetic disturbance beyond the limits is rejected, then relearned 
 TEST_CASE("at rest the zero-rate update learns a 5 °/s gyro bias within seconds",
           "[attitude][rest]") {
   struct Out {
-    double bias_error, attitude_error;
+    double bias_error, attitude_error, tilt_error;
     std::uint32_t updates;
     bool at_rest;
   };
@@ -202,7 +202,8 @@ TEST_CASE("at rest the zero-rate update learns a 5 °/s gyro bias within seconds
     AttitudeFilter filter(config);
     for (int i = 0; i <= static_cast<int>(200 * seconds); ++i) filter.step(imu.sample(i));
     return Out{(filter.estimate().bias - imu.gyro_bias).cwiseAbs().maxCoeff(),
-               angle_between(filter.estimate().q, imu.attitude), filter.counters().rest_updates,
+               angle_between(filter.estimate().q, imu.attitude),
+               tilt_between(filter.estimate().q, imu.attitude), filter.counters().rest_updates,
                filter.estimate().at_rest};
   };
   FilterConfig off;
@@ -216,16 +217,19 @@ TEST_CASE("at rest the zero-rate update learns a 5 °/s gyro bias within seconds
     CHECK(with.at_rest);
     CHECK(with.bias_error < 0.01);  // σ of the update: rest_max_rate / √4
     CHECK(without.updates == 0);
-    CHECK(without.bias_error > 0.05);
-    // Learning the bias from accelerometer and magnetometer alone is slow and, through
-    // the prefilter's lag, consistently wrong: tens of degrees at rest.
+    // Learned from the accelerometer and magnetometer alone (through the prefilter's lag,
+    // accel_prefilter.hpp) the bias is three times as far off after 3 s, the attitude
+    // twice (before the lag was modelled: 0.05 rad/s and tens of degrees).
+    CHECK(without.bias_error > 3.0 * with.bias_error);
     CHECK(with.attitude_error < deg(5.0));
-    CHECK(without.attitude_error > deg(20.0));
+    CHECK(without.attitude_error > 2.0 * with.attitude_error);
   }
   SECTION("after 20 s") {
     const Out with = run(FilterConfig{}, 20.0);
     CHECK(with.bias_error < 1e-3);
-    CHECK(with.attitude_error < deg(0.3));
+    // The tilt: the bias turns it; the heading is the magnetometer's (it wanders 0.2-0.4°
+    // at rest with the synthetic field's noise).
+    CHECK(with.tilt_error < deg(0.3));
   }
 }
 

@@ -120,9 +120,10 @@ std::string timeline(const DaemonHarness& h, const std::vector<Received>& rx) {
 }
 
 // A 4 s flight at 200 Hz with one fault scheduled at t = 2 s, streamed in real time.
-// The daemon's output must match ftimu-replay in the same mode (outside the half
-// second of isolation), name no IMU before the fault, and in the last half second
-// carry the isolation on every datagram (`isolated` says what that looks like).
+// The daemon's output must match ftimu-replay in the same mode (after the first
+// zero-rate update and outside the half second of isolation), name no IMU before the fault, and in
+// the last half second carry the isolation on every datagram (`isolated` says what that looks
+// like).
 void fault_case(VoteMode mode, ImuProtocol protocol, sim::Scenario s,
                 const std::function<bool(const Datagram&)>& isolated) {
   DaemonHarness h(mode, protocol, s);
@@ -135,10 +136,13 @@ void fault_case(VoteMode mode, ImuProtocol protocol, sim::Scenario s,
   CHECK(rx.size() >= 760);  // ~one per set; a loaded machine may merge a few late ones
 
   const auto ref = replay(h, mode);
-  const Comparison c = compare(h, rx, ref, 0.5, 2.0, 2.5);
+  // From 1.1 s: the first zero-rate update (at 1.0 s, the second still window) turns the
+  // attitude by the bias it learns at once (1.5° in these flights), at a window boundary
+  // that the daemon's arrival-time stamps can put one sample from the log's.
+  const Comparison c = compare(h, rx, ref, 1.1, 2.0, 2.5);
   INFO("compared " << c.compared << ", worst " << c.worst_deg << " deg at t = " << c.worst_t
                    << " s");
-  CHECK(c.compared > 500);  // 3 s at 200 Hz compared
+  CHECK(c.compared > 440);  // 2.4 s at 200 Hz compared
   CHECK(c.worst_deg < 1.0);
 
   sim::Flight timing(h.scenario());

@@ -3,6 +3,7 @@
 // replay runs it (io::run_simulated_set).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -16,18 +17,21 @@ namespace {
 struct Run {
   double t_readmitted = -1.0;        // s: the gyro automaton re-admitted IMU 2
   double t_rejoined = -1.0;          // s: IMU 2 back in the output after that
-  double filter_tilt = 0.0;          // rad: IMU 2's filter against the truth at re-admission
+  double filter_tilt = 0.0;          // rad: IMU 2's filter against the truth, largest from
+                                     // its re-admission until it rejoined
   double output_tilt = 0.0;          // rad: RMS output tilt error over 10 s after re-admission
   bool suspected_meanwhile = false;  // IMU 2 reported as left out while it waited
 };
 
 // A gyro bias of 0.5 rad/s on IMU 2's y axis from 20 to 21 s: isolated, then re-admitted
-// once the bias is gone, its filter still off by what it integrated meanwhile.
+// once the bias is gone, its filter still off by what it integrated meanwhile (and by
+// the bias it learned while the accelerometer pulled it back: 0.17 rad at 60 s, 0.01
+// rad at 110 s).
 Run fly(double rejoin_attitude) {
   sim::Scenario s;
   s.seed = 4343;
   s.imus = 2;
-  s.duration = 60.0;
+  s.duration = 120.0;
   s.faults.push_back(
       sim::parse_fault("imu=2,sensor=gyro,axis=y,type=bias,t=20,t_end=21,value=0.5"));
   Config config;
@@ -43,9 +47,10 @@ Run fly(double rejoin_attitude) {
       if (e.sensor == Sensor::kGyro && e.from == MonitorState::kFault && !e.faulty.contains(1) &&
           r.t_readmitted < 0.0) {
         r.t_readmitted = t;
-        if (set.frame[1]) r.filter_tilt = tilt_between(set.frame[1]->estimate.q, truth.q);
       }
     if (r.t_readmitted < 0.0 || v.status == OutputStatus::kNoValidOutput) return;
+    if (r.t_rejoined < 0.0 && set.frame[1])
+      r.filter_tilt = std::max(r.filter_tilt, tilt_between(set.frame[1]->estimate.q, truth.q));
     if (t < r.t_readmitted + 10.0) {
       const double e = tilt_between(v.q, truth.q);
       sq += e * e;

@@ -19,14 +19,6 @@ double gate_factor(double nis, double gate) {
   return nis > gate ? nis / gate : 1.0;
 }
 
-// exp(−x) for x ≥ 0. Per-sample ratios dt/τ are ~1e-2 to 1e-6, where six series
-// terms are exact to double precision (first omitted term x⁶/720 < 1.4e-15) and a
-// libm call would cost more than the arithmetic around it.
-double exp_neg(double x) {
-  if (x >= 1e-2) return std::exp(-x);
-  return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
-}
-
 // The accelerometer's own NIS from the joint innovation: S's leading 3×3 block has the
 // leading block of S's factor as its factor, so the first three components of L⁻¹ν are
 // that block's whitened residual; only when S failed to factorise is the block
@@ -121,7 +113,7 @@ void AttitudeFilter::restart(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   // new attitude back to that tilt (a seeded restart in flight: 0.02 rad off at the
   // seed, 0.18 rad 50 ms later).
   st_.strapdown = PlainQuat::of(x.q);
-  st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(coeffs_.gravity_force);
+  restart_prefilter(st_.prefilter, coeffs_.gravity_force, 1.0, coeffs_.accel_spread_prior);
   rest_pending_ = false;
   held_count_ = 0;
   est_ = AttitudeEstimate{};
@@ -152,7 +144,8 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   const double heading_var = use_mag ? coeffs_.initial_heading_var : kPi * kPi;
   P_earth.diagonal() << coeffs_.initial_tilt_var, coeffs_.initial_tilt_var, heading_var;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
-  P.topLeftCorner<3, 3>() = R.transpose() * P_earth * R;
+  const Mat3 P_body = R.transpose() * P_earth * R;
+  P.topLeftCorner<3, 3>() = 0.5 * (P_body + P_body.transpose());  // symmetric, not to rounding
   double bias_var = coeffs_.initial_bias_var;
   if (keep_bias && st_.initialized) {
     const double bias_sigma =
@@ -170,7 +163,8 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   prior_to_body_ = R.transpose();
   est_.accel_predicted = prior_to_body_ * coeffs_.gravity_force;
   st_.strapdown = PlainQuat::of(x.q);
-  st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(R * s.accel);
+  // Empty: one raw sample is no gravity reference in flight (accel_prefilter.hpp).
+  restart_prefilter(st_.prefilter, R * s.accel, 0.0, coeffs_.accel_spread_prior);
   est_.mag_predicted = use_mag ? s.mag : Vec3::Zero();
   est_.accel_nis = est_.heading_nis = est_.heading_residual = 0.0;
   st_.last_t_ns = s.t_ns;
@@ -271,32 +265,32 @@ void AttitudeFilter::innovation(const ImuSample& s) {
     fuse_accel(accel);
 }
 
-// The specific force low-passed in the frame of the gyro-only strapdown attitude, where
-// gravity is constant and passes with no lag (header), and turned back into the body
-// frame: two cascaded first-order stages.
-Vec3 AttitudeFilter::prefiltered_accel(const ImuSample& s) {
-  const double k = 1.0 - exp_neg(dt_ / config_.accel_filter_time_constant);
-  const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
-  auto lp1 = st_.accel_lp1.view();
-  auto lp2 = st_.accel_lp2.view();
-  lp1 += k * (to_strapdown * s.accel - lp1);
-  lp2 += k * (lp1 - lp2);
-  return to_strapdown.transpose() * lp2;
-}
-
-// Accelerometer: the direction of the (prefiltered) specific force scaled to g (see
-// header), its trust falling with |‖a‖ − g| of the raw sample. False when the
-// prefiltered force is too short to have a direction.
+// Accelerometer: the direction of the prefiltered specific force (accel_prefilter.hpp)
+// scaled to g (see header), its trust falling with the departure of its norm from g
+// (linear acceleration the low-pass has not averaged out). False when the force is too
+// short to have a direction.
 bool AttitudeFilter::accel_input(const ImuSample& s, double accel_norm, AccelInput& out) {
   const double g = config_.gravity;
-  const Vec3 accel_used =
-      config_.accel_filter_time_constant > 0.0 ? prefiltered_accel(s) : Vec3(s.accel);
-  const double accel_dev = std::abs(accel_norm - g) / g;
+  Vec3 accel_used = s.accel;
+  double used_norm = accel_norm;
+  out.var = 0.0;
+  lag_per_bias_.setZero();
+  lag_.setZero();
+  if (config_.accel_filter_time_constant > 0.0) {
+    const PrefilteredAccel p =
+        step_prefilter(st_.prefilter, body_to_earth(st_.strapdown.view()), s.accel,
+                       st_.ukf.x.b.view(), dt_, config_.accel_filter_time_constant);
+    accel_used = p.force;
+    used_norm = accel_used.norm();
+    out.var = p.var;
+    lag_per_bias_ = p.lag_per_bias;
+    lag_ = p.lag;
+  }
+  const double accel_dev = std::abs(used_norm - g) / g;
   const double tolerance = config_.accel_norm_tolerance;
   out.scale = 1.0 + (accel_dev / tolerance) * (accel_dev / tolerance);
   const double rate = 1.0 / dt_;  // white noise of σ² per Hz, sampled at 1/dt
-  out.var = coeffs_.accel_noise_var * rate * out.scale;
-  const double used_norm = accel_used.norm();
+  out.var += coeffs_.accel_noise_var * rate * out.scale;
   if (used_norm < coeffs_.min_accel) return false;
   out.dir = accel_used * (g / used_norm);
   return true;
@@ -359,12 +353,11 @@ AttitudeFilter::HeadingInput AttitudeFilter::heading_from(const Vec3& m_earth, d
 void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput& m) {
   const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
   const Vec3 up_in_body = prior_to_body_.col(2);   // earth z in body axes
-  // Both read only the attitude part d of the sigma offset (innovation_head).
-  auto h = [&](const Vec3& d) {
+  auto h = [&](const VecM<6>& d) {
     VecM<4> y;
-    y.head<3>() = seen_from_offset(accel_prior, d);
+    y.head<3>() = seen_from_offset(accel_prior, prefilter_offset(d));
     // Earth-frame yaw of X_i relative to x⁻: z of R(x⁻)·(X_i ⊟ x⁻), in the filter's chart.
-    y(3) = up_in_body.dot(d);
+    y(3) = up_in_body.dot(d.head<3>());
     return y;
   };
   auto residual = [](const VecM<4>& u, const VecM<4>& v) {
@@ -376,7 +369,7 @@ void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput&
   y << a.dir, m.error;
   MatRC<4, 4> R = MatRC<4, 4>::Zero();
   R.diagonal() << a.var, a.var, a.var, m.var;
-  ukf_.innovation_head<3>(inn4_, st_.ukf, h, y, R, residual);
+  ukf_.innovation_head<6>(inn4_, st_.ukf, h, y, R, residual);
   est_.accel_nis = leading_nis(inn4_);
   est_.heading_residual = inn4_.residual(3);
   est_.heading_nis = inn4_.residual(3) * inn4_.residual(3) / inn4_.S(3, 3);
@@ -395,9 +388,9 @@ void AttitudeFilter::fuse_accel_heading(const AccelInput& a, const HeadingInput&
 // The accelerometer direction alone (no magnetometer sample, or one not fused).
 void AttitudeFilter::fuse_accel(const AccelInput& a) {
   const Vec3& accel_prior = est_.accel_predicted;  // C_BE(x⁻)·g, from predict()
-  auto h = [&](const Vec3& d) { return seen_from_offset(accel_prior, d); };  // attitude part
+  auto h = [&](const VecM<6>& d) { return seen_from_offset(accel_prior, prefilter_offset(d)); };
   const Mat3 R = Mat3::Identity() * a.var;
-  ukf_.innovation_head<3>(inn3_, st_.ukf, h, a.dir, R);
+  ukf_.innovation_head<6>(inn3_, st_.ukf, h, a.dir, R);
   est_.accel_nis = inn3_.nis;
   const double fa = gate_factor(est_.accel_nis, config_.accel_gate);
   if (fa > 1.0) {
@@ -437,10 +430,10 @@ void AttitudeFilter::zero_rate_update() {
   // would otherwise corrupt.
   if (config_.accel_filter_time_constant > 0.0) {
     const Mat3 to_strapdown = body_to_earth(st_.strapdown.view());
-    const Vec3 filtered = to_strapdown.transpose() * st_.accel_lp2.view();
+    const Vec3 filtered = to_strapdown.transpose() * prefilter_output(st_.prefilter);
     const Vec3& mean = rest_window_.accel_mean;
-    if (angle_between(filtered, mean) > rest_window_.accel_turn)
-      st_.accel_lp1 = st_.accel_lp2 = PlainVec3::of(to_strapdown * mean);
+    if (!(angle_between(filtered, mean) <= rest_window_.accel_turn))
+      restart_prefilter(st_.prefilter, to_strapdown * mean, 1.0, coeffs_.accel_spread_prior);
   }
 }
 

@@ -45,8 +45,7 @@ bool is_valid(const AttitudeFilterState& s) {
     return false;
   if (!unit_quaternion(s.ukf.x.q) || !s.ukf.x.b.all_finite()) return false;
   if (!covariance(s.ukf.P) || !covariance(s.ukf.reset_cov)) return false;
-  if (!s.last_gyro.all_finite() || !unit_quaternion(s.strapdown) || !s.accel_lp1.all_finite() ||
-      !s.accel_lp2.all_finite())
+  if (!s.last_gyro.all_finite() || !unit_quaternion(s.strapdown) || !is_valid(s.prefilter))
     return false;
   // A learned reference is compared against by its norm and dip: it must have both.
   if (!s.mag_reference.all_finite() || (s.mag_learned && !(s.mag_reference.view().norm() > 0.0)))

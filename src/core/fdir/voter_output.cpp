@@ -51,6 +51,12 @@ void FaultTolerantVoter::learn_alignment() {
   if (h.size() < 2 || h != u) return;
   for (const auto& a : automata_)
     if (a.state != MonitorState::kNormal) return;
+  // Nor while a filter waits to rejoin (voter_rejoin.cpp): its error would be learned as
+  // its mounting and move every alignment, the output's too. A filter re-admitted 0.1 rad
+  // off moved the output, IMU 1's filter alone, 0.06 rad from the truth while that filter
+  // was 0.01 rad from it, and then passed the aligned rejoin test 0.15 rad off.
+  for (int i = 0; i < imu_count_; ++i)
+    if (h.contains(i) && ch_[static_cast<std::size_t>(i)].rejoining) return;
   std::array<Quat, kMaxImus> q;
   q.fill(Quat::Identity());
   std::array<double, kMaxImus> w{};

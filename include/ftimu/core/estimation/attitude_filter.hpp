@@ -152,7 +152,11 @@ class AttitudeFilter {
     double error = 0.0;  // ψ_ref − ψ_m, rad
   };
   bool accel_input(const ImuSample& s, double accel_norm, AccelInput& out);
-  Vec3 prefiltered_accel(const ImuSample& s);
+  // The rotation at which a sigma offset d = [δθ, δb] sees the prefiltered force: its
+  // attitude's, and the lag a bias of b̂ + δb leaves in the low-pass (accel_prefilter.hpp).
+  Vec3 prefilter_offset(const VecM<6>& d) const {
+    return d.head<3>() + lag_ + lag_per_bias_ * d.tail<3>();
+  }
   HeadingInput heading_input(const ImuSample& s);
   HeadingInput heading_from(const Vec3& m_earth, double norm_dev, double dip_dev);
   void fuse_accel_heading(const AccelInput& a, const HeadingInput& m);
@@ -173,6 +177,8 @@ class AttitudeFilter {
   // Within one step, from predict() to update().
   double dt_ = 0.0;
   Mat3 prior_to_body_ = Mat3::Identity();  // C_BE(x⁻) of predict(), for innovation()
+  Mat3 lag_per_bias_ = Mat3::Zero();       // this step's prefilter lag per rad/s of bias, s
+  Vec3 lag_ = Vec3::Zero();                // and the lag the bias estimate leaves, rad
   Innovation<6, 4> inn4_;
   Innovation<6, 3> inn3_;
   int pending_ = 0;         // innovation pending: 0 none, 3 accelerometer, 4 + heading

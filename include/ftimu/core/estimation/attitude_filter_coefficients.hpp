@@ -22,6 +22,7 @@ struct AttitudeFilterCoefficients {
         initial_heading_var(c.initial_heading_sigma * c.initial_heading_sigma),
         initial_bias_var(c.initial_bias_sigma * c.initial_bias_sigma),
         rest_rate_var(c.rest_max_rate * c.rest_max_rate),
+        accel_spread_prior(c.accel_norm_tolerance * c.gravity * c.accel_norm_tolerance * c.gravity),
         rest(c) {}
 
   // Below this fraction of g the accelerometer carries no usable direction (free fall,
@@ -38,6 +39,7 @@ struct AttitudeFilterCoefficients {
   double initial_heading_var;  // rad²
   double initial_bias_var;     // (rad/s)²
   double rest_rate_var;        // (rad/s)²: the rotation a still window may hide
+  double accel_spread_prior;   // (m/s²)²: the prefilter's spread before one is learned
   RestThresholds rest;
 };
 

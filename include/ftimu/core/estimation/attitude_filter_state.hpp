@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "ftimu/core/estimation/accel_prefilter.hpp"
 #include "ftimu/core/estimation/attitude_model.hpp"
 #include "ftimu/core/estimation/plain_matrix.hpp"
 #include "ftimu/core/estimation/rest_detector.hpp"
@@ -52,11 +53,10 @@ struct AttitudeFilterState {
   std::int64_t last_t_ns = 0;      // time of the last sample consumed
   PlainVec3 last_gyro;             // its gyro reading (the published rate is this − b)
 
-  // The accelerometer prefilter (attitude_filter.hpp): the gyro-only attitude q_g and the
-  // two low-pass stages, in q_g's frame, m/s².
+  // The accelerometer prefilter (accel_prefilter.hpp): the gyro-only attitude q_g and the
+  // low-pass in its frame.
   PlainQuat strapdown;
-  PlainVec3 accel_lp1;
-  PlainVec3 accel_lp2;
+  AccelPrefilterState prefilter;
 
   bool mag_learned = false;
   PlainVec3 mag_reference;       // M_E in NED, magnetometer units (zero until learned)

@@ -44,10 +44,14 @@ namespace ftimu {
   X(double, accel_filter_time_constant, "s", kNonNegative, kLive,                                  \
     "linear acceleration is low-passed (2nd order) in a gyro-strapdown frame before fusion; "      \
     "gravity passes with no lag. 0 = raw samples", 3.0)                                            \
+  /* The prefilter adds the variance it learns (accel_prefilter.hpp): the force's spread        \
+     about its low-passed mean, as one sample's worth, larger while it holds few samples. */       \
   X(double, accel_noise_density, "m/s^2/sqrt(Hz)", kPositive, kLive,                               \
-    "per-sample variance = density^2 * rate", 0.05)                                                \
+    "sensor noise: per-sample variance = density^2 * rate (plus the prefilter's learned spread)",  \
+    0.05)                                                                                          \
   X(double, accel_norm_tolerance, "fraction of g", kPositive, kLive,                               \
-    "| |a| - g | / g at which the variance doubles (it scales with 1 + (dev/tol)^2)", 0.05)        \
+    "| |a| - g | / g of the prefiltered force at which the sensor variance doubles (it scales "     \
+    "with 1 + (dev/tol)^2); times g, the spread assumed before the prefilter learns one", 0.05)   \
   X(double, accel_gate, "NIS", kPositive, kLive,                                                   \
     "chi^2 with 3 dof (16.27 = 99.9 %); beyond it the noise is inflated until NIS equals "         \
     "the gate (robust update)", 16.27)                                                             \
@@ -74,8 +78,11 @@ namespace ftimu {
     "magnetic declination, added to the heading", 0.0)                                             \
   /* Initialisation and time. A sigma beyond pi is no longer an angle uncertainty: the             \
      sigma points would wrap around. */                                                            \
+  /* Levelled on one raw sample, which in the air or on running rotors is off by tens of         \
+     degrees (the ANSFL Phantom's first samples: 20-60 deg): told 0.05 rad, the filter took        \
+     the accelerometer's correction of that error for gyro bias. */                                \
   X(double, initial_tilt_sigma, "rad", in_left_open(0.0, kSettingPi), kLive,                       \
-    "roll/pitch sigma after the accelerometer levelling", 0.05)                                    \
+    "roll/pitch sigma after the accelerometer levelling (one raw sample)", 0.5)                    \
   X(double, initial_heading_sigma, "rad", in_left_open(0.0, kSettingPi), kLive,                    \
     "heading sigma after the magnetometer alignment", 0.2)                                         \
   X(double, initial_bias_sigma, "rad/s", kPositive, kLive,                                         \

@@ -126,6 +126,14 @@ inline Vec3 euler_zyx(const Quat& q) {
 // The inverse of euler_zyx: q = qz(yaw) ⊗ qy(pitch) ⊗ qx(roll).
 Quat quat_from_euler_zyx(double roll, double pitch, double yaw);
 
+// exp(−x) for x ≥ 0. Per-sample ratios dt/τ are ~1e-2 to 1e-6, where six series
+// terms are exact to double precision (first omitted term x⁶/720 < 1.4e-15) and a
+// libm call would cost more than the arithmetic around it.
+inline double exp_neg(double x) {
+  if (x >= 1e-2) return std::exp(-x);
+  return 1.0 - x * (1.0 - x / 2.0 * (1.0 - x / 3.0 * (1.0 - x / 4.0 * (1.0 - x / 5.0))));
+}
+
 // Wrap an angle to (−π, π].
 inline double wrap_pi(double a) {
   if (a > -kPi && a <= kPi) return a;  // the usual case, without the libm ceil
