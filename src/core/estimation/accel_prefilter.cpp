@@ -59,8 +59,10 @@ PrefilteredAccel step_prefilter(AccelPrefilterState& s, const Mat3& to_strapdown
   f2 += k * (f1 - f2);
   b1 = keep * b1 + dt * frame_bias;
   b2 += k * (b1 - b2);
-  s.frame_total.view() += dt * to_strapdown;
-  s.bias_total.view() += dt * frame_bias;
+  if (w < 1.0) {  // they weigh 1 − w2: nothing once a start was trusted or has faded out
+    s.frame_total.view() += dt * to_strapdown;
+    s.bias_total.view() += dt * frame_bias;
+  }
   const Mat3 frame = (f1 + f2 - (1.0 - w) * s.frame_total.view()) / w;
   const Vec3 integrated = (b1 + b2 - (1.0 - w) * s.bias_total.view()) / w;
 
