@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 #include "ftimu/io/common/tmp_cleanup.hpp"
+#include "ftimu/io/formats/number_text.hpp"
 #include "ftimu/io/formats/output_target.hpp"
 
 namespace ftimu::io {
@@ -20,20 +23,40 @@ std::string locate(const std::string& file, std::size_t line, const std::string&
   return line > 0 ? file + ":" + std::to_string(line) + ": " + message : file + ": " + message;
 }
 
+// Field `k` of a line: from `start` to the next comma (or the end), spaces and a
+// carriage return trimmed at the end, spaces at the front. Returns where the next field
+// starts (npos after the last).
+std::size_t next_field(std::string_view s, std::size_t start, std::string_view& field) {
+  const std::size_t comma = s.find(',', start);
+  field = s.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+  while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.remove_suffix(1);
+  while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+  return comma == std::string_view::npos ? std::string_view::npos : comma + 1;
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = s.find(',', start);
-    std::string field =
-        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.pop_back();
-    while (!field.empty() && field.front() == ' ') field.erase(field.begin());
-    out.push_back(std::move(field));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  std::string_view field;
+  for (std::size_t start = 0; start != std::string_view::npos;) {
+    start = next_field(s, start, field);
+    out.emplace_back(field);
   }
   return out;
+}
+
+// The whole field as a number, as strtod reads it: std::from_chars (no allocation, no
+// locale) for the plain decimal forms every log holds; strtod for what from_chars does
+// not take (a leading '+' or tab, hexadecimal), so both accept the same text and give
+// the same double (each rounds correctly).
+bool parse_number(std::string_view field, double& v) {
+  if (field.empty()) return false;
+  const char* end = field.data() + field.size();
+  const auto r = std::from_chars(field.data(), end, v);
+  if (r.ec == std::errc() && r.ptr == end) return true;
+  const std::string text(field);
+  char* stop = nullptr;
+  v = std::strtod(text.c_str(), &stop);
+  return stop != text.c_str() && *stop == '\0';
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -117,20 +140,22 @@ bool CsvReader::next(std::vector<double>& fields) {
     // Named for what it is: split into fields, it read as "truncated line: 1 fields".
     if (buffer_[first] == '#')
       fail("a comment line: CSV logs (docs/CONVENTIONS.md) have a header row and data rows only");
-    const std::vector<std::string> parts = split(buffer_);
-    if (parts.size() < required)
-      fail("truncated line: " + std::to_string(parts.size()) + " fields, at least " +
+    const std::size_t count =
+        static_cast<std::size_t>(std::count(buffer_.begin(), buffer_.end(), ',')) + 1;
+    if (count < required)
+      fail("truncated line: " + std::to_string(count) + " fields, at least " +
            std::to_string(required) + " needed");
     // Later columns are the file's own business (named or not, any text or none):
     // a number where they hold one, else nan, and never an error.
-    fields.assign(std::max(parts.size(), header_.size()), std::nan(""));
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      const char* begin = parts[i].c_str();
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(begin, &end);
-      if (parts[i].empty() || end == begin || *end != '\0') {
-        if (i < required) fail("column '" + header_[i] + "': not a number: '" + parts[i] + "'");
+    fields.assign(std::max(count, header_.size()), std::nan(""));
+    std::string_view field;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      start = next_field(buffer_, start, field);
+      double v = 0.0;
+      if (!parse_number(field, v)) {
+        if (i < required)
+          fail("column '" + header_[i] + "': not a number: '" + std::string(field) + "'");
         continue;
       }
       fields[i] = v;
@@ -293,14 +318,12 @@ void CsvWriter::line(const std::string& text) {
 
 void CsvWriter::row(const double* values, std::size_t count, int precision) {
   scratch_.clear();
-  char buf[40];
   for (std::size_t i = 0; i < count; ++i) {
     if (i) scratch_ += ',';
     if (std::isnan(values[i])) {
       scratch_ += "nan";
     } else {
-      const int n = std::snprintf(buf, sizeof buf, "%.*g", precision, values[i]);
-      scratch_.append(buf, static_cast<std::size_t>(n));
+      append_general(scratch_, values[i], precision);
     }
   }
   scratch_ += '\n';
@@ -339,12 +362,17 @@ void CsvWriter::commit() {
 std::string format_seconds(std::int64_t t_ns) {
   const std::uint64_t mag = t_ns < 0 ? 0 - static_cast<std::uint64_t>(t_ns)  // INT64_MIN too
                                      : static_cast<std::uint64_t>(t_ns);
-  char buf[32];
-  int len = std::snprintf(buf, sizeof buf, "%s%llu.%09llu", t_ns < 0 ? "-" : "",
-                          static_cast<unsigned long long>(mag / 1000000000u),
-                          static_cast<unsigned long long>(mag % 1000000000u));
-  for (int k = 0; k < 3 && buf[len - 1] == '0'; ++k) --len;  // keep the microseconds
-  return std::string(buf, static_cast<std::size_t>(len));
+  // "%s%llu.%09llu", then up to three trailing zeros off (the microseconds stay).
+  std::string out = t_ns < 0 ? "-" : "";
+  append_integer(out, static_cast<long long>(mag / 1000000000u));
+  char frac[9];
+  std::uint64_t f = mag % 1000000000u;
+  for (int k = 8; k >= 0; --k, f /= 10) frac[k] = static_cast<char>('0' + f % 10);
+  int len = 9;
+  for (int k = 0; k < 3 && frac[len - 1] == '0'; ++k) --len;
+  out += '.';
+  out.append(frac, static_cast<std::size_t>(len));
+  return out;
 }
 
 ImuLogWriter::ImuLogWriter(const std::string& path)
@@ -363,16 +391,14 @@ void ImuLogWriter::write(const ImuSample& s) {
                         s.mag_valid ? s.mag.y() : nan,
                         s.mag_valid ? s.mag.z() : nan};
   // t keeps microseconds exactly; the rest 9 significant digits.
-  char tbuf[32];
-  std::snprintf(tbuf, sizeof tbuf, "%.6f", v[0]);
-  std::string text = tbuf;
-  char buf[40];
+  std::string text;
+  append_fixed(text, v[0], 6);
   for (int i = 1; i < 10; ++i) {
     if (std::isnan(v[i])) {
       text += ",nan";
     } else {
-      std::snprintf(buf, sizeof buf, ",%.9g", v[i]);
-      text += buf;
+      text += ',';
+      append_general(text, v[i], 9);
     }
   }
   csv_.line(text);

@@ -9,7 +9,9 @@
 #include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/core/fdir/voter.hpp"
 #include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/formats/number_text.hpp"
 #include "ftimu/io/formats/setting_text.hpp"
+#include "ftimu/io/replay/prefetched_log.hpp"
 
 namespace ftimu::io {
 
@@ -72,7 +74,7 @@ const std::vector<std::string> kOutputColumns = {
     "bx", "by", "bz", "accel_nis", "heading_nis", "mag_use", "attitude_sigma"};
 
 ReplaySummary replay_single(const ReplayOptions& o) {
-  ImuLogReader reader(o.imu_paths.front());
+  PrefetchedImuLog reader(o.imu_paths.front());
   CsvWriter out(o.out_path, kOutputColumns);
   std::unique_ptr<CsvWriter> events;
   if (!o.events_path.empty())
@@ -101,10 +103,12 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     row[18] = e.attitude_sigma;
     // t as every mode writes it (format_seconds), the rest to 9 significant digits.
     std::string line = format_seconds(s.t_ns);
-    char buf[40];
     for (int i = 1; i < 19; ++i) {
-      std::snprintf(buf, sizeof buf, i == 11 || i == 17 ? ",%.0f" : ",%.9g", row[i]);
-      line += buf;
+      line += ',';
+      if (i == 11 || i == 17)
+        append_fixed(line, row[i], 0);
+      else
+        append_general(line, row[i], 9);
     }
     out.line(line);
     ++summary.rows_out;
@@ -153,8 +157,8 @@ std::string event_json(const MonitorEvent& e) {
 // arrived; `now` is the newest time read, and the end of the files flushes.
 ReplaySummary replay_voted(const ReplayOptions& o) {
   const int n = static_cast<int>(o.imu_paths.size());
-  std::vector<std::unique_ptr<ImuLogReader>> readers;
-  for (const auto& p : o.imu_paths) readers.push_back(std::make_unique<ImuLogReader>(p));
+  std::vector<std::unique_ptr<PrefetchedImuLog>> readers;
+  for (const auto& p : o.imu_paths) readers.push_back(std::make_unique<PrefetchedImuLog>(p));
   CsvWriter out(o.out_path, kVotedColumns);
   std::unique_ptr<CsvWriter> events;
   if (!o.events_path.empty())
@@ -175,7 +179,6 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
         readers[static_cast<std::size_t>(i)]->next(head[static_cast<std::size_t>(i)], t);
   }
   bool started = false;
-  char buf[48];
   auto drain = [&](std::int64_t now) {
     AlignedFrames set;
     while (pairer.pop(now, set)) {
@@ -194,20 +197,20 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       const double vals[] = {v.q.w(),     v.q.x(),     v.q.y(),    v.q.z(),    v.euler.x(),
                              v.euler.y(), v.euler.z(), v.rate.x(), v.rate.y(), v.rate.z()};
       for (double x : vals) {
-        std::snprintf(buf, sizeof buf, ",%.9g", x);
-        line += buf;
+        line += ',';
+        append_general(line, x, 9);
       }
       const int codes[] = {
           v.faulty.bits(),           static_cast<int>(v.status),       static_cast<int>(v.source),
           state_code(v.automata[0]), state_code(v.automata[1]),        state_code(v.automata[2]),
           state_code(v.automata[3]), static_cast<int>(v.reset_counter)};
       for (int c : codes) {
-        std::snprintf(buf, sizeof buf, ",%d", c);
-        line += buf;
+        line += ',';
+        append_integer(line, c);
       }
       for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
-        std::snprintf(buf, sizeof buf, ",%.6g", voter.disagreement(s));
-        line += buf;
+        line += ',';
+        append_general(line, voter.disagreement(s), 6);
       }
       out.line(line);
       ++summary.rows_out;
