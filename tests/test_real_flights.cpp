@@ -20,6 +20,18 @@ io::RecordedFlight flight(const std::string& name) {
   return io::load_recorded_flight(io::default_data_dir() + "/ansfl-mimu/" + name, name);
 }
 
+// A gyro bias of `value` rad/s on `axis` of member `imu` (1-based) from t_start on.
+sim::FaultSpec gyro_bias(int imu, sim::FaultAxis axis, double value, double t_start) {
+  sim::FaultSpec spec;
+  spec.imu = imu;
+  spec.sensor = Sensor::kGyro;
+  spec.type = sim::FaultType::bias;
+  spec.axis = axis;
+  spec.value = value;
+  spec.t_start = t_start;
+  return spec;
+}
+
 }  // namespace
 
 TEST_CASE("real flight: no healthy DOT of a periodic flight is isolated, in any pair or triple",
@@ -68,6 +80,92 @@ TEST_CASE("real flight: a frozen gyro axis or a zeroed accelerometer axis is iso
       }
     }
   }
+}
+
+TEST_CASE("real flight without magnetometers: a gyro bias never gets the healthy DOT isolated",
+          "[fdir][data][real]") {
+  // path_1's DOTs carry no magnetometer, and the Phantom slaloms banked ±25°, its
+  // accelerometers reading along the thrust axis. Judged on the accelerometer residual,
+  // a filter that a biased gyro drifted towards level looked better than the healthy
+  // one (velocity_witness.hpp). With a 0.5 rad/s bias on one DOT's copy, 1d0386f
+  // isolated the healthy DOT in 17 of these 72 runs and the faulty one in 44; 15 of the
+  // 36 triples had it out of the output within 0.2 s, 24 isolated it.
+  const io::RecordedFlight f = flight("horizontal/path_1");
+  const Config config;
+  const double t_fault = 0.5 * (f.t0 + f.t1);
+  int runs = 0, wrong = 0, isolated = 0, triples_out_at_once = 0, triples_isolated = 0,
+      triple_runs = 0;
+  for (int size : {2, 3}) {
+    for (const auto& members : io::imu_sets(4, size)) {
+      for (int faulty = 1; faulty <= size; ++faulty) {
+        for (sim::FaultAxis axis : {sim::FaultAxis::x, sim::FaultAxis::y, sim::FaultAxis::z}) {
+          io::SetRun run;
+          run.members = members;
+          run.faults = {gyro_bias(faulty, axis, 0.5, t_fault)};
+          run.t_fault = t_fault;
+          // A triple leaves the outvoted gyro out of the output at once, before any
+          // verdict (the velocity witness takes seconds).
+          double t_out = -1.0;
+          const ImuSet faulty_imu = ImuSet::of(faulty - 1);
+          run.observe = [&](const AlignedFrames&, const VotedAttitude& v,
+                            const FaultTolerantVoter&) {
+            const double t = ns_to_seconds(v.t_ns) - t_fault;
+            if (t >= 0.0 && t_out < 0.0 && !((v.suspected | v.faulty) & faulty_imu).empty())
+              t_out = t;
+          };
+          const io::SetOutcome o = io::run_recorded_set(f, run, config);
+          ++runs;
+          wrong += o.wrong;
+          isolated += o.t_isolated >= 0.0;
+          if (size == 3) {
+            ++triple_runs;
+            triples_out_at_once += t_out >= 0.0 && t_out <= 0.2;
+            triples_isolated += o.t_isolated >= 0.0;
+          }
+        }
+      }
+    }
+  }
+  INFO(runs << " runs: healthy isolated in " << wrong << ", faulty isolated in " << isolated
+            << "; of " << triple_runs << " triples, out of the output within 0.2 s in "
+            << triples_out_at_once << ", isolated in " << triples_isolated);
+  CHECK(wrong == 0);
+  CHECK(triples_out_at_once == triple_runs);
+  CHECK(triples_isolated == triple_runs);
+  CHECK(isolated >= runs * 3 / 4);
+}
+
+TEST_CASE(
+    "real flight without magnetometers: two gyros failing alike never outvote the healthy third",
+    "[fdir][data][real]") {
+  // The same 0.5 rad/s bias on two DOTs of a triple at the same instant: at the onset
+  // their vote looks like one faulty unit, the healthy third; the verdict waits for the
+  // velocity witness, which shows the two drift (voter_output.cpp, update_outvoted_gyros).
+  // 1d0386f isolated the healthy third in 30 of these 36 runs; a vote that convicted at
+  // once, as for a single fault, in 40 of 72 (these, and the same at 0.1 rad/s).
+  const io::RecordedFlight f = flight("horizontal/path_1");
+  const Config config;
+  const double t_fault = 0.5 * (f.t0 + f.t1);
+  int runs = 0, wrong = 0, isolated = 0;
+  for (const auto& members : io::imu_sets(4, 3)) {
+    for (int healthy = 1; healthy <= 3; ++healthy) {
+      for (sim::FaultAxis axis : {sim::FaultAxis::x, sim::FaultAxis::y, sim::FaultAxis::z}) {
+        io::SetRun run;
+        run.members = members;
+        for (int k = 1; k <= 3; ++k)
+          if (k != healthy) run.faults.push_back(gyro_bias(k, axis, 0.5, t_fault));
+        run.t_fault = t_fault;
+        const io::SetOutcome o = io::run_recorded_set(f, run, config);
+        ++runs;
+        wrong += o.wrong;
+        isolated += o.t_isolated >= 0.0;
+      }
+    }
+  }
+  INFO(runs << " runs: the healthy third isolated in " << wrong << ", a faulty one in "
+            << isolated);
+  CHECK(wrong == 0);
+  CHECK(isolated >= runs * 3 / 4);
 }
 
 TEST_CASE("real flight: magnetometers whose hard iron differs are compared in one unit",

@@ -12,7 +12,11 @@
 // Healthy runs count automaton transitions to Fault and to Undecidable and the
 // samples published as "no valid output" (after the first valid one). Faulted runs
 // count the fault isolated on the right IMU within --limit seconds, its mean time,
-// and any healthy IMU declared faulty (before or after the fault).
+// and any healthy IMU declared faulty (before or after the fault), and measure how far
+// the voted attitude's tilt moves within 5 s of the fault from that of an ideal
+// isolation: the same set with the faulty IMUs' rows withheld from the fault time on. One
+// class puts the same fault on two IMUs of a triple at once (the double fault that
+// triplex-ukf must survive).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -52,6 +56,7 @@ struct FaultClass {
   Sensor sensor;
   sim::FaultType type;
   double value;
+  bool on_two = false;  // triples only: on every member but one, at once
 };
 const FaultClass kFaults[] = {
     {"gyro bias 0.5 rad/s", Sensor::kGyro, sim::FaultType::bias, 0.5},
@@ -60,19 +65,33 @@ const FaultClass kFaults[] = {
     {"accel axis zero", Sensor::kAccel, sim::FaultType::zero, 0.0},
     {"gyro bias 0.1 rad/s", Sensor::kGyro, sim::FaultType::bias, 0.1},
     {"accel bias 0.5 m/s²", Sensor::kAccel, sim::FaultType::bias, 0.5 / 9.80665},
+    {"gyro bias 0.5 rad/s on two", Sensor::kGyro, sim::FaultType::bias, 0.5, true},
 };
+// The window after the fault over which the output's displacement is measured, s.
+constexpr double kDisplacementWindow = 5.0;
 constexpr int kFaultClasses = static_cast<int>(std::size(kFaults));
 
 struct Job {
   int flight = 0;
   std::vector<int> members;  // 0-based IMUs of the flight in this set
-  int fault = -1;            // index into kFaults, -1 healthy
-  int faulty_member = -1;    // index into members
+  int fault = -1;            // index into kFaults, -1 healthy, kIdeal an ideal isolation
+  int faulty_member = -1;    // index into members (on_two: the one left healthy)
   int axis = 0;
+  int reference = -1;   // a faulted run's ideal isolation (the job whose output it is held to)
+  bool on_two = false;  // kIdeal: the rows of every member but faulty_member are withheld
 };
+// The ideal isolation of a fault: its IMUs' rows stop at the fault time (a stall), so
+// the output is made of the others, as after a perfect and instant isolation.
+constexpr int kIdeal = -2;
 
 using Flight = io::RecordedFlight;
-using Outcome = io::SetOutcome;
+// One run's outcome, and the largest tilt between its voted attitude and its ideal
+// isolation's within kDisplacementWindow of the fault (rad; -1 if none).
+struct Outcome : io::SetOutcome {
+  double displacement = -1.0;
+};
+// An ideal isolation's voted attitude by sample time: what a faulted run is held to.
+using Reference = std::vector<std::pair<std::int64_t, Quat>>;
 
 // The window of the trace's statistics, s from the fault time (--trace-window).
 struct TraceWindow {
@@ -82,31 +101,55 @@ struct TraceWindow {
 // One set of IMUs of one flight, with the job's fault (if any) from fault_at of the
 // flight on; `trace` prints the transitions and, in `window`, the statistics, and at
 // the end the lever arms the monitor learned.
+// `reference`: an ideal isolation's output, filled by that run (kIdeal) and measured
+// against by a faulted one.
 Outcome run(const Flight& fl, const Job& job, const Config& config, double fault_at,
-            bool trace = false, TraceWindow window = {}) {
+            Reference* reference, bool trace = false, TraceWindow window = {}) {
   io::SetRun r;
   r.members = job.members;
   r.t_fault = fl.t0 + fault_at * (fl.t1 - fl.t0);
-  if (job.fault >= 0) {
-    sim::FaultSpec spec;
-    spec.imu = job.faulty_member + 1;
-    spec.sensor = kFaults[job.fault].sensor;
-    spec.type = kFaults[job.fault].type;
-    spec.axis = static_cast<sim::FaultAxis>(job.axis);
-    spec.value = kFaults[job.fault].value;
-    spec.t_start = r.t_fault;
-    r.faults.push_back(spec);
+  if (job.fault != -1) {
+    const bool ideal = job.fault == kIdeal;
+    const bool on_two = ideal ? job.on_two : kFaults[job.fault].on_two;
+    for (int m = 0; m < static_cast<int>(job.members.size()); ++m) {
+      if (on_two ? m == job.faulty_member : m != job.faulty_member) continue;
+      sim::FaultSpec spec;
+      spec.imu = m + 1;
+      if (ideal) {
+        spec.type = sim::FaultType::stall;
+      } else {
+        spec.sensor = kFaults[job.fault].sensor;
+        spec.type = kFaults[job.fault].type;
+        spec.axis = static_cast<sim::FaultAxis>(job.axis);
+        spec.value = kFaults[job.fault].value;
+      }
+      spec.t_start = r.t_fault;
+      r.faults.push_back(spec);
+    }
   }
+  Outcome o;
+  const bool record = reference && job.fault == kIdeal;
+  const bool measure = reference && job.fault >= 0 && !reference->empty();
+  if (measure) o.displacement = 0.0;
   double last_print = -1e9;
   std::array<Vec3, kMaxImus> lever{};        // the learned positions at the end (trace)
   std::array<double, kMaxImus> mag_scale{};  // the magnetometers' learned scales
-  if (trace)
-    r.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
-                    const FaultTolerantVoter& voter) {
+  r.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
+                  const FaultTolerantVoter& voter) {
+    if (record) reference->emplace_back(v.t_ns, v.q);
+    const double t = ns_to_seconds(v.t_ns) - r.t_fault;
+    if (measure && t >= 0.0 && t <= kDisplacementWindow) {
+      const auto it = std::lower_bound(
+          reference->begin(), reference->end(), v.t_ns,
+          [](const std::pair<std::int64_t, Quat>& e, std::int64_t x) { return e.first < x; });
+      if (it != reference->end() && it->first == v.t_ns && v.status != OutputStatus::kNoValidOutput)
+        o.displacement = std::max(o.displacement, tilt_between(it->second, v.q));
+    }
+    if (!trace) return;
+    {
       for (int m = 0; m < voter.imu_count(); ++m)
         lever[static_cast<std::size_t>(m)] = voter.lever_arm(m),
         mag_scale[static_cast<std::size_t>(m)] = voter.mag_scale(m);
-      const double t = ns_to_seconds(v.t_ns) - r.t_fault;
       if (voter.events().empty() && !(t > window.from && t < window.to && t - last_print >= 0.05))
         return;
       last_print = t;
@@ -125,8 +168,9 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
         std::fprintf(stderr, " [event %c %d->%d imu %d]", "AGML"[static_cast<int>(e.sensor)],
                      static_cast<int>(e.from), static_cast<int>(e.to), e.imu);
       std::fprintf(stderr, "\n");
-    };
-  const Outcome o = io::run_recorded_set(fl, r, config);
+    }
+  };
+  static_cast<io::SetOutcome&>(o) = io::run_recorded_set(fl, r, config);
   if (trace)
     for (std::size_t m = 0; m < job.members.size(); ++m)
       std::fprintf(stderr, "lever arm of member %zu: %.3f %.3f %.3f m; magnetometer scale %.3f\n",
@@ -138,8 +182,10 @@ Outcome run(const Flight& fl, const Job& job, const Config& config, double fault
 struct FaultTally {
   int runs = 0, in_time = 0, at_all = 0, wrong = 0, alerted = 0, undecided = 0;
   double sum = 0.0, worst = 0.0;
+  std::vector<double> displacements;  // rad
   void add(const Outcome& o, double limit) {
     ++runs;
+    if (o.displacement >= 0.0) displacements.push_back(o.displacement);
     wrong += o.wrong;
     alerted += o.t_alert >= 0.0 && o.t_alert <= limit;
     undecided += o.undecidable > 0;
@@ -148,6 +194,16 @@ struct FaultTally {
     in_time += o.t_isolated <= limit;
   }
 };
+
+// "median / max" of the displacements in degrees, "–" without any.
+std::string displacement_cell(std::vector<double> d) {
+  if (d.empty()) return "–";
+  std::sort(d.begin(), d.end());
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f / %.1f", d[d.size() / 2] * 180.0 / kPi,
+                d.back() * 180.0 / kPi);
+  return buf;
+}
 
 std::string set_name(const std::vector<int>& members) {
   std::string s;
@@ -194,7 +250,7 @@ int body(cli::Args& args) {
       Job j{fi, {}, fault, member, axis};
       for (const char* c = set; *c; ++c) j.members.push_back(*c - '1');
       const Outcome o =
-          run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, true, window);
+          run(flights[static_cast<std::size_t>(fi)], j, config, fault_at, nullptr, true, window);
       std::printf("faults %d undecidable %d no_output %ld t_alert %.3f t_isolated %.3f wrong %d\n",
                   o.false_faults, o.undecidable, o.no_output, o.t_alert, o.t_isolated, o.wrong);
       return 0;
@@ -208,22 +264,45 @@ int body(cli::Args& args) {
       if (size > imus) continue;
       for (const auto& members : io::imu_sets(imus, size)) {
         jobs.push_back({fi, members, -1, -1, 0});
-        for (int c = 0; c < kFaultClasses; ++c)
+        // The ideal isolations: one per member (its rows withheld), and for triples one
+        // per member left alone.
+        std::array<std::array<int, kMaxImus>, 2> ideal{};
+        for (int two = 0; two < (size >= 3 ? 2 : 1); ++two)
+          for (int fm = 0; fm < size; ++fm) {
+            ideal[static_cast<std::size_t>(two)][static_cast<std::size_t>(fm)] =
+                static_cast<int>(jobs.size());
+            jobs.push_back({fi, members, kIdeal, fm, 0, -1, two == 1});
+          }
+        for (int c = 0; c < kFaultClasses; ++c) {
+          if (kFaults[c].on_two && size < 3) continue;
           for (int fm = 0; fm < size; ++fm)
-            for (int axis = 0; axis < 3; ++axis) jobs.push_back({fi, members, c, fm, axis});
+            for (int axis = 0; axis < 3; ++axis)
+              jobs.push_back({fi, members, c, fm, axis,
+                              ideal[kFaults[c].on_two ? 1 : 0][static_cast<std::size_t>(fm)]});
+        }
       }
     }
   }
+  // The ideal isolations first (they record the references), then the others.
   std::vector<Outcome> outcomes(jobs.size());
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < opt.threads; ++t)
-    pool.emplace_back([&] {
-      for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();)
-        outcomes[j] =
-            run(flights[static_cast<std::size_t>(jobs[j].flight)], jobs[j], config, fault_at);
-    });
-  for (auto& t : pool) t.join();
+  std::vector<Reference> references(jobs.size());
+  for (bool faulted : {false, true}) {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (int t = 0; t < opt.threads; ++t)
+      pool.emplace_back([&] {
+        for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
+          const Job& jb = jobs[j];
+          if ((jb.fault != kIdeal) != faulted) continue;
+          Reference* ref = jb.fault == -1 ? nullptr
+                           : faulted      ? &references[static_cast<std::size_t>(jb.reference)]
+                                          : &references[j];
+          outcomes[j] =
+              run(flights[static_cast<std::size_t>(jb.flight)], jb, config, fault_at, ref);
+        }
+      });
+    for (auto& t : pool) t.join();
+  }
 
   std::string md;
   char buf[512];
@@ -254,7 +333,7 @@ int body(cli::Args& args) {
       std::string bad_sets;
       for (std::size_t j = 0; j < jobs.size(); ++j) {
         const Job& jb = jobs[j];
-        if (jb.flight != fi || jb.fault >= 0 || static_cast<int>(jb.members.size()) != size)
+        if (jb.flight != fi || jb.fault != -1 || static_cast<int>(jb.members.size()) != size)
           continue;
         const Outcome& o = outcomes[j];
         ++runs, faults += o.false_faults, undec += o.undecidable, nvo += o.no_output;
@@ -293,19 +372,21 @@ int body(cli::Args& args) {
   };
   // Faulted runs, per fault class and kind of set.
   md +=
-      "\n### One fault injected into one IMU's copy\n\n| fault | set | runs | isolated ≤ "
+      "\n### One fault injected into one IMU's copy (\"on two\": into two of a triple)\n\n| fault "
+      "| set | runs | isolated ≤ "
       "limit | isolated at all | mean t_d [s] | max t_d [s] | healthy IMU declared faulty "
-      "| alerted ≤ limit | Undecidable |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "| alerted ≤ limit | Undecidable | tilt moved in 5 s, median / max [°] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c = 0; c < kFaultClasses; ++c) {
     for (int size : {2, 3}) {
       const FaultTally n = tally(c, size, -1);
       if (!n.runs) continue;
-      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d |\n",
+      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %s | %s | %d | %d | %d | %s |\n",
                     kFaults[c].label, to_string(io::set_vote_mode(static_cast<std::size_t>(size))),
                     n.runs, n.in_time, n.at_all,
                     n.at_all ? std::to_string(n.sum / n.at_all).substr(0, 5).c_str() : "–",
                     n.at_all ? std::to_string(n.worst).substr(0, 5).c_str() : "–", n.wrong,
-                    n.alerted, n.undecided);
+                    n.alerted, n.undecided, displacement_cell(n.displacements).c_str());
       md += buf;
     }
   }

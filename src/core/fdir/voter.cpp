@@ -224,6 +224,18 @@ void FaultTolerantVoter::learn_mag_scales() {
   }
 }
 
+// The velocity witness speaks only for a candidate without a magnetometer
+// (add_velocity_witness): while every filter has one, its witnesses and probes are not
+// run (about 4 % of a duplex step), and they start afresh when it is needed again.
+void FaultTolerantVoter::update_witness_use() {
+  bool needed = false;
+  for (int i = 0; i < imu_count_; ++i)
+    needed = needed || !ch_[static_cast<std::size_t>(i)].gyro_pred_valid;
+  if (needed && !witness_running_)
+    for (detail::ImuChannel& c : ch_) c.witness.stop(), c.probe.stop();
+  witness_running_ = needed;
+}
+
 bool FaultTolerantVoter::in_startup() const {
   return started_ns_ < 0 || t_ns_ - started_ns_ < seconds_to_ns(config_.startup_time);
 }
@@ -232,6 +244,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   event_count_ = 0;
   t_ns_ = frames.t_ns;
   update_body_rate(frames);
+  update_witness_use();
   for (int i = 0; i < imu_count_; ++i)
     update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
   if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;

@@ -53,6 +53,8 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
     // A re-initialised filter starts from scratch: so do its residuals. Its alignment is
     // kept aside: a seed restores the filter into it (voter_feeds.cpp).
     c.res_valid = c.mag_res_valid = c.gyro_pred_valid = false;
+    c.witness.stop();
+    c.probe.stop();
     c.align_before_reset = c.align_valid || c.align_before_reset;
     c.align_valid = false;
   }
@@ -82,10 +84,15 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t
       lp_gain(c.dt, config_.residual_time_constant),
       lp_gain(c.dt, config_.spread.slow_time_constant)};
   update_accel_residuals(c, gain);
-  // Gyro: rotate the gyro-only magnetometer prediction by this IMU's own rate
-  // (minus b̂_0i): a body-frame vector of a fixed earth field turns by −ω dt.
-  const Vec3 w = s.gyro - c.bias_ref;
-  if (c.gyro_pred_valid) c.gyro_mag_pred = quat_exp(w * c.dt).conjugate() * c.gyro_mag_pred;
+  // Gyro: turn the gyro-only magnetometer prediction and the velocity witnesses by this
+  // IMU's own rate (minus b̂_0i): a body-frame vector of a fixed earth vector turns by −ω dt.
+  const Quat turn = quat_exp((s.gyro - c.bias_ref) * c.dt).conjugate();
+  if (c.gyro_pred_valid) c.gyro_mag_pred = turn * c.gyro_mag_pred;
+  if (witness_running_) {
+    c.witness.advance(turn, c.accel, c.dt);
+    c.probe.advance(turn, c.accel, c.dt);
+    if (!c.probe.started() || c.probe.age >= witness_window()) c.probe.start(e.accel_predicted);
+  }
   if (s.mag_valid && c.field_norm > 0.0 && s.mag.allFinite()) update_mag_residuals(c, gain);
   c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
 }
@@ -101,7 +108,7 @@ void FaultTolerantVoter::update_accel_residuals(detail::ImuChannel& c,
     r.accel = c.res_valid ? Vec3(r.accel + g * (ra - r.accel)) : ra;
     r.raw = c.res_valid ? Vec3(r.raw + g * (c.accel - r.raw)) : c.accel;
     if (!c.res_valid) {
-      r.accel_base = r.gyro_accel_base = r.accel;
+      r.accel_base = r.accel;
       r.raw_base = r.raw;
     }
   }
@@ -338,15 +345,25 @@ Vec3 FaultTolerantVoter::isolation_weights(Sensor s, int i, int path) const {
                                 config_.spread.factor);
 }
 
-// The same for the gyro's accelerometer witness: the accelerometer residual's spread
-// (m/s²) against the gyro's threshold (|M_E|, ≈ rad of attitude error) times g.
-Vec3 FaultTolerantVoter::tilt_weights(int i, int path) const {
-  if (config_.spread.factor <= 0.0) return Vec3::Ones();
-  const detail::ResidualPath& r =
-      ch_[static_cast<std::size_t>(i)].res[static_cast<std::size_t>(path)];
-  return detail::spread_weights(r.spread[static_cast<std::size_t>(Sensor::kAccel)],
-                                config_.gyro.fault_threshold * kStandardGravity,
-                                config_.spread.factor);
+// The healthy level of the velocity witness (velocity_witness.hpp): each probe's
+// velocity, learned while the gyros agree, as the other spreads are.
+void FaultTolerantVoter::learn_witness_spreads(ImuSet imus) {
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (!imus.contains(i) || !c.present || !c.probe.started()) continue;
+    c.probe_spread[static_cast<std::size_t>(witness_age_bin(c.probe.age))].learn(
+        c.probe.velocity, c.dt, config_.spread.time_constant, in_startup() ? 0.0 : kSpreadClamp);
+  }
+}
+
+int FaultTolerantVoter::witness_age_bin(double age) const {
+  const int bin = static_cast<int>(age / witness_window() * detail::kWitnessAges);
+  return std::clamp(bin, 0, detail::kWitnessAges - 1);
+}
+
+// The longest a velocity witness runs: an Alert of undecidable_after, then one retry.
+double FaultTolerantVoter::witness_window() const {
+  return config_.undecidable_after + config_.undecidable_retry;
 }
 
 double FaultTolerantVoter::pair_disagreement(Sensor s, int i, int j) const {

@@ -30,29 +30,36 @@ std::array<double, kMaxImus> FaultTolerantVoter::isolation_statistics(
 }
 
 // The residual baselines of `s` move to the current residuals of `imus`, at both time
-// scales (the gyro's: its accelerometer witness).
+// scales (the gyro: its velocity witness starts again).
 void FaultTolerantVoter::follow_baselines(Sensor s, ImuSet imus) {
   for (int i = 0; i < imu_count_; ++i) {
     if (!imus.contains(i)) continue;
     for (detail::ResidualPath& r : ch_[static_cast<std::size_t>(i)].res) {
       if (s == Sensor::kAccel) r.accel_base = r.accel, r.raw_base = r.raw;
       if (s == Sensor::kMag) r.mag_base = r.mag;
-      if (s == Sensor::kGyro) r.gyro_accel_base = r.accel;
     }
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (s == Sensor::kGyro && c.usable) c.witness.start(c.frame.estimate.accel_predicted);
   }
 }
 
 // The isolation test of `s` starts afresh for `imus` from their current readings: the
 // baselines follow them, and the gyro's open-loop magnetometer prediction starts from
-// the measured field (low-passed, as the fast residual is).
+// the measured field (low-passed, as the fast residual is). The velocity witness goes
+// on until undecidable_after: its power grows with its age (velocity_witness.hpp), and
+// its healthy level is known up to witness_window().
 void FaultTolerantVoter::restart_isolation(Sensor s, ImuSet imus) {
-  follow_baselines(s, imus);
-  if (s != Sensor::kGyro) return;
+  if (s != Sensor::kGyro) {
+    follow_baselines(s, imus);
+    return;
+  }
   for (int i = 0; i < imu_count_; ++i) {
     if (!imus.contains(i)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
     c.gyro_mag_pred += c.res[0].gyro;
     for (detail::ResidualPath& r : c.res) r.gyro.setZero();
+    if (c.usable && !(c.witness.age < config_.undecidable_after))
+      c.witness.start(c.frame.estimate.accel_predicted);
   }
 }
 
@@ -107,35 +114,47 @@ int FaultTolerantVoter::path_statistics(Sensor s, ImuSet active, int path,
     by_model[2] = isolation_statistics(plain, active);
     models = 3;
   }
-  if (s == Sensor::kGyro) add_tilt_witness(active, path, by_model[0]);
+  if (s == Sensor::kGyro && path == 0) add_velocity_witness(active, by_model[0]);
   return models;
 }
 
-// Without a magnetometer the gyro's witness is silent; a second one stands in, each in
-// ≈ rad: the accelerometer (its filter's gravity residual since the gyros agreed,
-// parting as the two filters' tilts part). The larger of the two counts. Not used
-// beside a magnetometer: in a multirotor's manoeuvre the gravity residual carries the
-// linear acceleration, which the magnetometer's earth-fixed field does not.
-void FaultTolerantVoter::add_tilt_witness(ImuSet active, int path,
-                                          std::array<double, kMaxImus>& gyro) const {
+// Without a magnetometer the gyro's witness is silent; the velocity witness stands in
+// (velocity_witness.hpp), in ≈ rad: each IMU's velocity since the gyros agreed over g·T,
+// the tilt error that, held since then, would explain it, each axis weighed down where
+// the vehicle's healthy level of that velocity (the largest among the candidates: the
+// motion is common) would reach the threshold. The larger of the two witnesses counts.
+void FaultTolerantVoter::add_velocity_witness(ImuSet active,
+                                              std::array<double, kMaxImus>& gyro) const {
   bool without_mag = false;  // a candidate whose gyro has no magnetometer witness
-  for (int i = 0; i < imu_count_; ++i)
-    without_mag =
-        without_mag || (active.contains(i) && !ch_[static_cast<std::size_t>(i)].gyro_pred_valid);
+  double age = 0.0;
+  for (int i = 0; i < imu_count_; ++i) {
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (!active.contains(i)) continue;
+    without_mag = without_mag || !c.gyro_pred_valid;
+    age = std::max(age, c.witness.age);
+  }
   if (!without_mag) return;
+  Vec3 sigma = Vec3::Zero();
+  const auto bin = static_cast<std::size_t>(witness_age_bin(age));
+  for (int i = 0; i < imu_count_; ++i)
+    if (active.contains(i))
+      sigma = sigma.cwiseMax(ch_[static_cast<std::size_t>(i)].probe_spread[bin].sigma());
+  const double floor = config_.gyro.fault_threshold, factor = config_.spread.factor;
   std::array<Vec3, kMaxImus> tilt;
   tilt.fill(Vec3::Zero());
   for (int i = 0; i < imu_count_; ++i) {
-    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    const detail::ResidualPath& r = c.res[static_cast<std::size_t>(path)];
-    if (c.res_valid)
-      tilt[static_cast<std::size_t>(i)] =
-          (r.accel - r.gyro_accel_base).cwiseProduct(tilt_weights(i, path)) / kStandardGravity;
+    const detail::VelocityWitness& v = ch_[static_cast<std::size_t>(i)].witness;
+    if (!active.contains(i) || !(v.age > 0.0)) continue;
+    const double g_t = kStandardGravity * v.age;  // m/s of velocity per rad of tilt
+    Vec3 w = Vec3::Ones();
+    for (int a = 0; a < 3; ++a)
+      if (factor > 0.0 && factor * sigma[a] > floor * g_t) w[a] = floor * g_t / (factor * sigma[a]);
+    tilt[static_cast<std::size_t>(i)] = v.velocity.cwiseProduct(w) / g_t;
   }
-  const std::array<double, kMaxImus> by_tilt = isolation_statistics(tilt, active);
+  const std::array<double, kMaxImus> by_velocity = isolation_statistics(tilt, active);
   for (int i = 0; i < imu_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    gyro[k] = std::max(gyro[k], by_tilt[k]);
+    gyro[k] = std::max(gyro[k], by_velocity[k]);
   }
 }
 
@@ -185,9 +204,7 @@ int FaultTolerantVoter::update_statistics(Sensor s, ImuSet active, ModelStatisti
   const int models = path_statistics(s, active, 0, by_model);
   bool vibrating = false;  // the spread weighs some candidate's fast residual down
   for (int i = 0; i < imu_count_; ++i)
-    if (active.contains(i))
-      vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0 ||
-                  (s == Sensor::kGyro && tilt_weights(i, 0).minCoeff() < 1.0);
+    if (active.contains(i)) vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0;
   if (vibrating) {
     ModelStatistics slow{};
     path_statistics(s, active, 1, slow);
@@ -239,7 +256,14 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
       if (j == i || !active.contains(j) || a.statistic[kj] > cfg.recover_threshold) continue;
       vouching = none_against(j);
     }
-    if (unexplained && !vouching && outvoted(s, active, i)) {
+    // A gyro without a magnetometer has no witness that speaks within a second: the
+    // velocity witness needs seconds of flight (velocity_witness.hpp). The vote of the
+    // two that agree convicts it once that witness finds it worse than one of them by
+    // the band, without waiting for δ_Z3 (meanwhile it is out of the output:
+    // outvoted_gyros); a witness that speaks against the two keeps the healthy third
+    // of two gyros failing alike.
+    const bool slow_witness = s == Sensor::kGyro && !ch_[ki].gyro_pred_valid;
+    if ((unexplained || slow_witness) && !vouching && outvoted(s, active, i)) {
       // The others agree among themselves and vouch together: each passing the same
       // check of the models as a single voucher, and not every one of them within
       // the δ_Z3 − δ_Z4 band below i's statistic, or above it. Two IMUs that fail
@@ -252,7 +276,8 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
       for (int j = 0; j < imu_count_; ++j) {
         if (j == i || !active.contains(j)) continue;
         vouching = vouching && none_against(j);
-        all_worse = all_worse && a.statistic[static_cast<std::size_t>(j)] > a.statistic[ki] - band;
+        const double sj = a.statistic[static_cast<std::size_t>(j)];
+        all_worse = all_worse && sj > a.statistic[ki] - band;
       }
       vouching = vouching && !all_worse;
     }
@@ -266,7 +291,10 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
 // wanders, so often none stays below δ_Z4 to vouch alone (on real four-IMU flights a
 // 0.5 rad/s gyro bias was then left Undecidable in most runs); two units that agree
 // with each other are the voucher instead. The caller convicts only an IMU that its
-// own filter does not explain (δ_Z3), clearly worse than the two (the band test).
+// own filter does not explain (δ_Z3), clearly worse than the two (the band test); a
+// gyro without a magnetometer, whose witness needs seconds, once that witness finds it
+// worse than one of the two by the band (vouched), and it leaves the output meanwhile
+// (update_outvoted_gyros).
 bool FaultTolerantVoter::outvoted(Sensor s, ImuSet active, int i) const {
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   if (active.size() < 3) return false;
@@ -319,6 +347,7 @@ void FaultTolerantVoter::learn_while_agreeing(Sensor s, const detail::Evidence& 
   if (a.agreeing) {
     follow_baselines(s, e.active);
     learn_residual_spreads(s, e.active);
+    if (s == Sensor::kGyro) learn_witness_spreads(e.active);
   }
   learn_pair_spreads(s, e.active);
 }

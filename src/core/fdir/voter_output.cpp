@@ -93,7 +93,38 @@ void FaultTolerantVoter::update_suspects(Sensor s) {
   detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   const ImuSet active = usable_imus() - a.faulty;
   update_statistic_suspects(s, active);
-  if (s == Sensor::kGyro) a.stepped = stepped_gyros(active);
+  if (s == Sensor::kGyro) {
+    a.stepped = stepped_gyros(active);
+    update_outvoted_gyros(active);
+  }
+}
+
+// A gyro without a magnetometer that the two others outvote (outvoted: beyond δ_G1 from
+// each, they within δ_G2) is left out of the output at once and stays out while the
+// automaton is undecided (a vibrating pair's vote comes and goes sample by sample), until
+// the velocity witness finds both others worse by the δ_G3 − δ_G4 band. The verdict
+// waits for that witness (vouched): at the onset a single fault and two gyros failing
+// alike look the same, and a vote that convicted at once isolated the healthy third of a
+// simultaneous double fault in 40 of 72 runs of a real flight. The output needs no
+// verdict: the likely faulty one is out of it meanwhile.
+void FaultTolerantVoter::update_outvoted_gyros(ImuSet active) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(Sensor::kGyro)];
+  if (a.state != MonitorState::kAlert && a.state != MonitorState::kUndecidable) {
+    a.outvoted = {};
+    return;
+  }
+  const double band = config_.gyro.fault_threshold - config_.gyro.recover_threshold;
+  a.outvoted &= active;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!active.contains(i) || ch_[static_cast<std::size_t>(i)].gyro_pred_valid) continue;
+    if (outvoted(Sensor::kGyro, active, i)) a.outvoted.insert(i);
+    bool others_worse = true;
+    for (int j = 0; j < imu_count_; ++j)
+      if (j != i && active.contains(j))
+        others_worse = others_worse && a.statistic[static_cast<std::size_t>(j)] >
+                                           a.statistic[static_cast<std::size_t>(i)] + band;
+    if (others_worse) a.outvoted.erase(i);
+  }
 }
 
 // An IMU whose gyro took a step no vehicle makes (SampleGate::took_step: beyond
@@ -169,7 +200,7 @@ ImuSet FaultTolerantVoter::output_set(ImuSet healthy) const {
 std::array<double, kMaxImus> FaultTolerantVoter::output_weights(ImuSet h) const {
   ImuSet keep = h;
   if (h.size() >= 2) {
-    for (const auto& a : automata_) keep -= a.suspects | a.stepped;
+    for (const auto& a : automata_) keep -= a.suspects | a.stepped | a.outvoted;
     if (keep.empty()) keep = h;
   }
   std::array<double, kMaxImus> w{};

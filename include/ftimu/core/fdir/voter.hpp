@@ -139,14 +139,17 @@ class FaultTolerantVoter {
   // Per-axis weights (≤ 1) that bring IMU i's isolation residual of `s` to the footing
   // of the thresholds, from its healthy spread.
   Vec3 isolation_weights(Sensor s, int i, int path) const;
-  Vec3 tilt_weights(int i, int path) const;  // the same for the gyro's accelerometer witness
+  void learn_witness_spreads(ImuSet imus);
+  void update_witness_use();
+  double witness_window() const;
+  int witness_age_bin(double age) const;
   using ModelStatistics = std::array<std::array<double, kMaxImus>, 3>;
   // Each IMU's isolation statistic of `s` under each model at one time scale, in units
   // of its healthy spread; returns the number of models.
   int path_statistics(Sensor s, ImuSet active, int path, ModelStatistics& by_model) const;
   int update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model);
   // The gyro's accelerometer witness, where a candidate has no magnetometer.
-  void add_tilt_witness(ImuSet active, int path, std::array<double, kMaxImus>& gyro) const;
+  void add_velocity_witness(ImuSet active, std::array<double, kMaxImus>& gyro) const;
   ImuSet vouched(Sensor s, ImuSet active, const ModelStatistics& by_model, int models,
                  bool& all_high) const;
   void follow_baselines(Sensor s, ImuSet imus);   // residual baselines := residuals
@@ -162,6 +165,7 @@ class FaultTolerantVoter {
   void update_suspects(Sensor s);  // the IMUs the output leaves out until isolated
   void update_statistic_suspects(Sensor s, ImuSet active);
   ImuSet stepped_gyros(ImuSet active);
+  void update_outvoted_gyros(ImuSet active);
   void learn_alignment();
   // Sensor-level reconfiguration (voter_feeds.cpp).
   void plan_feeds();
@@ -200,6 +204,7 @@ class FaultTolerantVoter {
   VoteMode mode_;
   FdirConfig config_;
   std::int64_t t_ns_ = 0;
+  bool witness_running_ = false;  // some IMU lacks a magnetometer witness (update_witness_use)
   std::int64_t started_ns_ = -1;  // first set with every IMU's filter initialised
   bool at_rest_ = false;          // every usable IMU's filter said still, and not most since
   bool in_startup() const;

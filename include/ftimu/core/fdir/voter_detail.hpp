@@ -10,6 +10,7 @@
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/healthy_spread.hpp"
 #include "ftimu/core/fdir/stuck_detector.hpp"
+#include "ftimu/core/fdir/velocity_witness.hpp"
 
 namespace ftimu::detail {
 
@@ -35,11 +36,6 @@ struct ResidualPath {
   Vec3 mag = Vec3::Zero();  // |M_E|: measured − C_BE(q⁻)M_E
   Vec3 mag_base = Vec3::Zero();
   Vec3 gyro = Vec3::Zero();  // |M_E|: measured field − the gyro-only prediction
-  // Gyro isolation without a magnetometer: the change of the accelerometer residual
-  // since the gyros last agreed. With healthy accelerometers
-  // the two IMUs' residuals part by C_BE(q_j)g − C_BE(q_i)g, their filters' tilt
-  // difference, which a faulty gyro drives.
-  Vec3 gyro_accel_base = Vec3::Zero();
   // Healthy spread of each residual (accel, gyro, mag) against the other IMUs': the
   // departure of this IMU's residual from their mean, less its low-pass of length
   // undecidable_retry, learned while the automaton agrees (healthy_spread.hpp). The
@@ -49,6 +45,9 @@ struct ResidualPath {
   std::array<Vec3, 3> apart_lag{};
 };
 inline constexpr int kPaths = 2;  // fast, slow
+// The velocity witness's healthy spread is learned in this many bins of its age over
+// the witness window (a healthy velocity grows with the time it integrates).
+inline constexpr int kWitnessAges = 16;
 
 // What the voter keeps per sensor of one IMU (accelerometer, gyro, magnetometer), in
 // the units it compares them in: m/s², rad/s, and the field as a fraction of |M_E|.
@@ -106,6 +105,13 @@ struct ImuChannel {
   // UKF's process model, eq. 3), closed on the measurement while the gyros agree.
   Vec3 gyro_mag_pred = Vec3::Zero();  // fraction of |M_E|, body frame
   bool gyro_pred_valid = false;
+  // Without a magnetometer: the velocity this IMU integrates since the gyros agreed
+  // (velocity_witness.hpp), and the probe run restarted every witness window whose
+  // healthy spread, by the probe's age, says how large that velocity grows on this
+  // vehicle in that time.
+  VelocityWitness witness;
+  VelocityWitness probe;
+  std::array<HealthySpread, kWitnessAges> probe_spread{};
 
   Persistence mag_norm_bad;  // eq. 30
   bool mag_norm_ok = true;   // eq. 31
@@ -168,6 +174,9 @@ struct SensorAutomaton : AutomatonMemory {
   // IMUs the output leaves out until this automaton decides (update_suspects).
   ImuSet suspects;
   ImuSet stepped;  // the gyro's only: IMUs left out after a gyro step (stepped_gyros)
+  // The gyro's only: IMUs without a magnetometer that the two others outvote, left out
+  // while the velocity witness has not yet decided (update_outvoted_gyros).
+  ImuSet outvoted;
   std::array<PairState, kPairs> pairs{};
 };
 
