@@ -49,6 +49,14 @@ filter:
   initial_bias_sigma: 0.05    # rad/s, > 0: gyro bias sigma at start (uncalibrated MEMS: zero-rate
                               # tolerance up to +-5 deg/s = 0.09 rad/s).
   max_sample_gap: 0.25        # s, > 0: a longer gap between samples re-initialises the filter.
+  alignment_tilt: 0.05        # rad, (0, 0.5]: the tilt error a levelled filter must be shown within
+                              # before its attitude is aligned (at rest: half of it against the
+                              # still accelerometer; in motion: the tilt leak of the velocity over
+                              # two windows in a row).
+  alignment_window: 10.0      # s, [0, 120]: in motion, the window over which the horizontal
+                              # velocity the filter's attitude (turned on by the gyro) integrates
+                              # may show no trend beyond gravity * alignment_tilt; 0 = no test
+                              # (aligned at once).
   rest_window: 0.5            # s, [0, 60]: length of one stillness test of the zero-rate update
                               # (while the vehicle stands still the mean gyro reading is the bias,
                               # fused as a measurement of it); 0 = no zero-rate update.
@@ -347,3 +355,13 @@ daemon:
     compid: 1                 # [1, 255]: component id (1 = MAV_COMP_ID_AUTOPILOT1: ground stations
                               # show attitude only from an autopilot component).
     version: 2                # [1, 2]: MAVLink framing, 1 or 2 (1: no repr_offset_q field).
+  # Warm restart: the filters' states and learned alignments kept across a restart (docs/FDIR.md,
+  # "Warm restart").
+  state:
+    path: ""                  # the state file; "" = $RUNTIME_DIRECTORY/state when systemd gives the
+                              # unit a runtime directory (ftimud.service: RuntimeDirectory=ftimud,
+                              # kept across restarts, gone at reboot), else none.
+    period: 0.1               # s, [0.05, 10]: how often the state is written (by the housekeeping
+                              # thread, never a real-time one).
+    max_age: 3.0              # s, [0, 60]: a state older than this at an IMU's first sample is not
+                              # restored; 0 = never restore.

@@ -132,3 +132,13 @@ daemon:
     compid: 1                 # [1, 255]: component id (1 = MAV_COMP_ID_AUTOPILOT1: ground stations
                               # show attitude only from an autopilot component).
     version: 2                # [1, 2]: MAVLink framing, 1 or 2 (1: no repr_offset_q field).
+  # Warm restart: the filters' states and learned alignments kept across a restart (docs/FDIR.md,
+  # "Warm restart").
+  state:
+    path: ""                  # the state file; "" = $RUNTIME_DIRECTORY/state when systemd gives the
+                              # unit a runtime directory (ftimud.service: RuntimeDirectory=ftimud,
+                              # kept across restarts, gone at reboot), else none.
+    period: 0.1               # s, [0.05, 10]: how often the state is written (by the housekeeping
+                              # thread, never a real-time one).
+    max_age: 3.0              # s, [0, 60]: a state older than this at an IMU's first sample is not
+                              # restored; 0 = never restore.

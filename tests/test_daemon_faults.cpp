@@ -184,6 +184,7 @@ void one_bad_sample(const char* sensor, double value, const char* reason, bool r
                 sensor, std::strcmp(sensor, "mag") == 0 ? "2.009" : "2.004", value);
   s.faults.push_back(sim::parse_fault(fault));
   DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
+  h.config().daemon.outputs.front().version = 2;  // the aligning flag
   h.run(1.0);
   const std::vector<Received> rx = h.received();
   const std::string log = h.log_text();
@@ -195,8 +196,9 @@ void one_bad_sample(const char* sensor, double value, const char* reason, bool r
   // The set without the refused sample is voted from IMU 1 alone: degraded for that
   // datagram (one IMU left, docs/PROTOCOL.md), never "no valid output". A set that
   // misses a frame shows it in the link state (Alert): the refused sample's, and on a
-  // loaded machine a late frame's, which the pairer leaves out alike. Degraded for any
-  // other reason would be the refused sample's harm.
+  // loaded machine a late frame's, which the pairer leaves out alike; and until the
+  // filters, levelled on the ground, have their tilt shown by a still window (aligning,
+  // the first second). Degraded for any other reason would be the refused sample's harm.
   bool faulty = false;
   int degraded_otherwise = 0, no_output = 0;
   for (std::size_t i = 0; i < rx.size(); ++i) {
@@ -205,7 +207,7 @@ void one_bad_sample(const char* sensor, double value, const char* reason, bool r
     if (k < 50 || k > 780) continue;
     faulty = faulty || d.faulty_mask != 0;
     degraded_otherwise += d.status == Datagram::SystemStatus::degraded &&
-                          d.link_state != Datagram::AutomatonState::alert;
+                          d.link_state != Datagram::AutomatonState::alert && !d.condition.aligning;
     no_output += d.status == Datagram::SystemStatus::no_valid_output;
   }
   CHECK_FALSE(faulty);

@@ -152,6 +152,8 @@ Datagram sample_v2() {
   d.condition.mag_source = {DatagramCondition::kOwn, DatagramCondition::kNone, 1};
   d.condition.heading_unaided_since_ns = 1'200'000'000'000LL;
   d.condition.no_output_since_ns = -1;
+  d.condition.aligning = true;
+  d.condition.aligning_since_ns = 900'000'000'000LL;
   return d;
 }
 
@@ -177,13 +179,14 @@ TEST_CASE("version 2 carries version 1's fields and the output's condition", "[d
   const Buffer v1 = encoded(d);
   CHECK(std::memcmp(b.data() + 8, v1.data() + 8, 252) == 0);
   // The condition block at the offsets of PROTOCOL.md §1.8.
-  CHECK(b[260] == 1);
+  CHECK(b[260] == 3);     // heading not aided, aligning
   CHECK(b[261] == 0x02);  // IMU 1: accelerometer from IMU 2, its own magnetometer
   CHECK(b[262] == 0xF0);  // IMU 2: its own accelerometer, no magnetometer
   CHECK(b[263] == 0x10);  // IMU 3: its own accelerometer, IMU 1's magnetometer
   CHECK(le::get_i64(&b[264]) == 1'200'000'000'000LL);
   CHECK(le::get_i64(&b[272]) == -1);
-  for (std::size_t i = 280; i < 292; ++i) CHECK(b[i] == 0);
+  CHECK(le::get_i64(&b[280]) == 900'000'000'000LL);
+  for (std::size_t i = 288; i < 292; ++i) CHECK(b[i] == 0);
   CHECK(le::get_u32(&b[292]) == crc32_ieee(std::span<const std::uint8_t>(b.data(), 292)));
   const auto back = decode_datagram(b);
   REQUIRE(back);
@@ -210,8 +213,8 @@ TEST_CASE("version 2: a sensor source out of range is refused, reserved bits are
   CHECK_FALSE(decode_datagram(b, &e));
   CHECK(e == DatagramError::bad_field);
   b = encoded_v2(sample_v2());
-  b[260] |= 0xFE;  // flags of a later addition to version 2
-  b[285] = 7;      // a reserved byte
+  b[260] |= 0xFC;  // flags of a later addition to version 2
+  b[289] = 7;      // a reserved byte
   refresh_crc_v2(b);
   const auto d = decode_datagram(b);
   REQUIRE(d);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "ftimu/core/config/config.hpp"
 #include "ftimu/io/replay/simulated_set.hpp"
@@ -169,4 +170,59 @@ TEST_CASE("a missed frame is not a return: the filter stays in the output", "[re
   io::run_simulated_set(s, config, run);
   CHECK_FALSE(ever_rejoining);
   CHECK(blend_after);
+}
+
+TEST_CASE("an IMU unplugged and replugged ten times in flight rejoins aligned every time",
+          "[rejoin]") {
+  // IMU 1's link lost for 0.5 s every 5 s from 8 s on (in the air from 5 s): each time its
+  // filter re-initialises on the gap, is seeded from the others' attitude, and rejoins the
+  // output once its link's probation (1 s) is over and its tilt, mapped by its learned
+  // alignment, agrees with the output's filters within rejoin_attitude (0.02 rad). Two
+  // healthy filters' mapped tilts wander apart by a few hundredths of a radian in the
+  // paper's manoeuvres, so that moment may come later (measured 2026-12-24: each return
+  // rejoined at the end of its probation, 0.001-0.015 rad from the published output).
+  sim::Scenario s;
+  s.seed = 7171;
+  s.imus = 2;
+  s.duration = 60.0;
+  const Config config;
+  struct Return {
+    double back_s = 0.0;
+    double rejoined_s = -1.0;
+    double tilt = -1.0;
+  };
+  std::vector<Return> returns;
+  bool out = false;
+  io::SimulatedRun run;
+  run.withhold = [](int imu, double t) {
+    if (imu != 0 || t < 8.0 || t >= 58.0) return false;
+    return std::fmod(t - 8.0, 5.0) < 0.5;
+  };
+  run.observe = [&](const AlignedFrames& set, const VotedAttitude& v,
+                    const FaultTolerantVoter& voter, const sim::TruthState&) {
+    const double t = ns_to_seconds(v.t_ns);
+    const bool in = set.frame[0] != nullptr && v.source == OutputSource::kBlend;
+    if (set.frame[0] == nullptr && !out && t >= 8.0) out = true;
+    if (out && set.frame[0] != nullptr && (returns.empty() || returns.back().rejoined_s >= 0.0))
+      if (returns.empty() || returns.back().back_s < t - 1.0) returns.push_back({t});
+    if (out && in && !returns.empty() && returns.back().rejoined_s < 0.0) {
+      Quat a0, a1;
+      REQUIRE(voter.alignment(0, a0));
+      REQUIRE(voter.alignment(1, a1));
+      returns.back().rejoined_s = t;
+      returns.back().tilt = tilt_between((set.frame[0]->estimate.q * a0).normalized(), v.q);
+      out = false;
+    }
+  };
+  io::run_simulated_set(s, config, run);
+  CHECK(returns.size() == 10);
+  for (const Return& r : returns) {
+    INFO("back at " << r.back_s << " s, rejoined at " << r.rejoined_s << " s, " << r.tilt
+                    << " rad from the output");
+    CHECK(r.rejoined_s >= r.back_s);
+    CHECK(r.rejoined_s >= r.back_s + 1.0);  // the link's probation
+    CHECK(r.rejoined_s < r.back_s + 4.0);
+    CHECK(r.tilt >= 0.0);
+    CHECK(r.tilt <= 0.02);
+  }
 }

@@ -161,7 +161,15 @@ TEST_CASE("ftimu-replay ends with a summary on stderr: samples, rows, duration, 
   const std::vector<std::string> healthy = ftimu::test::write_flight(clean, 2, {}, 3.0);
   const Run c = replay({"--imu", healthy[0], "--imu", healthy[1], "--out", clean.file("v.csv")});
   REQUIRE(c.status == 0);
-  CHECK_THAT(c.err, Catch::Contains(" No fault isolated. Degraded 0.0 % of the time"));
+  // Nothing isolated: degraded only while the filters, levelled on their first sample,
+  // wait for a still window to show their tilt (tilt_check.hpp), and the summary says so.
+  std::smatch m;
+  REQUIRE(std::regex_search(
+      c.err, m,
+      std::regex(
+          R"( No fault isolated\. Degraded ([0-9.]+) % of the time, no valid output 0\.0 %, aligning ([0-9.]+) %)")));
+  CHECK(m[1].str() == m[2].str());
+  CHECK(std::stod(m[2].str()) < 40.0);  // 1 s of the 3 s: two still windows
 
   // One IMU: the filter's own output, nothing to isolate.
   const std::string one = dir.write("static.csv", ftimu::test::static_imu_log(400));

@@ -83,28 +83,44 @@ bool AttitudeFilter::set_state(const State& s) {
   return true;
 }
 
+bool AttitudeFilter::resume(const State& saved, std::int64_t t_ns) {
+  if (!saved.initialized || saved.last_t_ns > t_ns || !set_state(saved)) return false;
+  st_.last_t_ns = t_ns;
+  st_.rest.reset();
+  est_.at_rest = st_.at_rest = false;
+  // The prefilter low-passed gravity in the strapdown frame of before the gap: restarted
+  // in the saved attitude's frame, from gravity, as a seed restarts it.
+  st_.strapdown = st_.ukf.x.q;
+  restart_prefilter(st_.prefilter, coeffs_.gravity_force, 1.0, coeffs_.accel_spread_prior);
+  finish();
+  return true;
+}
+
 void AttitudeFilter::reset(std::int64_t t_ns, const Quat& q, const Vec3& bias,
                            const Vec3& mag_reference) {
-  restart(t_ns, q, bias, mag_reference, coeffs_.initial_bias_var);
+  restart(t_ns, q, bias, mag_reference, coeffs_.initial_bias_var, coeffs_.initial_tilt_var);
 }
 
 // The bias the filter has, with the uncertainty it has (as a re-initialisation after a
 // gap keeps them): started with the initial bias uncertainty, a seeded filter in an
 // aggressive manoeuvre took the accelerometer's disagreement for bias and drifted 0.27
 // rad from the output in 5 s.
-void AttitudeFilter::seed(std::int64_t t_ns, const Quat& q) {
+void AttitudeFilter::seed(std::int64_t t_ns, const Quat& q, double sigma) {
   const Vec3 b = st_.ukf.estimate().b;
   const double bias_var = st_.ukf.covariance().bottomRightCorner<3, 3>().trace() / 3.0;
-  restart(t_ns, q, b, Vec3::Zero(), bias_var);
+  const double tilt_var = sigma > 0.0 && std::isfinite(sigma)
+                              ? std::min(sigma * sigma, coeffs_.initial_tilt_var)
+                              : coeffs_.initial_tilt_var;
+  restart(t_ns, q, b, Vec3::Zero(), bias_var, tilt_var);
 }
 
 void AttitudeFilter::restart(std::int64_t t_ns, const Quat& q, const Vec3& bias,
-                             const Vec3& mag_reference, double bias_var) {
+                             const Vec3& mag_reference, double bias_var, double tilt_var) {
   AttitudeState x;
   x.q = q.normalized();
   x.b = bias;
   AttitudeUkf::Cov P = AttitudeUkf::Cov::Zero();
-  P.topLeftCorner<3, 3>().diagonal().setConstant(coeffs_.initial_tilt_var);
+  P.topLeftCorner<3, 3>().diagonal().setConstant(tilt_var);
   P.bottomRightCorner<3, 3>().diagonal().setConstant(bias_var);
   st_.ukf.reset(x, P);
   st_.rest.reset();
@@ -127,6 +143,8 @@ void AttitudeFilter::restart(std::int64_t t_ns, const Quat& q, const Vec3& bias,
   est_.bias = bias;
   st_.at_rest = est_.at_rest;
   st_.published = State::Published{};
+  start_tilt_check(st_.tilt, t_ns, true, coeffs_.tilt);  // a known attitude
+  est_.aligned = true;
 }
 
 void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
@@ -172,6 +190,7 @@ void AttitudeFilter::initialise(const ImuSample& s, bool keep_bias) {
   st_.rest.reset();
   rest_pending_ = false;
   est_.at_rest = st_.at_rest = false;
+  start_tilt_check(st_.tilt, s.t_ns, false, coeffs_.tilt);  // levelled: to be shown
   finish();
 }
 
@@ -256,6 +275,9 @@ void AttitudeFilter::innovation(const ImuSample& s) {
   est_.accel_noise_scale = est_.mag_noise_scale = 1.0;
   const double accel_norm = s.accel.norm();
   if (!s.accel.allFinite() || accel_norm < coeffs_.min_accel) return;  // gyro-only step
+  if (!st_.tilt.aligned)
+    add_tilt_step(st_.tilt, coeffs_.tilt, s.t_ns, dt_, st_.ukf.x.q.view(),
+                  s.gyro - st_.ukf.x.b.view(), s.accel);
   AccelInput accel;
   if (!accel_input(s, accel_norm, accel)) return;
   const HeadingInput heading = heading_input(s);
@@ -424,6 +446,11 @@ void AttitudeFilter::zero_rate_update() {
   ukf_.innovation_head<AttitudeUkf::N>(inn3_, st_.ukf, h, rest_window_.gyro_mean, R);
   if (!ukf_.update(st_.ukf, inn3_)) return;
   ++st_.events.rest_updates;
+  // Still: the specific force is gravity, a test of the tilt (tilt_check.hpp).
+  if (!st_.tilt.aligned)
+    add_still_tilt(st_.tilt, coeffs_.tilt,
+                   angle_between(earth_to_body(st_.ukf.x.q.view()) * coeffs_.gravity_force,
+                                 rest_window_.accel_mean));
   // At rest the specific force is gravity: a prefilter left behind by more than a still
   // window allows (the lag 2τ·δb of a wrong bias, at start-up) restarts from the window's
   // mean; one that agrees keeps its state, which a slow start of motion late in the window
@@ -444,6 +471,7 @@ void AttitudeFilter::finish() {
   est_.bias = b;
   est_.rate = st_.last_gyro.view() - b;
   est_.attitude_sigma = std::sqrt(st_.ukf.covariance().topLeftCorner<3, 3>().trace());
+  est_.aligned = st_.tilt.aligned;
   copy_published(est_, st_.published);
 }
 

@@ -38,6 +38,12 @@ bool published(const AttitudeFilterState::Published& p) {
          std::isfinite(p.mag_noise_scale) && p.mag_use <= MagUse::kLearned;
 }
 
+bool tilt_valid(const TiltCheckState& t) {
+  return plain_bool(t.aligned) && plain_bool(t.window_open) && t.passes >= 0 &&
+         t.passes <= kTiltPasses && unit_quaternion(t.q) && all_finite(t.velocity) &&
+         all_finite(t.tau_sums) && all_finite(t.v_sums[0]) && all_finite(t.v_sums[1]);
+}
+
 }  // namespace
 
 bool is_valid(const AttitudeFilterState& s) {
@@ -54,6 +60,7 @@ bool is_valid(const AttitudeFilterState& s) {
   if (!(s.spike.mean_change >= 0.0) || !std::isfinite(s.spike.mean_change) ||
       !(s.spike.learned_s >= 0.0) || !std::isfinite(s.spike.learned_s))
     return false;
+  if (!tilt_valid(s.tilt)) return false;
   return s.rest.valid() && published(s.published);
 }
 

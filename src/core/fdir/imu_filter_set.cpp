@@ -6,7 +6,7 @@ void apply_seed(AttitudeFilter& filter, const FilterSeed& seed, std::uint32_t& a
   if (seed.generation == applied) return;
   applied = seed.generation;
   if (seed.generation == 0 || !filter.initialized()) return;
-  filter.seed(seed.t_ns, seed.q);
+  filter.seed(seed.t_ns, seed.q, seed.sigma);
 }
 
 ImuFilterSet::ImuFilterSet(int imu_count, const FilterConfig& filter,

@@ -91,21 +91,42 @@ void FaultTolerantVoter::plan_feeds() {
 }
 
 // A new seed (sensor_feed.hpp) for IMU i's filter when it re-initialised since its last
-// frame while other filters made the last output and its alignment was learned before;
-// else the seed it has. Off with the reconfiguration.
+// frame while other filters made the last output, went on through this set (not
+// re-initialised themselves: after both links were lost the last output is as old as
+// the gap, and a seed from it is no better than a levelling, only not flagged
+// `aligning`), and its alignment was learned before; else the seed it has. Off with the
+// reconfiguration.
 FilterSeed FaultTolerantVoter::seed_for(int i, const FilterSeed& current) const {
   const detail::ImuChannel& c = ch_[at(i)];
   if (!config_.reconfiguration.enabled || !c.filter_reset_now || !c.align_before_reset ||
       !out_state_.valid)
     return current;
+  // The others' attitudes as this step has them, each mapped to the blend: the output's
+  // target. Not the published output, which carries the bumpless offset of the switch
+  // that left this filter out, decaying towards the target: seeded there, the filter
+  // parted from the others by that offset (0.03 rad within a second in the paper's
+  // profile) and waited seconds to rejoin.
+  std::array<Quat, kMaxImus> q;
+  q.fill(Quat::Identity());
+  std::array<double, kMaxImus> w{};
+  double sigma = 0.0;
   bool others = false;
-  for (int j = 0; j < imu_count_; ++j)
-    others = others || (j != i && out_state_.weight[at(j)] > 0.0);
+  for (int j = 0; j < imu_count_; ++j) {
+    const detail::ImuChannel& cj = ch_[at(j)];
+    if (j == i || !(out_state_.weight[at(j)] > 0.0) || !cj.present || cj.filter_reset_now ||
+        !cj.align_valid)
+      continue;
+    others = true;
+    q[at(j)] = (cj.frame.estimate.q * cj.align).normalized();
+    w[at(j)] = out_state_.weight[at(j)];
+    sigma = std::max(sigma, cj.frame.estimate.attitude_sigma);
+  }
   if (!others) return current;
   FilterSeed s;
   s.generation = current.generation + 1;
-  s.t_ns = out_.t_ns;  // the last output's time (this step's is not made yet)
-  s.q = (out_.q * c.align.conjugate()).normalized();
+  s.t_ns = t_ns_;
+  s.q = (detail::weighted_mean(q, w, imu_count_) * c.align.conjugate()).normalized();
+  s.sigma = sigma;
   return s;
 }
 

@@ -23,10 +23,9 @@
 #include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu {
-namespace {
 
-Quat weighted_mean(const std::array<Quat, kMaxImus>& q, const std::array<double, kMaxImus>& w,
-                   int n) {
+Quat detail::weighted_mean(const std::array<Quat, kMaxImus>& q,
+                           const std::array<double, kMaxImus>& w, int n) {
   Eigen::Vector4d acc = Eigen::Vector4d::Zero();
   Eigen::Vector4d ref = Eigen::Vector4d::Zero();
   bool have_ref = false;
@@ -43,7 +42,7 @@ Quat weighted_mean(const std::array<Quat, kMaxImus>& q, const std::array<double,
   return m;
 }
 
-}  // namespace
+namespace {}  // namespace
 
 void FaultTolerantVoter::learn_alignment() {
   const ImuSet u = usable_imus();
@@ -64,7 +63,7 @@ void FaultTolerantVoter::learn_alignment() {
     q[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.estimate.q;
     w[static_cast<std::size_t>(i)] = h.contains(i) ? 1.0 : 0.0;
   }
-  const Quat mean = weighted_mean(q, w, imu_count_);
+  const Quat mean = detail::weighted_mean(q, w, imu_count_);
   for (int i = 0; i < imu_count_; ++i) {
     if (!h.contains(i)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
@@ -303,12 +302,14 @@ void FaultTolerantVoter::publish() {
   // every mode: one of two in duplex, one of three in triplex), one IMU left, or a
   // healthy IMU left out of the output as an automaton's suspect (Alert) or while its
   // filter, come back, does not agree yet: the output then rests on fewer IMUs than the
-  // controller was told.
+  // controller was told. And while the output is `aligning` (update_aligning): its tilt
+  // is not shown right yet, so never ok.
   o.suspected = candidates - h;
   o.rejoining = o.suspected;
   for (int i = 0; i < imu_count_; ++i)
     if (h.contains(i) && w[static_cast<std::size_t>(i)] <= 0.0) o.suspected.insert(i);
-  o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1) || !o.suspected.empty()
+  o.status = undecidable || !o.faulty.empty() || (imu_count_ > 1 && nh == 1) ||
+                     !o.suspected.empty() || o.aligning
                  ? OutputStatus::kDegraded
                  : OutputStatus::kOk;
 
@@ -331,11 +332,24 @@ void FaultTolerantVoter::publish() {
     restarted = restarted || c.filter_reset_now;
   }
   update_heading_aided(w);
-  o.q = canonical(bumpless(weighted_mean(q, w, imu_count_), w, restarted));
+  o.q = canonical(bumpless(detail::weighted_mean(q, w, imu_count_), w, restarted));
   o.euler = euler_zyx(o.q);
   o.rate = rate / wsum;
   o.specific_force = force / wsum;
   o.source = nw == 1 ? static_cast<OutputSource>(only + 1) : OutputSource::kBlend;
+}
+
+bool FaultTolerantVoter::alignment(int imu, Quat& align) const {
+  const detail::ImuChannel& c = ch_[static_cast<std::size_t>(imu)];
+  if (!c.align_valid) return false;
+  align = c.align;
+  return true;
+}
+
+void FaultTolerantVoter::restore_alignment(int imu, const Quat& align) {
+  detail::ImuChannel& c = ch_[static_cast<std::size_t>(imu)];
+  c.align = align.normalized();
+  c.align_valid = true;
 }
 
 }  // namespace ftimu

@@ -50,7 +50,27 @@ ImuSet FaultTolerantVoter::rejoined(ImuSet healthy, ImuSet candidates) {
     ch_[at(i)].rejoining = false;
     out.insert(i);
   }
+  update_aligning(out);
   return out;
+}
+
+// The output is `aligning` while one of its filters has not had its tilt shown since it
+// levelled itself (tilt_check.hpp): a blend is no better than its worst member. Such a
+// filter is not left out instead: they come in two kinds only, both with every filter
+// of the output levelled alike — a start on the ground, where all are shown at the same
+// still window (leaving the one a sample late out would turn the output for nothing),
+// and a start in flight with nothing to seed from, where none is known better. A filter
+// restarted while others make the output is seeded (aligned) or waits as a rejoining one.
+void FaultTolerantVoter::update_aligning(ImuSet out) {
+  bool aligned = true;
+  for (int i = 0; i < imu_count_; ++i)
+    aligned = aligned && (!out.contains(i) || ch_[at(i)].frame.estimate.aligned);
+  if (aligned)
+    aligning_ns_ = -1;
+  else if (aligning_ns_ < 0)
+    aligning_ns_ = t_ns_;
+  out_.aligning = !aligned;
+  out_.aligning_since_ns = aligning_ns_;
 }
 
 // Whether IMU i's filter is within `max_angle` of every filter of `others` by its tilt

@@ -92,6 +92,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
     mavlink_publisher_ = std::make_unique<UdpPublisher>(std::vector<DaemonEndpointConfig>{e});
   }
   feeds_ = std::make_unique<FeedExchange>();
+  const std::optional<WarmState> restored = read_warm_state(n);
   std::vector<FrameRing*> rings;
   std::vector<const ImuLinkStatus*> links;
   for (int i = 0; i < n; ++i) {
@@ -104,6 +105,14 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
     s.backoff_min = d.reopen_backoff_min;
     s.backoff_max = d.reopen_backoff_max;
     s.thread = reader_thread;
+    s.warm = warm_.get();
+    s.warm_period = d.state.period;
+    s.sample_rate = d.sample_rate;
+    if (restored && restored->imu[static_cast<std::size_t>(i)].filter_valid) {
+      s.resume_valid = true;
+      s.resume = restored->imu[static_cast<std::size_t>(i)].filter;
+      s.resume_max_age = d.state.max_age;
+    }
     readers_.push_back(std::make_unique<ImuReader>(
         s, *rings_.back(), log_.channel(static_cast<std::size_t>(i)), wake_fd_, stop_fd_, *feeds_));
     rings.push_back(rings_.back().get());
@@ -111,6 +120,13 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
   }
   VoterSetup vs = voter_setup(config_);
   vs.thread = voter_thread;
+  vs.warm = warm_.get();
+  vs.warm_period = d.state.period;
+  if (restored)
+    for (int i = 0; i < n; ++i) {
+      const WarmImuState& w = restored->imu[static_cast<std::size_t>(i)];
+      vs.restored_alignment[static_cast<std::size_t>(i)] = {w.align_valid, w.align};
+    }
   voter_ = std::make_unique<VoterLoop>(vs, rings, links, *publisher_,
                                        log_.channel(static_cast<std::size_t>(n)), wake_fd_,
                                        stop_fd_, *feeds_, mavlink_publisher_.get());
@@ -130,6 +146,7 @@ void Daemon::start() {
   if (config_.daemon.lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     logger_->warn("mlockall failed ({}); pages may fault in later", std::strerror(errno));
   for (const std::string& w : grant_warnings_) logger_->warn("{}", w);
+  for (const std::string& w : warm_notes_) logger_->info("{}", w);
   running_ = true;
   const std::int64_t now = monotonic_ns();
   std::fill(last_beat_ns_.begin(), last_beat_ns_.end(), now);
@@ -399,6 +416,7 @@ void Daemon::housekeeping() {
     const std::int64_t now = monotonic_ns();
     notify_systemd(now);
     check_stream_rates(now);
+    write_warm_state(now);
     const std::int64_t stats_ns = stats_period_ns_.load();
     if (stats_ns > 0 && now >= next_stats) {
       logger_->info("{}", stats_line());
@@ -407,6 +425,67 @@ void Daemon::housekeeping() {
       next_stats = now + stats_ns;  // a reload shortened the period
     }
   }
+}
+
+// The warm state of the daemon that stopped (issue 19, item 3), if it is this mode's and
+// young enough; what was found goes to the log at start(). Never an error: a missing,
+// old, foreign or damaged file is a cold start.
+std::optional<WarmState> Daemon::read_warm_state(int imus) {
+  const DaemonStateConfig& c = config_.daemon.state;
+  warm_path_ = warm_state_path(c.path);
+  if (warm_path_.empty()) return std::nullopt;
+  warm_ = std::make_unique<WarmStateSlots>();
+  const WarmStateRead r = read_warm_state_file(warm_path_);
+  if (!r.problem.empty()) {
+    warm_notes_.push_back("warm state not restored: " + r.problem + "; a cold start");
+    return std::nullopt;
+  }
+  if (!r.state) return std::nullopt;  // none: the first start since boot
+  const double age = ns_to_seconds(monotonic_ns() - r.state->saved_ns);
+  char text[256];
+  if (r.state->imu_count != imus ||
+      r.state->mode != static_cast<std::uint8_t>(config_.daemon.mode)) {
+    warm_notes_.push_back("warm state " + warm_path_ +
+                          " was saved for another mode or IMU count; a cold start");
+    return std::nullopt;
+  }
+  if (!(age >= 0.0) || age > c.max_age) {
+    std::snprintf(text, sizeof text,
+                  "warm state %s is %.1f s old (daemon.state.max_age %.1f s); a cold start",
+                  warm_path_.c_str(), age, c.max_age);
+    warm_notes_.push_back(text);
+    return std::nullopt;
+  }
+  std::snprintf(text, sizeof text,
+                "warm state %s, %.2f s old: the filters go on from it at their first sample",
+                warm_path_.c_str(), age);
+  warm_notes_.push_back(text);
+  warm_last_ = *r.state;
+  return r.state;
+}
+
+// Every daemon.state.period: what the threads last published, to the file. A slot
+// caught mid-write keeps its previous copy; a failure is logged once until it clears.
+void Daemon::write_warm_state(std::int64_t now) {
+  if (!warm_ || now < next_warm_ns_) return;
+  next_warm_ns_ = now + seconds_to_ns(config_.daemon.state.period);
+  WarmState& s = warm_last_;
+  s.saved_ns = now;
+  s.imu_count = static_cast<std::uint8_t>(readers_.size());
+  s.mode = static_cast<std::uint8_t>(config_.daemon.mode);
+  bool any = false;
+  for (int i = 0; i < static_cast<int>(readers_.size()); ++i) {
+    WarmImuState& m = s.imu[static_cast<std::size_t>(i)];
+    if (warm_->filter(i, m.filter)) m.filter_valid = true;
+    AlignmentSnapshot a;
+    if (warm_->alignment(i, a)) m.align_valid = a.valid, m.align = a.align;
+    any = any || m.filter_valid;
+  }
+  if (!any) return;  // nothing has run yet: keep what a previous daemon left
+  const std::string e = write_warm_state_file(warm_path_, s);
+  if (!e.empty() && !warm_write_failed_) logger_->warn("warm state: {}", e);
+  if (e.empty() && warm_write_failed_) logger_->info("warm state written again to {}", warm_path_);
+  warm_write_failed_ = !e.empty();
 }
 
 }  // namespace ftimu::io

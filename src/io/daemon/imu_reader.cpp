@@ -37,6 +37,20 @@ ImuReader::ImuReader(const ImuReaderSetup& setup, FrameRing& ring, RtLogChannel&
       gate_(setup.filter.ingress),
       exchange_(feeds) {
   frame_.imu = static_cast<std::uint8_t>(setup.index);
+  resume_pending_ = setup.resume_valid && setup.resume_max_age > 0.0;
+}
+
+// The warm restart: the filter goes on from the state the stopped daemon saved, if the
+// first sample comes soon enough after it (its attitude is as old as the gap); else it
+// levels itself on this sample, as at any cold start. Once, on the first sample.
+void ImuReader::resume_filter(std::int64_t t_ns) {
+  resume_pending_ = false;
+  const std::int64_t last = t_ns - seconds_to_ns(1.0 / setup_.sample_rate);
+  const std::int64_t age = last - setup_.resume.last_t_ns;
+  const bool fresh = age >= 0 && age <= seconds_to_ns(setup_.resume_max_age);
+  const bool resumed = fresh && filter_.resume(setup_.resume, last);
+  log_.post(resumed ? RtLogCode::kFilterResumed : RtLogCode::kFilterNotResumed, RtLogLevel::kInfo,
+            frame_.imu, age / 1'000'000);
 }
 
 // The voter's feeds for this filter, when they changed, and the newest readings of the
@@ -168,6 +182,7 @@ void ImuReader::flush_chunk(std::int64_t read_ns) {
 }
 
 void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
+  if (resume_pending_) resume_filter(s.t_ns);
   const std::uint32_t resets_before = filter_.counters().initialisations;
   const IngressCounters before = gate_.counters();
   const bool accepted = step_frame(gate_, filter_, s, frame_, take_feeds());
@@ -183,6 +198,10 @@ void ImuReader::on_sample(const ImuSample& s, std::int64_t read_ns) {
   }
   status_.last_frame_ns.store(read_ns, std::memory_order_relaxed);
   exchange_.publish_source(setup_.index, frame_.sample);
+  if (setup_.warm != nullptr && s.t_ns >= next_warm_ns_ && filter_.initialized()) {
+    setup_.warm->publish_filter(setup_.index, filter_.state());  // ~1 KB copy, 5 Hz
+    next_warm_ns_ = s.t_ns + seconds_to_ns(setup_.warm_period);
+  }
   if (!ring_.push(frame_)) {
     const auto n = status_.ring_full.fetch_add(1, std::memory_order_relaxed) + 1;
     // Power-of-two counts only: a stuck voter must not flood the log ring.

@@ -56,6 +56,11 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
       return imu + " several frames in one read: time stamps spread (" + a + " so far)";
     case RtLogCode::kFilterReset:
       return imu + " attitude filter (re)initialised (" + a + " times so far)";
+    case RtLogCode::kFilterResumed:
+      return imu + " attitude filter resumed from the warm state, " + a + " ms after it was saved";
+    case RtLogCode::kFilterNotResumed:
+      return imu + " warm state not resumed: " + a +
+             " ms old at the first sample (daemon.state.max_age), levelling afresh";
     case RtLogCode::kTransition: {
       // a: the sensor, and for a link automaton the IMU whose link it watches (<< 8).
       const std::int64_t unit = r.a >> 8;

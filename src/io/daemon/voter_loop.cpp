@@ -52,6 +52,22 @@ VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
   for (std::size_t i = 0; i < links.size() && i < kMaxImus; ++i) links_[i] = links[i];
   datagram_.imu_count = static_cast<std::uint8_t>(setup.imu_count);
   datagram_.condition.no_output_since_ns = 0;  // no valid output from the start on
+  for (int i = 0; i < setup.imu_count; ++i) {
+    const AlignmentSnapshot& a = setup.restored_alignment[static_cast<std::size_t>(i)];
+    if (a.valid) voter_.restore_alignment(i, a.align.view());
+  }
+}
+
+void VoterLoop::publish_warm(std::int64_t t_ns) {
+  if (setup_.warm == nullptr || t_ns < next_warm_ns_) return;
+  next_warm_ns_ = t_ns + seconds_to_ns(setup_.warm_period);
+  for (int i = 0; i < setup_.imu_count; ++i) {
+    AlignmentSnapshot a;
+    Quat q;
+    a.valid = voter_.alignment(i, q);
+    if (a.valid) a.align = PlainQuat::of(q);
+    setup_.warm->publish_alignment(i, a);
+  }
 }
 
 void VoterLoop::fill_health(std::int64_t now) {
@@ -107,6 +123,8 @@ void VoterLoop::fill_condition(const VotedAttitude& v) {
   c.heading_unaided = !v.heading_aided;
   c.heading_unaided_since_ns = v.heading_unaided_since_ns;
   c.no_output_since_ns = v.no_output_since_ns;
+  c.aligning = v.aligning;
+  c.aligning_since_ns = v.aligning_since_ns;
 }
 
 void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
@@ -275,6 +293,7 @@ void VoterLoop::run() {
                   static_cast<std::int64_t>(events_dropped_));
       }
       publish_feeds(v);
+      publish_warm(v.t_ns);
       publish(&v, now);
       idle_ = false;
       last_voted_ns_ = now;

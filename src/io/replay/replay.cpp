@@ -34,14 +34,16 @@ class StatusTimeline {
  public:
   explicit StatusTimeline(ReplaySummary& summary) : s_(summary) {}
 
-  void add(std::int64_t t_ns, OutputStatus status) {
+  void add(std::int64_t t_ns, OutputStatus status, bool aligning) {
     if (s_.voted == 0) {
       first_ns_ = t_ns;
     } else {
       const std::int64_t dt = t_ns - last_ns_;
       if (last_ == OutputStatus::kDegraded) s_.degraded_ns += dt;
       if (last_ == OutputStatus::kNoValidOutput) s_.no_output_ns += dt;
+      if (last_aligning_) s_.aligning_ns += dt;
     }
+    last_aligning_ = aligning;
     if (!valid_seen_ && status != OutputStatus::kNoValidOutput) {
       valid_seen_ = true;
       s_.start_ns = t_ns - first_ns_;
@@ -65,6 +67,7 @@ class StatusTimeline {
   std::int64_t first_ns_ = 0;
   std::int64_t last_ns_ = 0;
   OutputStatus last_ = OutputStatus::kNoValidOutput;
+  bool last_aligning_ = false;
   bool valid_seen_ = false;
 };
 
@@ -91,7 +94,8 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     if (gate.check(s) != SampleVerdict::kAccepted) continue;  // as in step_frame
     const AttitudeEstimate& e = filter.step(s);
     // One IMU: its filter's output is the output, valid once it has initialised.
-    timeline.add(s.t_ns, e.initialized ? OutputStatus::kOk : OutputStatus::kNoValidOutput);
+    timeline.add(s.t_ns, e.initialized ? OutputStatus::kOk : OutputStatus::kNoValidOutput,
+                 e.initialized && !e.aligned);
     if (!e.initialized) continue;
     row[1] = e.q.w(), row[2] = e.q.x(), row[3] = e.q.y(), row[4] = e.q.z();
     const Vec3 euler = e.euler();
@@ -190,7 +194,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
         else if (e.to == MonitorState::kFault && e.imu != 0 && e.faulty.lowest() == e.imu - 1)
           summary.isolations.push_back(e);
       }
-      timeline.add(v.t_ns, v.status);
+      timeline.add(v.t_ns, v.status, v.aligning);
       started = started || v.status != OutputStatus::kNoValidOutput;
       if (!started) continue;
       std::string line = format_seconds(v.t_ns);
@@ -326,6 +330,12 @@ std::string replay_summary_text(const ReplaySummary& s, const std::string& out_p
   if (s.start_ns > 0) {
     std::snprintf(buf, sizeof buf, " (%.3f s of it at the start, before the first valid output)",
                   seconds(s.start_ns));
+    text += buf;
+  }
+  if (s.aligning_ns > 0) {
+    std::snprintf(buf, sizeof buf,
+                  ", aligning %.1f %% (the tilt not yet shown right since a start)",
+                  100.0 * static_cast<double>(s.aligning_ns) / span);
     text += buf;
   }
   return text + ".";

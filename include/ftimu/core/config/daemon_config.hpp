@@ -113,6 +113,22 @@ constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtoco
   X(int, version, "", in_closed(1, 2), kRestart,                                                   \
     "MAVLink framing, 1 or 2 (1: no repr_offset_q field)", 2)
 
+// The warm restart (core/protocol/warm_state.hpp): each IMU's filter state and the learned
+// alignments, saved a few times a second by the housekeeping thread and restored by the
+// next start when young enough. The attitude restored is as old as the restart's gap
+// (systemd's RestartSec= plus the start-up): in flight it is off by what the vehicle
+// turned meanwhile, so the age limit is short; older, the filters level themselves and
+// the output is `aligning` until their tilt is shown (tilt_check.hpp).
+#define FTIMU_DAEMON_STATE_SETTINGS(X)                                                             \
+  X(std::string, path, "", kAnyValue, kRestart,                                                    \
+    "the state file; \"\" = $RUNTIME_DIRECTORY/state when systemd gives the unit a runtime "       \
+    "directory (ftimud.service: RuntimeDirectory=ftimud, kept across restarts, gone at "           \
+    "reboot), else none", "")                                                                      \
+  X(double, period, "s", in_closed(0.05, 10.0), kRestart,                                          \
+    "how often the state is written (by the housekeeping thread, never a real-time one)", 0.1)    \
+  X(double, max_age, "s", in_closed(0.0, 60.0), kRestart,                                          \
+    "a state older than this at an IMU's first sample is not restored; 0 = never restore", 3.0)
+
 #define FTIMU_DAEMON_SETTINGS(X)                                                                   \
   X(VoteMode, mode, "", kAnyValue, kRestart,                                                       \
     "single: one IMU, no fault tolerance; duplex: two IMUs, the paper's UKF-based detection "      \
@@ -156,7 +172,10 @@ constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtoco
     "paper profile")                                                                               \
   X(MavlinkOutputConfig, mavlink, "", kAnyValue, kRestart,                                         \
     "Optional MAVLink view of the voted attitude (docs/PROTOCOL.md, section 4), for "              \
-    "QGroundControl, MAVSDK or mavlink-router, beside the native datagram.")
+    "QGroundControl, MAVSDK or mavlink-router, beside the native datagram.")                       \
+  X(DaemonStateConfig, state, "", kAnyValue, kRestart,                                             \
+    "Warm restart: the filters' states and learned alignments kept across a restart "              \
+    "(docs/FDIR.md, \"Warm restart\").")
 // clang-format on
 
 struct DaemonDeviceConfig {
@@ -188,6 +207,12 @@ struct MavlinkOutputConfig {
   bool operator==(const MavlinkOutputConfig&) const = default;
 };
 FTIMU_SETTINGS(MavlinkOutputConfig, FTIMU_MAVLINK_OUTPUT_SETTINGS)
+
+struct DaemonStateConfig {
+  FTIMU_DAEMON_STATE_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const DaemonStateConfig&) const = default;
+};
+FTIMU_SETTINGS(DaemonStateConfig, FTIMU_DAEMON_STATE_SETTINGS)
 
 struct DaemonConfig {
   FTIMU_DAEMON_SETTINGS(FTIMU_SETTING_FIELD)

@@ -73,9 +73,12 @@ struct AttitudeEstimate {
   MagUse mag_use = MagUse::kAbsent;
   double attitude_sigma = 0.0;  // rad, √trace of the attitude covariance
   bool at_rest = false;         // the last stillness window was still (rest_detector.hpp)
-  bool gyro_held = false;       // this sample's gyro is held back as a suspected spike: the
-                                // step used the last reading (spike_guard.hpp)
-  bool gyro_spike = false;      // the sample held back before this one was a spike: dropped
+  // The tilt is shown right since the filter last levelled itself on one sample
+  // (tilt_check.hpp); false: the attitude is `aligning`, not to be trusted yet.
+  bool aligned = true;
+  bool gyro_held = false;   // this sample's gyro is held back as a suspected spike: the
+                            // step used the last reading (spike_guard.hpp)
+  bool gyro_spike = false;  // the sample held back before this one was a spike: dropped
 
   // Roll, pitch, yaw of q, rad: on demand, since the step itself and the voter never
   // need them (three libm calls a step).
@@ -121,12 +124,21 @@ class AttitudeFilter {
   void reset(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference);
   // Start from attitude q at t_ns keeping the bias estimate and its uncertainty; M_E is
   // learned again from the next field sample (a seeded restart, fdir/sensor_feed.hpp).
-  void seed(std::int64_t t_ns, const Quat& q);
+  // `sigma` (rad, per axis: √trace of the seeding filters' attitude covariance, an upper
+  // bound of each axis's σ) is the attitude's uncertainty; 0: initial_tilt_sigma.
+  void seed(std::int64_t t_ns, const Quat& q, double sigma = 0.0);
+  // Go on from a state saved by a filter that stopped (the daemon's warm restart,
+  // core/protocol/warm_state.hpp) as if its last sample were at t_ns: attitude, bias,
+  // covariance, M_E and the tilt check as saved; the open stillness window and the
+  // accelerometer prefilter, which span the gap, start afresh. The attitude is as old as
+  // the gap. False (nothing changed) for a state set_state() refuses, one not initialised
+  // or one later than t_ns.
+  bool resume(const State& saved, std::int64_t t_ns);
 
  private:
   void initialise(const ImuSample& s, bool keep_bias);
   void restart(std::int64_t t_ns, const Quat& q, const Vec3& bias, const Vec3& mag_reference,
-               double bias_var);
+               double bias_var, double tilt_var);
   void learn_mag_reference(const ImuSample& s);
   void set_mag_reference(const Vec3& m_earth);  // M_E and the figures derived from it
   void finish();  // fills the a-posteriori fields of est_ and records est_ in st_.published

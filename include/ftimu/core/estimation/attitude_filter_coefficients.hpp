@@ -7,6 +7,7 @@
 #include "ftimu/core/estimation/filter_config.hpp"
 #include "ftimu/core/estimation/rest_detector.hpp"
 #include "ftimu/core/estimation/rotation.hpp"
+#include "ftimu/core/estimation/tilt_check.hpp"
 
 namespace ftimu {
 
@@ -23,7 +24,8 @@ struct AttitudeFilterCoefficients {
         initial_bias_var(c.initial_bias_sigma * c.initial_bias_sigma),
         rest_rate_var(c.rest_max_rate * c.rest_max_rate),
         accel_spread_prior(c.accel_norm_tolerance * c.gravity * c.accel_norm_tolerance * c.gravity),
-        rest(c) {}
+        rest(c),
+        tilt(tilt_check_limits(c.alignment_window, c.alignment_tilt, c.gravity)) {}
 
   // Below this fraction of g the accelerometer carries no usable direction (free fall,
   // or a sensor reading zero): the step is gyro-only.
@@ -41,6 +43,7 @@ struct AttitudeFilterCoefficients {
   double rest_rate_var;        // (rad/s)²: the rotation a still window may hide
   double accel_spread_prior;   // (m/s²)²: the prefilter's spread before one is learned
   RestThresholds rest;
+  TiltCheckLimits tilt;  // the aligning test (tilt_check.hpp)
 };
 
 }  // namespace ftimu

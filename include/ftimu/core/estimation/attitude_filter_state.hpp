@@ -16,6 +16,7 @@
 #include "ftimu/core/estimation/plain_matrix.hpp"
 #include "ftimu/core/estimation/rest_detector.hpp"
 #include "ftimu/core/estimation/spike_guard.hpp"
+#include "ftimu/core/estimation/tilt_check.hpp"
 #include "ftimu/core/estimation/ukf.hpp"
 
 namespace ftimu {
@@ -66,6 +67,7 @@ struct AttitudeFilterState {
   RestDetector rest;     // the open window
 
   SpikeGuardState spike;  // what the spike guard has learned
+  TiltCheckState tilt;    // whether the tilt is shown right since the last levelling
 
   AttitudeFilterEvents events;
 

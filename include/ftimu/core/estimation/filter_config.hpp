@@ -90,6 +90,17 @@ namespace ftimu {
     "0.09 rad/s)", 0.05)                                                                           \
   X(double, max_sample_gap, "s", kPositive, kLive,                                                 \
     "a longer gap between samples re-initialises the filter", 0.25)                                \
+  /* The aligning test (tilt_check.hpp) of a filter levelled on one sample with nothing        \
+     better to start from (no healthy IMU to seed it, no saved state): its output is flagged     \
+     `aligning` until the tilt is shown within alignment_tilt. */                                \
+  X(double, alignment_tilt, "rad", in_left_open(0.0, 0.5), kLive,                                  \
+    "the tilt error a levelled filter must be shown within before its attitude is aligned "        \
+    "(at rest: half of it against the still accelerometer; in motion: the tilt leak of the "       \
+    "velocity over two windows in a row)", 0.05)                                                   \
+  X(double, alignment_window, "s", in_closed(0.0, 120.0), kLive,                                   \
+    "in motion, the window over which the horizontal velocity the filter's attitude (turned "      \
+    "on by the gyro) integrates may show no trend beyond gravity * alignment_tilt; 0 = no "        \
+    "test (aligned at once)", 10.0)                                                                \
   /* Zero-rate update (rest_detector.hpp): while the vehicle stands still the mean gyro            \
      reading is the bias, fused as a measurement of it (a flight stack's gyro calibration          \
      before arming, done continuously). Thresholds sit several times above a still board's         \

@@ -112,6 +112,11 @@ struct VotedAttitude {
   bool heading_aided = false;
   std::int64_t heading_unaided_since_ns = -1;
   std::int64_t no_output_since_ns = -1;  // status kNoValidOutput since this sample time
+  // A filter of the output has not shown its tilt right since it levelled itself on one
+  // sample (tilt_check.hpp: started in flight with no healthy IMU to seed it and no saved
+  // state): the status is at best degraded, since the sample time below (-1: aligned).
+  bool aligning = false;
+  std::int64_t aligning_since_ns = -1;
 };
 
 }  // namespace ftimu

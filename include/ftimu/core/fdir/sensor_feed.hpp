@@ -63,6 +63,11 @@ struct FilterSeed {
   std::uint32_t generation = 0;  // 0: none yet
   std::int64_t t_ns = 0;
   Quat q = Quat::Identity();
+  // rad: the attitude σ the seeded filter starts with, that of the filters the output is
+  // made of; 0: the filter's initial_tilt_sigma. Started with the σ of a levelling (0.5
+  // rad) instead, a seeded filter took the accelerometer for gravity in flight and drifted
+  // 0.03 rad from the output within the second its link was on probation.
+  double sigma = 0.0;
   bool operator==(const FilterSeed&) const = default;
 };
 

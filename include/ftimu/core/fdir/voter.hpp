@@ -112,6 +112,11 @@ class FaultTolerantVoter {
   const Vec3& lever_arm(int imu) const { return lever_.position(imu); }
   // IMU i's magnetometer scale against the others' (mag_scale.hpp).
   double mag_scale(int imu) const { return mag_scale_.gain(imu); }
+  // The learned rotation from IMU i's filter attitude to the blend; false while none is
+  // learned. restore_alignment() takes one saved by a voter that stopped (the daemon's
+  // warm restart, warm_state.hpp), before the first step.
+  bool alignment(int imu, Quat& align) const;
+  void restore_alignment(int imu, const Quat& align);
   // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
   std::uint64_t events_dropped() const { return events_dropped_; }
 
@@ -175,6 +180,7 @@ class FaultTolerantVoter {
   // `candidates` less those come back and not yet agreeing (`healthy`: filter_healthy_imus).
   ImuSet rejoined(ImuSet healthy, ImuSet candidates);
   bool agrees_with(int i, ImuSet others, double max_angle, bool aligned) const;
+  void update_aligning(ImuSet out);  // VotedAttitude::aligning of the output `out`
   void update_heading_aided(const std::array<double, kMaxImus>& w);
   void publish();
   // The IMUs of `healthy` (filter_healthy_imus) the output is made of (voter_output.cpp).
@@ -216,6 +222,7 @@ class FaultTolerantVoter {
   std::int64_t mag_learned_ns_ = -1;  // the set the scales last learned from
   detail::OutputState out_state_;
   std::int64_t heading_unaided_ns_ = -1;  // heading on the gyros alone since (-1: aided)
+  std::int64_t aligning_ns_ = -1;         // the output aligning since (-1: aligned)
   VotedAttitude out_;
   std::array<MonitorEvent, detail::kMaxEventsPerStep> events_{};
   int event_count_ = 0;

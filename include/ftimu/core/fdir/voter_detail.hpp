@@ -199,6 +199,11 @@ struct OutputState {
   std::int64_t last_valid_ns = -1;  // the last set published from a healthy IMU
 };
 
+// The mean of the attitudes q[i] weighted by w[i] > 0 (i < n), on one side of ±q: the
+// output's target before the bumpless offset (voter_output.cpp).
+Quat weighted_mean(const std::array<Quat, kMaxImus>& q, const std::array<double, kMaxImus>& w,
+                   int n);
+
 // Per-step event buffer: at most a few transitions per automaton per step.
 inline constexpr int kMaxEventsPerStep = 32;
 

@@ -40,6 +40,8 @@ struct DatagramCondition {
   std::array<std::uint8_t, 3> mag_source{};    // IMU n's filter's magnetometer
   std::int64_t heading_unaided_since_ns = -1;  // sample time it began; −1 while aided
   std::int64_t no_output_since_ns = -1;        // sample time "no valid output" began; −1
+  bool aligning = false;  // no filter of the output has its tilt shown yet (flags bit 1)
+  std::int64_t aligning_since_ns = -1;  // sample time it began; −1 while aligned
   bool operator==(const DatagramCondition&) const = default;
 };
 
@@ -147,12 +149,13 @@ inline std::size_t encode(const Datagram& d, std::uint16_t version, std::span<st
   if (version == 2) {
     const DatagramCondition& c = d.condition;
     std::uint8_t* x = p + Datagram::kConditionOffset;
-    x[0] = c.heading_unaided ? 1 : 0;
+    x[0] = static_cast<std::uint8_t>((c.heading_unaided ? 1u : 0u) | (c.aligning ? 2u : 0u));
     for (std::size_t k = 0; k < Datagram::kMaxImus; ++k)
       x[1 + k] = static_cast<std::uint8_t>((c.accel_source[k] & 0x0F) | (c.mag_source[k] << 4));
     le::put_i64(x + 4, c.heading_unaided_since_ns);
     le::put_i64(x + 12, c.no_output_since_ns);
-    for (std::size_t k = 20; k < 32; ++k) x[k] = 0;  // reserved
+    le::put_i64(x + 20, c.aligning_since_ns);
+    for (std::size_t k = 28; k < 32; ++k) x[k] = 0;  // reserved
   }
   const std::size_t crc_at = size - 4;
   le::put_u32(p + crc_at, crc32_ieee(std::span<const std::uint8_t>(p, crc_at)));
@@ -230,7 +233,7 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
     h.last_sample_age_ns = le::get_i64(r + 20);
   }
   if (version == 2) {
-    // Bits 1-7 of the flags and the reserved bytes are left for later additions to
+    // Bits 2-7 of the flags and the reserved bytes are left for later additions to
     // version 2 and ignored here; a source out of range is a producer that disagrees.
     const std::uint8_t* x = p + Datagram::kConditionOffset;
     DatagramCondition& c = d.condition;
@@ -244,6 +247,8 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
     }
     c.heading_unaided_since_ns = le::get_i64(x + 4);
     c.no_output_since_ns = le::get_i64(x + 12);
+    c.aligning = (x[0] & 2u) != 0;
+    c.aligning_since_ns = le::get_i64(x + 20);
   }
   return d;
 }

@@ -2,8 +2,8 @@
 // housekeeping thread that drains the RT log rings into spdlog, logs the
 // counters periodically and talks to systemd (READY=1 once every IMU streams,
 // STATUS=, and WATCHDOG=1 only while every real-time thread's heartbeat
-// advances). Everything is allocated and opened in the constructor and
-// start(); after that, only the housekeeping thread and reload() (on the
+// advances), and writes the warm state (warm_state_slots.hpp). Everything is allocated and opened
+// in the constructor and start(); after that, only the housekeeping thread and reload() (on the
 // caller's thread) allocate or format text.
 //
 //   Daemon d(config, logger, notifier);  // throws on a bad setup (UDP socket)
@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,7 @@
 #include "ftimu/io/daemon/sd_notify.hpp"
 #include "ftimu/io/daemon/udp_publisher.hpp"
 #include "ftimu/io/daemon/voter_loop.hpp"
+#include "ftimu/io/daemon/warm_state_slots.hpp"
 
 namespace ftimu::io {
 
@@ -86,6 +88,9 @@ class Daemon {
   void notify_systemd(std::int64_t now);
   std::string status_text(std::int64_t now);
   void check_stream_rates(std::int64_t now);
+  // Warm restart: the state file read at construction, written by housekeeping.
+  std::optional<WarmState> read_warm_state(int imus);
+  void write_warm_state(std::int64_t now);
   // 0..n-1 the readers, n the voter. The health is the threads' shared state
   // (atomics), not the daemon's: a const daemon still hands it out writable.
   ThreadHealth& health(int thread) const;
@@ -122,6 +127,12 @@ class Daemon {
   std::unique_ptr<UdpPublisher> publisher_;
   std::unique_ptr<UdpPublisher> mavlink_publisher_;  // null unless daemon.mavlink.enabled
   std::unique_ptr<VoterLoop> voter_;
+  std::string warm_path_;                 // "" : no warm state
+  std::unique_ptr<WarmStateSlots> warm_;  // null with no warm state
+  std::vector<std::string> warm_notes_;   // what the start-up read found, logged at start()
+  std::int64_t next_warm_ns_ = 0;
+  bool warm_write_failed_ = false;
+  WarmState warm_last_{};
   std::vector<std::thread> threads_;
   bool running_ = false;
 };

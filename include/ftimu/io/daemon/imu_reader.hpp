@@ -24,6 +24,7 @@
 #include "ftimu/io/daemon/rt_log.hpp"
 #include "ftimu/io/daemon/serial_port.hpp"
 #include "ftimu/io/daemon/thread_health.hpp"
+#include "ftimu/io/daemon/warm_state_slots.hpp"
 
 namespace ftimu::io {
 
@@ -69,6 +70,15 @@ struct ImuReaderSetup {
   double backoff_min = 0.1;
   double backoff_max = 2.0;
   DaemonThreadConfig thread;  // what the system granted of daemon.threads.readers
+  // Warm restart (warm_state_slots.hpp): where the filter's state is published every
+  // `warm_period` s of samples (null: not kept), and the saved state its filter goes on
+  // from at the first sample, if that sample is at most `resume_max_age` s after it.
+  WarmStateSlots* warm = nullptr;
+  double warm_period = 0.1;
+  bool resume_valid = false;
+  AttitudeFilterState resume;
+  double resume_max_age = 0.0;
+  double sample_rate = 200.0;  // Hz: the resumed filter's last sample is one period back
 };
 
 class ImuReader {
@@ -98,9 +108,10 @@ class ImuReader {
   void publish_counters();
   void reset_parsers();
   void note_ingress(const IngressCounters& before);
-  const FeedInput* take_feeds();  // the voter's feeds for this sample (null: own sensors)
-  bool wait(std::int64_t ns);     // false when stopping; beats meanwhile
-  void beat();                    // heartbeat, freeze injection, pending tunings
+  const FeedInput* take_feeds();          // the voter's feeds for this sample (null: own sensors)
+  bool wait(std::int64_t ns);             // false when stopping; beats meanwhile
+  void beat();                            // heartbeat, freeze injection, pending tunings
+  void resume_filter(std::int64_t t_ns);  // the warm restart, at the first sample
 
   ImuReaderSetup setup_;
   FrameRing& ring_;
@@ -123,7 +134,9 @@ class ImuReader {
   FilterFeeds feeds_;
   double max_source_age_s_ = 0.05;
   SensorFeeder feeder_;
-  std::uint32_t seeded_ = 0;  // the generation of the last seed applied
+  std::uint32_t seeded_ = 0;       // the generation of the last seed applied
+  bool resume_pending_ = false;    // setup_.resume waits for the first sample
+  std::int64_t next_warm_ns_ = 0;  // sample time of the next state published
   std::array<SourceSample, kMaxImus> sources_{};
   FeedInput feed_input_;
   // Totals of the parsers before the current connection (they restart on reopen).

@@ -21,6 +21,7 @@
 #include "ftimu/io/daemon/rt_log.hpp"
 #include "ftimu/io/daemon/thread_health.hpp"
 #include "ftimu/io/daemon/udp_publisher.hpp"
+#include "ftimu/io/daemon/warm_state_slots.hpp"
 
 namespace ftimu::io {
 
@@ -34,6 +35,11 @@ struct VoterSetup {
   double idle_output_period = 0.1;  // s
   DaemonThreadConfig thread;        // what the system granted of daemon.threads.voter
   MavlinkOutputConfig mavlink;      // its `enabled` is the daemon's business (the publisher)
+  // Warm restart (warm_state_slots.hpp): where the learned alignments are published every
+  // `warm_period` s of sets (null: not kept), and those restored before the first set.
+  WarmStateSlots* warm = nullptr;
+  double warm_period = 0.1;
+  std::array<AlignmentSnapshot, kMaxImus> restored_alignment{};
 };
 
 struct VoterStatus {
@@ -71,6 +77,7 @@ class VoterLoop {
   void fill_health(std::int64_t now);
   void beat();  // heartbeat, freeze injection, pending tunings
   void publish_mavlink(std::int64_t now);
+  void publish_warm(std::int64_t t_ns);  // the alignments, every warm_period
 
   VoterSetup setup_;
   std::array<FrameRing*, kMaxImus> rings_{};
@@ -95,6 +102,7 @@ class VoterLoop {
   MavlinkFrames mavlink_frames_;
   std::int64_t last_publish_ns_ = 0;
   std::int64_t last_voted_ns_ = 0;
+  std::int64_t next_warm_ns_ = 0;     // sample time of the next alignments published
   std::uint64_t events_dropped_ = 0;  // voter_.events_dropped() last logged
   bool idle_ = false;
   VoterStatus status_;

@@ -39,7 +39,8 @@ struct ReplaySummary {
   std::int64_t span_ns = 0;
   std::int64_t degraded_ns = 0;
   std::int64_t no_output_ns = 0;
-  std::int64_t start_ns = 0;  // of no_output_ns: before the first valid output
+  std::int64_t start_ns = 0;     // of no_output_ns: before the first valid output
+  std::int64_t aligning_ns = 0;  // the output aligning (tilt_check.hpp), any status
   // Every automaton transition to a fault on one IMU, in time order.
   std::vector<MonitorEvent> isolations;
   std::size_t undecidable = 0;  // transitions to undecidable (a fault, its IMU unknown)
