@@ -2,10 +2,12 @@
 // flight through the daemon's real threads (both readers with their UKFs, the
 // voter with automata and UDP output), with the events that exercise the rare
 // paths (a gyro fault and its isolation, an unplugged and replugged IMU, a
-// reload of the thresholds), counting every operator new made on a reader or
-// voter thread after start-up. The housekeeping thread formats log text and
-// may allocate; it is not counted.
+// reload of the thresholds, the warm state published), counting every operator new made on a reader
+// or voter thread after start-up. The housekeeping thread formats log text and may allocate; it is
+// not counted.
 #include <catch2/catch.hpp>
+
+#include <filesystem>
 
 #include "alloc_counter.hpp"
 #include "daemon_harness.hpp"
@@ -22,6 +24,9 @@ TEST_CASE("daemon e2e: a minute of flight allocates nothing on the real-time thr
   DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kMavlink, s);
   h.config().daemon.mavlink.enabled = true;  // the MAVLink output path too
   h.config().daemon.mavlink.port = 9;        // discard: nobody listens
+  // The warm state's publishing on the reader and voter threads too (the file is the
+  // housekeeping thread's).
+  h.config().daemon.state.path = h.dir().file("state");
   std::uint64_t at_start = 0;
   Config reloaded;
   const io::EmulatorStats st = h.run(1.0, [&](io::EmuStep& step) {
@@ -49,6 +54,7 @@ TEST_CASE("daemon e2e: a minute of flight allocates nothing on the real-time thr
   CHECK(h.daemon().link(0).losses.load() == 1);
   CHECK(h.log_text().find("applied reload 1") != std::string::npos);
   CHECK(during == 0);
+  CHECK(std::filesystem::file_size(h.dir().file("state")) == kWarmStateSize);
   // The IMUs stream at daemon.sample_rate: no rate warning (in the minute's 12 windows).
   CHECK(h.log_text().find("streams at") == std::string::npos);
 }

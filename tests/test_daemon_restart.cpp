@@ -162,7 +162,13 @@ TEST_CASE("ftimud: killed in flight and restarted, it goes on from its warm stat
                                             << " ms after the spawn; worst after " << worst);
   CHECK(r.log.find("attitude filter resumed from the warm state") != std::string::npos);
   CHECK(e >= 0.0);
+#ifdef FTIMU_SANITIZED
+  // A sanitized ftimud starts several times slower: the attitude it restores is as old as
+  // that longer gap. Still far from a levelling's (0.1 rad here, the next case).
+  CHECK(e <= 0.05);
+#else
   CHECK(e <= 0.02);
+#endif
   CHECK(worst < 0.05);
   CHECK_FALSE(aligning);
   CHECK(after > 500);

@@ -12,6 +12,7 @@
 #include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/protocol/warm_state.hpp"
 #include "ftimu/io/daemon/warm_state_slots.hpp"
+#include "ftimu/io/replay/simulated_set.hpp"
 #include "ftimu/sim/flight.hpp"
 #include "temp_dir.hpp"
 
@@ -169,4 +170,41 @@ TEST_CASE("warm state path: configured, else systemd's runtime directory, else n
     ::setenv("RUNTIME_DIRECTORY", saved.c_str(), 1);
   else
     ::unsetenv("RUNTIME_DIRECTORY");
+}
+
+TEST_CASE("warm state: the monitor's learning of three IMUs is saved and restored whole",
+          "[warm state]") {
+  sim::Scenario s;
+  s.seed = 33;
+  s.imus = 3;
+  s.duration = 25.0;
+  const Config config;
+  std::array<std::uint8_t, FaultTolerantVoter::kLearningBytes> saved{};
+  bool fits = false;
+  io::SimulatedRun run;
+  run.mode = VoteMode::kTriplexUkf;
+  run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter& voter,
+                    const sim::TruthState&) {
+    if (!fits && ns_to_seconds(v.t_ns) >= 20.0) fits = voter.save_learning(saved);
+  };
+  io::run_simulated_set(s, config, run);
+  REQUIRE(fits);
+  FaultTolerantVoter fresh(3, VoteMode::kTriplexUkf, config.fdir);
+  std::array<std::uint8_t, FaultTolerantVoter::kLearningBytes> blank{}, again{};
+  REQUIRE(fresh.save_learning(blank));
+  CHECK(blank != saved);  // 20 s of flight taught it something
+  REQUIRE(fresh.restore_learning(saved));
+  REQUIRE(fresh.save_learning(again));
+  CHECK(again == saved);
+  // A number no voter could have learned: refused, the voter left as it was.
+  std::array<std::uint8_t, FaultTolerantVoter::kLearningBytes> bad = saved;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(bad.data() + 8, &nan, sizeof nan);
+  FaultTolerantVoter other(3, VoteMode::kTriplexUkf, config.fdir);
+  CHECK_FALSE(other.restore_learning(bad));
+  REQUIRE(other.save_learning(again));
+  std::size_t first_diff = 0;
+  while (first_diff < again.size() && again[first_diff] == blank[first_diff]) ++first_diff;
+  INFO("first difference at byte " << first_diff);
+  CHECK(again == blank);
 }

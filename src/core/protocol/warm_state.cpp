@@ -67,6 +67,7 @@ std::optional<WarmState> decode_warm_state(std::span<const std::uint8_t> in, War
   std::memcpy(&s, p + kWarmStateHeader, sizeof(WarmState));
   if (s.imu_count == 0 || s.imu_count > kMaxImus || s.imu_count != le::get_u16(p + 6))
     return fail(WarmStateError::kInvalid);
+  if (!plain_flag(s.learning_valid)) return fail(WarmStateError::kInvalid);
   for (const WarmImuState& m : s.imu) {
     if (!plain_flag(m.filter_valid) || !plain_flag(m.align_valid))
       return fail(WarmStateError::kInvalid);

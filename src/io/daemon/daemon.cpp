@@ -127,6 +127,7 @@ Daemon::Daemon(const Config& config, std::shared_ptr<spdlog::logger> logger,
       const WarmImuState& w = restored->imu[static_cast<std::size_t>(i)];
       vs.restored_alignment[static_cast<std::size_t>(i)] = {w.align_valid, w.align};
     }
+  if (restored) vs.restored_learning = {restored->learning_valid, restored->learning};
   voter_ = std::make_unique<VoterLoop>(vs, rings, links, *publisher_,
                                        log_.channel(static_cast<std::size_t>(n)), wake_fd_,
                                        stop_fd_, *feeds_, mavlink_publisher_.get());
@@ -481,6 +482,8 @@ void Daemon::write_warm_state(std::int64_t now) {
     if (warm_->alignment(i, a)) m.align_valid = a.valid, m.align = a.align;
     any = any || m.filter_valid;
   }
+  LearningSnapshot l;
+  if (warm_->learning(l)) s.learning_valid = l.valid, s.learning = l.bytes;
   if (!any) return;  // nothing has run yet: keep what a previous daemon left
   const std::string e = write_warm_state_file(warm_path_, s);
   if (!e.empty() && !warm_write_failed_) logger_->warn("warm state: {}", e);

@@ -56,6 +56,7 @@ VoterLoop::VoterLoop(const VoterSetup& setup, std::span<FrameRing* const> rings,
     const AlignmentSnapshot& a = setup.restored_alignment[static_cast<std::size_t>(i)];
     if (a.valid) voter_.restore_alignment(i, a.align.view());
   }
+  if (setup.restored_learning.valid) (void)voter_.restore_learning(setup.restored_learning.bytes);
 }
 
 void VoterLoop::publish_warm(std::int64_t t_ns) {
@@ -68,6 +69,8 @@ void VoterLoop::publish_warm(std::int64_t t_ns) {
     if (a.valid) a.align = PlainQuat::of(q);
     setup_.warm->publish_alignment(i, a);
   }
+  learning_.valid = voter_.save_learning(learning_.bytes);
+  setup_.warm->publish_learning(learning_);
 }
 
 void VoterLoop::fill_health(std::int64_t now) {

@@ -21,6 +21,10 @@ bool WarmStateSlots::alignment(int imu, AlignmentSnapshot& out) const {
   return slot.version() != 0 && slot.load(out);
 }
 
+bool WarmStateSlots::learning(LearningSnapshot& out) const {
+  return learning_.version() != 0 && learning_.load(out);
+}
+
 namespace {
 
 std::string failed(const std::string& what, const std::string& path, int e) {

@@ -117,10 +117,21 @@ class FaultTolerantVoter {
   // warm restart, warm_state.hpp), before the first step.
   bool alignment(int imu, Quat& align) const;
   void restore_alignment(int imu, const Quat& align);
+  // What the monitor has learned of this vehicle's IMUs (offsets, b̂_0i, healthy
+  // spreads: voter_learning.cpp), for the daemon's warm restart. save_learning() is false
+  // if it did not fit (it always fits: a test says so); restore_learning() takes what
+  // save_learning() of a voter of the same IMU count wrote, before the first step, and is
+  // false (nothing changed) for bytes that do not read back as such.
+  static constexpr std::size_t kLearningBytes = 6144;
+  bool save_learning(std::span<std::uint8_t, kLearningBytes> out) const;
+  bool restore_learning(std::span<const std::uint8_t, kLearningBytes> in);
   // Transitions not kept since construction (more than kMaxEventsPerStep in one step).
   std::uint64_t events_dropped() const { return events_dropped_; }
 
  private:
+  // Every learned field of save_learning(), in one order, to `ar` (voter_learning.cpp).
+  template <class Self, class Archive>
+  static void visit_learning(Self& v, Archive& ar);
   void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
   void update_accel_residuals(detail::ImuChannel& c,
                               const std::array<double, detail::kPaths>& gain);

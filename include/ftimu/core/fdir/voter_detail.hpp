@@ -42,7 +42,9 @@ struct ResidualPath {
   // vehicle's motion is common to every IMU and leaves it out; each unit's own
   // vibration, lever arm and clock stay in it.
   std::array<HealthySpread, 3> spread{};
-  std::array<Vec3, 3> apart_lag{};
+  // Explicitly zero: Eigen leaves a default-constructed Vec3 uninitialised, and `{}` only
+  // default-constructs the elements.
+  std::array<Vec3, 3> apart_lag{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
 };
 inline constexpr int kPaths = 2;  // fast, slow
 // The velocity witness's healthy spread is learned in this many bins of its age over

@@ -5,10 +5,10 @@
 //
 // What is kept, per IMU: its filter's whole state (attitude_filter_state.hpp: attitude,
 // gyro bias and their covariance, M_E, the spike guard's learning, the tilt check) and
-// the voter's learned alignment of that filter to the blend. Not kept: the automata's
-// states and the monitor's learned offsets and spreads, which a restart learns again in
-// the first tens of seconds while the automata start Normal (a fault isolated before the
-// restart is found again by the same evidence).
+// the voter's learned alignment of that filter to the blend; and the monitor's learning
+// of the vehicle (voter_learning.cpp: offsets, b̂_0i, healthy spreads). Not kept: the
+// automata's states, which start Normal (a fault isolated before the restart is found
+// again by the same evidence), the lever arms and the magnetometers' relative scales.
 //
 // The format is a private contract of one build with itself: a restart runs the same
 // binary, and an upgrade changes the layout, which the header's sizes catch (the state
@@ -27,6 +27,7 @@
 
 #include "ftimu/core/estimation/attitude_filter_state.hpp"
 #include "ftimu/core/fdir/imu_set.hpp"
+#include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu {
 
@@ -42,6 +43,9 @@ struct WarmState {
   std::uint8_t imu_count = 0;
   std::uint8_t mode = 0;  // VoteMode, as its underlying value
   std::array<WarmImuState, kMaxImus> imu{};
+  // The monitor's learning (FaultTolerantVoter::save_learning: offsets, spreads).
+  bool learning_valid = false;
+  std::array<std::uint8_t, FaultTolerantVoter::kLearningBytes> learning{};
 };
 static_assert(std::is_trivially_copyable_v<WarmState>, "written and read as bytes");
 

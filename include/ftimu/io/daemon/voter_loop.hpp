@@ -40,6 +40,7 @@ struct VoterSetup {
   WarmStateSlots* warm = nullptr;
   double warm_period = 0.1;
   std::array<AlignmentSnapshot, kMaxImus> restored_alignment{};
+  LearningSnapshot restored_learning;  // the monitor's learning (voter_learning.cpp)
 };
 
 struct VoterStatus {
@@ -103,6 +104,7 @@ class VoterLoop {
   std::int64_t last_publish_ns_ = 0;
   std::int64_t last_voted_ns_ = 0;
   std::int64_t next_warm_ns_ = 0;     // sample time of the next alignments published
+  LearningSnapshot learning_;         // publish_warm's scratch
   std::uint64_t events_dropped_ = 0;  // voter_.events_dropped() last logged
   bool idle_ = false;
   VoterStatus status_;

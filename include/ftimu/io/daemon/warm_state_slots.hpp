@@ -21,8 +21,15 @@ struct AlignmentSnapshot {
   PlainQuat align;
 };
 
+struct LearningSnapshot {
+  bool valid = false;
+  std::array<std::uint8_t, FaultTolerantVoter::kLearningBytes> bytes{};
+};
+
 class WarmStateSlots {
  public:
+  void publish_learning(const LearningSnapshot& l) { learning_.store(l); }
+  bool learning(LearningSnapshot& out) const;
   void publish_filter(int imu, const AttitudeFilterState& s) { filters_[at(imu)].store(s); }
   void publish_alignment(int imu, const AlignmentSnapshot& a) { aligns_[at(imu)].store(a); }
   // What the threads last published (housekeeping thread); false where a slot is empty
@@ -34,6 +41,7 @@ class WarmStateSlots {
   static std::size_t at(int imu) { return static_cast<std::size_t>(imu); }
   std::array<SeqSlot<AttitudeFilterState>, kMaxImus> filters_{};
   std::array<SeqSlot<AlignmentSnapshot>, kMaxImus> aligns_{};
+  SeqSlot<LearningSnapshot> learning_;
 };
 
 // The file, written whole to `path`.tmp and renamed over `path` (a reader never sees half
