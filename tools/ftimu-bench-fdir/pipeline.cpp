@@ -87,7 +87,12 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
         // (A suspect left out implies two healthy IMUs or more: not "one left".)
         const bool suspicion_only = v.status == OutputStatus::kDegraded && v.faulty.empty() &&
                                     !v.suspected.empty() && !undecided;
-        if (!after && (v.faulty.bits() || (v.status != OutputStatus::kOk && !suspicion_only)))
+        // Nor the first second's `aligning` (filters levelled on the ground until a still
+        // window shows their tilt, tilt_check.hpp): degraded, but no fault declared.
+        const bool aligning_only =
+            v.status == OutputStatus::kDegraded && v.aligning && v.faulty.empty() && !undecided;
+        if (!after && (v.faulty.bits() ||
+                       (v.status != OutputStatus::kOk && !suspicion_only && !aligning_only)))
           mr.early = true;
         for (const AutomatonReport& a : v.automata)
           mr.undecidable = mr.undecidable || a.state == MonitorState::kUndecidable;
