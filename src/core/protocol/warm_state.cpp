@@ -11,12 +11,6 @@ namespace {
 constexpr std::uint8_t kMagic[4] = {'F', 'T', 'W', 'S'};
 constexpr std::uint16_t kFormat = 1;
 
-bool plain_flag(bool b) {
-  unsigned char c = 0;
-  std::memcpy(&c, &b, 1);
-  return c <= 1;
-}
-
 }  // namespace
 
 const char* to_string(WarmStateError e) {
@@ -67,9 +61,9 @@ std::optional<WarmState> decode_warm_state(std::span<const std::uint8_t> in, War
   std::memcpy(&s, p + kWarmStateHeader, sizeof(WarmState));
   if (s.imu_count == 0 || s.imu_count > kMaxImus || s.imu_count != le::get_u16(p + 6))
     return fail(WarmStateError::kInvalid);
-  if (!plain_flag(s.learning_valid)) return fail(WarmStateError::kInvalid);
+  if (!plain_bool(s.learning_valid)) return fail(WarmStateError::kInvalid);
   for (const WarmImuState& m : s.imu) {
-    if (!plain_flag(m.filter_valid) || !plain_flag(m.align_valid))
+    if (!plain_bool(m.filter_valid) || !plain_bool(m.align_valid))
       return fail(WarmStateError::kInvalid);
     if (m.filter_valid && !is_valid(m.filter)) return fail(WarmStateError::kInvalid);
     if (m.align_valid && (!m.align.all_finite() || std::abs(m.align.view().norm() - 1.0) > 1e-6))
