@@ -290,10 +290,11 @@ daemon:
                               # version 1 and the output's condition, heading on the gyros and since
                               # when, since when no valid output, each filter's sensor sources;
                               # docs/PROTOCOL.md section 1.8).
-  sample_rate: 200.0          # Hz, [1, 10000]: nominal IMU rate, set it to the boards' rate:
-                              # pairing's tolerance and wait are in its periods. The voter wakes at
-                              # least twice per period, so a set waiting for a silent IMU is
-                              # released by pairing.max_wait_periods and output stays at full rate.
+  sample_rate: 200.0          # Hz, [1, 10000]: the fastest IMU's rate: each IMU's period starts
+                              # from it and is then learned from its stamps (boards at different
+                              # rates pair, each by its own). The voter wakes at least twice per
+                              # period, so a set waiting for a silent IMU is released by
+                              # pairing.max_wait_periods and output stays at full rate.
   link_timeout: 0.1           # s, [0.001, 10]: an IMU with no good frame for this long is reported
                               # not healthy (datagram, status, readiness); at least
                               # fdir.link.timeout, the voter's own stall fault.

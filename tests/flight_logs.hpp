@@ -12,14 +12,18 @@
 
 namespace ftimu::test {
 
-// imu1.csv … imuN.csv in `dir`: a hover of `duration` s (seed 77) with `faults`.
+// imu1.csv … imuN.csv in `dir`: a hover of `duration` s (seed 77) with `faults`, the
+// units on `clock` (sim ClockParams; the flight steps at `rate`).
 inline std::vector<std::string> write_flight(const TempDir& dir, int imus,
                                              const std::vector<sim::FaultSpec>& faults,
-                                             double duration = 8.0) {
+                                             double duration = 8.0, double rate = 200.0,
+                                             const sim::ClockParams& clock = {}) {
   sim::Scenario s;
   s.seed = 77;
   s.imus = imus;
   s.duration = duration;
+  s.rate = rate;
+  s.clock = clock;
   s.profile.kind = sim::ProfileKind::hover;
   s.faults = faults;
   sim::Flight flight(s);

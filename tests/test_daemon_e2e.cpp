@@ -292,6 +292,42 @@ TEST_CASE("daemon e2e: triplex-ukf matches ftimu-replay and isolates a fault on 
   });
 }
 
+TEST_CASE("daemon e2e: boards at 200 Hz and 250 Hz pair, no link flaps, a gyro bias is isolated",
+          "[daemon_e2e]") {
+  // The issue's case: before, the 200 Hz board was absent from one set in five, its link
+  // automaton flapped every few samples and a 1.74 rad/s gyro bias was never isolated.
+  sim::Scenario s = scenario(4.0, 5);
+  s.rate = 1000.0;  // the flight's steps; the boards sample on their own clocks
+  s.clock.rate = Vec3(200.0, 250.0, 0.0);
+  s.clock.phase = Vec3(0.0, 0.001, 0.0);
+  s.faults.push_back(sim::parse_fault("imu=2,sensor=gyro,axis=x,type=bias,t=2,value=1.74"));
+  DaemonHarness h(VoteMode::kDuplex, ImuProtocol::kNative, s);
+  h.config().daemon.sample_rate = 250.0;  // the fastest board's
+  h.run(1.0);
+  const std::vector<Received> rx = h.received();
+  INFO(timeline(h, rx) << h.daemon().stats_line());
+  REQUIRE(rx.size() > 900);  // about one per set: 250 Hz and the 200 Hz frames between
+  sim::Flight timing(h.scenario());
+  int link_not_normal = 0, early_faulty = 0, declared = 0;
+  for (const Received& r : rx) {
+    const std::int64_t k = h.step_of(r.d);
+    if (k < 0) continue;
+    const double t = ns_to_seconds(timing.time_ns(k));
+    // Until the flight's end: after it both links go silent and time out, as they should.
+    if (t < 3.9) link_not_normal += r.d.link_state != Datagram::AutomatonState::normal;
+    if (t < 2.0 && r.d.faulty_mask != 0) ++early_faulty;
+    if (t > 3.0)
+      declared += r.d.faulty_mask == 0x2 &&
+                  r.d.gyro_state == Datagram::AutomatonState::fault_on_imu_2 &&
+                  r.d.source == Datagram::Source::imu1;
+  }
+  CHECK(link_not_normal == 0);
+  CHECK(early_faulty == 0);
+  CHECK(declared > 200);                     // the last second: every datagram says so
+  CHECK(rx.back().d.imu[0].frames == 801);   // 200 Hz, t = 0 .. 4 s
+  CHECK(rx.back().d.imu[1].frames == 1000);  // 250 Hz from 1 ms
+}
+
 TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate is named",
           "[daemon_e2e]") {
   // A 200 Hz flight played at 2x: the boards stream at 400 Hz under the default
@@ -310,7 +346,8 @@ TEST_CASE("daemon e2e: an IMU streaming at another rate than daemon.sample_rate 
     CHECK(hz > 300.0);
     CHECK(hz < 500.0);
   }
-  CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the IMU's rate") != std::string::npos);
+  CHECK(log.find("daemon.sample_rate is 200 Hz: set it to the fastest IMU's rate") !=
+        std::string::npos);
 }
 
 TEST_CASE("daemon e2e: a stall with the link open is not taken for a wrong stream rate",

@@ -142,6 +142,7 @@ TEST_CASE("duplex: step allocates nothing", "[duplex][alloc]") {
     set.t_ns = h.frame(0).sample.t_ns;
     set.frame[0] = &h.frame(0);
     set.frame[1] = k % 50 == 0 ? nullptr : &h.frame(1);
+    set.missed[1] = k % 50 == 0 ? 1 : 0;
     h.voter().step(set);
     events += h.voter().events().size();
   }

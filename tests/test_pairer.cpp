@@ -134,3 +134,82 @@ TEST_CASE("pairer: push and pop allocate nothing", "[pairer][alloc]") {
   }
   CHECK(ftimu::test::allocation_count() == before);
 }
+
+namespace {
+// Frames of two IMUs at their own rates, pushed in time order and popped as the daemon's
+// voter does (now = the newest stamp): every frame is paired once, with the nearest
+// frame of the other stream when one is within half the shorter period.
+struct MixedRun {
+  int sets = 0, paired = 0, dropped = 0, missed = 0;
+  std::int64_t max_apart = 0, max_wait = 0;
+};
+MixedRun run_mixed(std::int64_t p0, std::int64_t p1, std::int64_t phase1, double seconds,
+                   int lose_every = 0) {
+  FramePairer pairer(2, PairingConfig{}, std::array<double, 2>{p0 * 1e-9, p1 * 1e-9});
+  MixedRun r;
+  AlignedFrames s;
+  std::int64_t t0 = 0, t1 = phase1;
+  int n0 = 0;
+  const auto end = static_cast<std::int64_t>(seconds * 1e9);
+  while (t0 < end || t1 < end) {
+    const bool first = t0 <= t1;
+    const std::int64_t t = first ? t0 : t1;
+    if (first) {
+      ++n0;
+      if (lose_every == 0 || n0 % lose_every != 0) pairer.push(frame_at(0, t));
+      t0 += p0;
+    } else {
+      pairer.push(frame_at(1, t));
+      t1 += p1;
+    }
+    while (pairer.pop(t, s)) {
+      ++r.sets;
+      r.missed += s.missed[0] + s.missed[1];
+      std::int64_t newest = 0;
+      for (const ImuFrame* f : s.frame)
+        if (f) newest = std::max(newest, f->sample.t_ns);
+      r.max_wait = std::max(r.max_wait, t - newest);
+      if (s.frame[0] && s.frame[1]) {
+        ++r.paired;
+        r.max_apart =
+            std::max(r.max_apart, std::abs(s.frame[0]->sample.t_ns - s.frame[1]->sample.t_ns));
+      }
+    }
+  }
+  r.dropped = static_cast<int>(pairer.dropped());
+  return r;
+}
+}  // namespace
+
+TEST_CASE("pairer: IMUs at different rates pair by their own periods", "[pairer]") {
+  SECTION("200 Hz and 250 Hz, 1 ms apart: four frames in five paired, none missed") {
+    const MixedRun r = run_mixed(5 * kMs, 4 * kMs, kMs, 10.0);
+    CHECK(r.dropped == 0);
+    CHECK(r.missed == 0);
+    CHECK(r.max_apart <= 2 * kMs);  // half the shorter period
+    CHECK(r.paired >= 10 * 200 * 4 / 5 - 1);
+    CHECK(r.max_wait <= 2 * kMs);  // a 250 Hz set waits for a 200 Hz frame that joins it
+  }
+  SECTION("200 Hz and 1 kHz: each 200 Hz frame with its nearest, no fast set waits a period") {
+    const MixedRun r = run_mixed(5 * kMs, kMs, kMs / 5, 10.0);
+    CHECK(r.dropped == 0);
+    CHECK(r.missed == 0);
+    CHECK(r.paired >= 10 * 200 - 1);
+    CHECK(r.max_apart <= kMs / 5);
+    CHECK(r.sets >= 10 * 1000 - 1);  // the last one still waits
+    // Only the sets near a 200 Hz frame's expected time wait, until that frame comes
+    // (a set of a silent IMU would wait max_wait_periods, 10 ms).
+    CHECK(r.max_wait < kMs);
+  }
+  SECTION("a lost 200 Hz sample beside a 1 kHz stream is one missed sample") {
+    const MixedRun r = run_mixed(5 * kMs, kMs, kMs / 5, 10.0, 7);  // every 7th lost
+    CHECK(r.missed == 2000 / 7);
+    CHECK(r.dropped == 0);
+  }
+}
+
+TEST_CASE("pairer: at one rate a row one IMU lacks counts one missed sample", "[pairer]") {
+  const MixedRun r = run_mixed(5 * kMs, 5 * kMs, kMs, 10.0, 7);
+  CHECK(r.missed == 2000 / 7);
+  CHECK(r.dropped == 0);
+}

@@ -90,6 +90,30 @@ TEST_CASE("replay: a row one IMU lacks is a missed sample, a stall is a link fau
                 "\"unit\": 1") != std::string::npos);
 }
 
+TEST_CASE("replay: logs at 200 Hz and 250 Hz pair, each judged by its own rate", "[replay_modes]") {
+  // Before, the pairing took the first log's period for both: the 200 Hz IMU's link
+  // automaton flapped on every fifth set and declared it faulty.
+  TempDir dir;
+  sim::ClockParams clock;
+  clock.rate = Vec3(200.0, 250.0, 0.0);
+  clock.phase = Vec3(0.0, 0.001, 0.0);
+  const auto imus =
+      write_flight(dir, 2, {sim::parse_fault("imu=2,sensor=gyro,axis=y,type=bias,t=6,value=1.74")},
+                   8.0, 1000.0, clock);
+  const auto summary = io::run_replay(options(imus, dir, VoteMode::kDuplex));
+  const std::string ev = slurp(dir.file("events.jsonl"));
+  INFO(ev);
+  // None before the logs end (at 8 s the 250 Hz log, which ended 3 ms before, misses the
+  // sample due at 8.001 s: the end of a recording, not a flapping link).
+  const std::size_t link = ev.find("\"link\"");
+  CHECK((link == std::string::npos || ev.rfind("{\"t\": 8.000000", link) != std::string::npos));
+  CHECK(std::count(ev.begin(), ev.end(), '\n') <= 3);
+  REQUIRE(summary.isolations.size() == 1);
+  CHECK(summary.isolations.front().imu == 2);
+  CHECK(ns_to_seconds(summary.isolations.front().t_ns) < 6.3);
+  CHECK(summary.rows_out > 8 * 250);  // a set per 250 Hz frame, and the 200 Hz ones between
+}
+
 TEST_CASE("replay triplex and triplex-ukf: three logs, the far IMU flagged", "[replay_modes]") {
   TempDir dir;
   const auto imus =

@@ -51,9 +51,11 @@ class VoterHarness {
   const VotedAttitude& step() {
     AlignedFrames set;
     set.t_ns = t_;
-    for (int i = 0; i < n_; ++i)
-      set.frame[static_cast<std::size_t>(i)] =
-          present_[static_cast<std::size_t>(i)] ? &frames_[static_cast<std::size_t>(i)] : nullptr;
+    for (int i = 0; i < n_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      set.frame[k] = present_[k] ? &frames_[k] : nullptr;
+      set.missed[k] = present_[k] ? 0 : 1;  // one rate for all: absent is one missed sample
+    }
     const VotedAttitude& v = voter_.step(set);
     for (const MonitorEvent& e : voter_.events()) log_.push_back(e);
     return v;

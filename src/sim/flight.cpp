@@ -1,6 +1,7 @@
 // The flight: truth from the profile and the vehicle, samples from the unit models.
 #include "ftimu/sim/flight.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -48,14 +49,25 @@ void Flight::build() {
   const Scenario& s = scenario_;
   imus_.clear();
   faults_.clear();
+  clocks_.clear();
   imus_.reserve(static_cast<std::size_t>(s.imus));
   faults_.reserve(static_cast<std::size_t>(s.imus));
+  clocks_.reserve(static_cast<std::size_t>(s.imus));
   for (int u = 0; u < s.imus; ++u) {
-    imus_.emplace_back(s.imu, s.vibration, s.rate,
+    const double rate = unit_rate(u);
+    imus_.emplace_back(s.imu, s.vibration, rate,
                        mix_seed(s.seed, kStreamImu + static_cast<std::uint64_t>(u)));
     const ImuModel& m = imus_.back();
-    faults_.emplace_back(s.faults, u, s.seed, s.earth.gravity, s.earth.field, s.rate,
-                         m.accel_sigma(), m.gyro_sigma(), m.mag_sigma());
+    faults_.emplace_back(s.faults, u, s.seed, s.earth.gravity, s.earth.field, rate, m.accel_sigma(),
+                         m.gyro_sigma(), m.mag_sigma());
+    UnitClock c;
+    c.divider = std::max<std::int64_t>(1, std::llround(s.rate / rate));
+    c.first_step = static_cast<std::int64_t>(std::floor(s.clock.phase[u] * s.rate + 1e-9));
+    c.offset_ns = std::llround(s.clock.offset[u] * 1e9);
+    c.jitter_ns = s.clock.jitter[u] * 1e9;
+    c.max_jitter_ns = 0.4e9 / rate;  // stamps stay in order
+    c.rng.seed(mix_seed(s.seed, kStreamClock + static_cast<std::uint64_t>(u)));
+    clocks_.push_back(c);
   }
   has_lever_arm_ = false;
   for (int u = 0; u < s.imus; ++u)
@@ -126,12 +138,24 @@ bool Flight::next(FlightStep& out) {
       out.imu[u].reset();
       continue;
     }
+    UnitClock& clock = clocks_[u];
+    if (k_ < clock.first_step || (k_ - clock.first_step) % clock.divider != 0) {
+      out.imu[u].reset();  // not this unit's sample time
+      continue;
+    }
     ImuSample s;
     SensorTruth at_unit = in;
     const Vec3& r = scenario_.layout.position[u];
     at_unit.specific_force += rate_dot.cross(r) + a.rates.cross(a.rates.cross(r));
     imus_[u].sample(at_unit, vib, s);
     if (faults_[u].apply(s)) {
+      // The stamp the unit's driver gives it: the sample's time, late by the offset,
+      // with jitter (drawn only where there is jitter: same seed, same other draws).
+      double noise = 0.0;
+      if (clock.jitter_ns > 0.0)
+        noise = std::clamp(clock.jitter_ns * clock.rng.normal(), -clock.max_jitter_ns,
+                           clock.max_jitter_ns);
+      s.t_ns = std::max<std::int64_t>(0, s.t_ns + clock.offset_ns + std::llround(noise));
       out.imu[u] = s;
     } else {
       out.imu[u].reset();

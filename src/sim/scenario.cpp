@@ -43,6 +43,18 @@ std::vector<ParamField> layout_fields(LayoutParams& p) {
           {"imu3", p.position[2].data(), 3, -2.0, 2.0, "m"}};
 }
 
+std::vector<ParamField> clock_fields(ClockParams& p) {
+  return {{"rate", p.rate.data(), 3, 0.0, 10000.0, "Hz"},
+          {"phase", p.phase.data(), 3, 0.0, 1.0, "s"},
+          {"offset", p.offset.data(), 3, 0.0, 0.1, "s"},
+          {"jitter", p.jitter.data(), 3, 0.0, 0.01, "s"}};
+}
+
+double unit_rate(const Scenario& s, int unit) {
+  const double r = s.clock.rate[unit];
+  return r > 0.0 ? r : s.rate;
+}
+
 std::vector<ParamField> imu_fields(ImuParams& p) {
   return {{"accel_noise_density", &p.accel_noise_density, 1, 0.0, 1.0, "m/s²/√Hz"},
           {"accel_bias_sigma", &p.accel_bias_sigma, 1, 0.0, 10.0, "m/s²"},
@@ -147,6 +159,18 @@ std::vector<ScenarioIssue> validate(const Scenario& in) {
   check_fields("vibration", vibration_fields(s.vibration), out);
   check_fields("imu", imu_fields(s.imu), out);
   check_fields("layout", layout_fields(s.layout), out);
+  check_fields("clock", clock_fields(s.clock), out);
+  for (int u = 0; u < kMaxImus; ++u) {
+    const double r = s.clock.rate[u];
+    if (!(r > 0.0) || !(s.rate >= 1.0)) continue;
+    const double div = s.rate / r;
+    if (r > s.rate || std::abs(div - std::round(div)) > 1e-9 * div) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%g Hz must divide the scenario's rate %g Hz", r, s.rate);
+      out.push_back({"clock.rate", buf});
+      break;
+    }
+  }
   for (std::size_t i = 0; i < s.faults.size(); ++i) {
     for (const FieldIssue& e : validate_fault(s.faults[i], s.imus)) {
       out.push_back({"faults[" + std::to_string(i) + "]." + e.key, e.message});

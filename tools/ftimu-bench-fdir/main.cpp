@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <numeric>
 #include <string>
 #include <thread>
 #include <vector>
@@ -134,13 +135,53 @@ sim::FaultSpec fault_of(const Row& r, int imu, double t) {
   return f;
 }
 
+// The units' clocks (--rates, --offsets, --jitter; sim ClockParams): by default every
+// unit at 200 Hz, in phase, exact stamps, as the paper's tables.
+struct Clocks {
+  std::array<int, 3> rate{200, 200, 200};  // Hz
+  Vec3 offset = Vec3::Zero();              // s
+  double jitter = 0.0;                     // s rms
+  bool mixed() const { return rate[0] != rate[1] || rate[1] != rate[2]; }
+};
+Clocks g_clocks;
+
 sim::Scenario scenario(sim::ProfileKind kind, std::uint64_t seed) {
   sim::Scenario s;
   s.seed = seed;
   s.imus = 3;
   s.rate = 200.0;
   s.profile.kind = kind;
+  if (g_clocks.mixed() || !g_clocks.offset.isZero() || g_clocks.jitter > 0.0) {
+    // The flight steps at the least common multiple of the rates; each unit samples on
+    // its own (docs/SIMULATOR.md, "Clocks").
+    s.rate = static_cast<double>(
+        std::lcm(std::lcm(g_clocks.rate[0], g_clocks.rate[1]), g_clocks.rate[2]));
+    for (int u = 0; u < 3; ++u) {
+      s.clock.rate[u] = g_clocks.rate[static_cast<std::size_t>(u)];
+      s.clock.jitter[u] = g_clocks.jitter;
+    }
+    s.clock.offset = g_clocks.offset;
+  }
   return sim::resolve(s);
+}
+
+// "A,B,C" (one value repeats for all three units).
+std::array<double, 3> three_numbers(const std::string& text, const char* option) {
+  std::array<double, 3> v{};
+  std::size_t n = 0, pos = 0;
+  while (n < 3 && pos <= text.size()) {
+    const std::size_t end = std::min(text.find(',', pos), text.size());
+    char* stop = nullptr;
+    const std::string item = text.substr(pos, end - pos);
+    v[n++] = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0')
+      throw std::invalid_argument(std::string(option) + ": '" + text + "' is not A,B,C");
+    pos = end + 1;
+  }
+  if (n == 1) v[1] = v[2] = v[0];
+  if (n != 1 && n != 3)
+    throw std::invalid_argument(std::string(option) + ": '" + text + "' needs 1 or 3 values");
+  return v;
 }
 
 // The widened fault-free flights (aggressive and hover profiles): each unit placed at its
@@ -312,7 +353,11 @@ constexpr const char* kUsage =
     "  --data DIR     the real recordings (default: the repository's tests/data, or\n"
     "                 $FTIMU_DATA_DIR when set)\n"
     "  --threads N    worker threads (default 2)\n"
-    "  --config FILE  an ftimu.yaml whose filter, pairing and fdir are used (default built-in)\n";
+    "  --config FILE  an ftimu.yaml whose filter, pairing and fdir are used (default built-in)\n"
+    "  --rates A,B,C  each unit's sample rate, Hz (default 200,200,200): IMUs at different\n"
+    "                 rates; the flight steps at their least common multiple (<= 10 kHz)\n"
+    "  --offsets A,B,C  each unit's stamp offset, s (>= 0; default 0)\n"
+    "  --jitter S     every unit's stamp jitter, s rms (default 0)\n";
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -345,7 +390,19 @@ int run(ftimu::cli::Args& args) {
       threads = static_cast<int>(args.integer(1, 1024));
     else if (args.is("--config"))
       config_path = args.value();
-    else
+    else if (args.is("--rates")) {
+      const auto r = three_numbers(args.value(), "--rates");
+      for (std::size_t u = 0; u < 3; ++u) {
+        if (!(r[u] >= 1.0 && r[u] <= 10000.0) || r[u] != std::round(r[u]))
+          throw std::invalid_argument("--rates: whole Hz in [1, 10000]");
+        g_clocks.rate[u] = static_cast<int>(r[u]);
+      }
+    } else if (args.is("--offsets")) {
+      const auto o = three_numbers(args.value(), "--offsets");
+      g_clocks.offset = Vec3(o[0], o[1], o[2]);
+    } else if (args.is("--jitter")) {
+      g_clocks.jitter = args.number(0.0, 0.01);
+    } else
       args.unknown();
   }
   Config config;

@@ -20,7 +20,9 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
                                          SampleGate(config.filter.ingress)};
   std::array<AttitudeFilter, kMaxImus> filters{
       AttitudeFilter(config.filter), AttitudeFilter(config.filter), AttitudeFilter(config.filter)};
-  FramePairer pairer(n, config.pairing, 1.0 / spec.scenario.rate);
+  std::array<double, kMaxImus> periods{};
+  for (int i = 0; i < n; ++i) periods[static_cast<std::size_t>(i)] = 1.0 / flight.unit_rate(i);
+  FramePairer pairer(n, config.pairing, std::span<const double>(periods.data(), n));
   FaultTolerantVoter duplex(2, kVoteModes[0], config.fdir);
   FaultTolerantVoter triplex(3, kVoteModes[1], config.fdir);
   FaultTolerantVoter tukf(3, kVoteModes[2], config.fdir);
@@ -30,7 +32,8 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
   const char* trace_env = std::getenv("FTIMU_FDIR_TRACE");
   const int trace_mode = trace_env ? std::atoi(trace_env) : -1;
   sim::FlightStep step;
-  std::size_t k = 0;
+  std::array<std::size_t, kModes> ref_at{};  // cursors into the reference flights
+  std::size_t ideal_at = 0;
   if (record)
     for (auto& v : *record) v.reserve(static_cast<std::size_t>(flight.sample_count()) + 1);
   const std::uint8_t duplex_faulty = spec.faulty_mask & 0x3;
@@ -100,19 +103,24 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
         if (after && faulty && mr.t_isolated < 0.0 && (v.faulty.bits() & faulty) == faulty)
           mr.t_isolated = t - spec.t_fault;
         mr.final_source = static_cast<int>(v.source);
-        if (record) (*record)[static_cast<std::size_t>(m)].push_back(v.euler);
-        // The largest Euler-angle displacement so far against a reference run, and its angle.
-        auto displacement = [&](const Reference* against, double& e_max, int& axis) {
-          if (!against || !after || k >= (*against)[static_cast<std::size_t>(m)].size()) return;
-          const Vec3 d = v.euler - (*against)[static_cast<std::size_t>(m)][k];
+        if (record) (*record)[static_cast<std::size_t>(m)].push_back({set.t_ns, v.euler});
+        // The largest Euler-angle displacement so far against a reference run, and its angle,
+        // at the reference's set of the same time (every set, with one clock for all).
+        auto displacement = [&](const Reference* against, std::size_t& at, double& e_max,
+                                int& axis) {
+          if (!against) return;
+          const auto& rows = (*against)[static_cast<std::size_t>(m)];
+          while (at < rows.size() && rows[at].t_ns < set.t_ns) ++at;
+          if (!after || at >= rows.size() || rows[at].t_ns != set.t_ns) return;
+          const Vec3 d = v.euler - rows[at].euler;
           for (int a = 0; a < 3; ++a) {
             const double e = std::abs(wrap_pi(d[a]));
             if (e > e_max) e_max = e, axis = a;
           }
         };
-        displacement(ref, mr.e_max, mr.e_axis);
+        displacement(ref, ref_at[static_cast<std::size_t>(m)], mr.e_max, mr.e_axis);
         int ideal_axis = 0;
-        if (m == 0) displacement(ideal, mr.e_ideal, ideal_axis);
+        if (m == 0) displacement(ideal, ideal_at, mr.e_ideal, ideal_axis);
         if (t > warmup && (after || spec.t_fault > 1e8)) {
           const double e = angle_between(v.q, step.truth.q);
           mr.err_max = std::max(mr.err_max, e);
@@ -130,7 +138,6 @@ RunResult run_flight(const RunSpec& spec, const Config& config, const Reference*
           trace->healthy.push_back(hf ? hf->estimate.euler()[a] : NAN);
         }
       }
-      ++k;
     }
   }
   return r;

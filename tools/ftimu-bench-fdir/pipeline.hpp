@@ -43,8 +43,13 @@ struct RunResult {
   std::array<ModeResult, kModes> mode;
 };
 
-// Per step of a fault-free run: the voted Euler angles of each mode.
-using Reference = std::array<std::vector<ftimu::Vec3>, kModes>;
+// A reference flight's voted attitude per set, by the set's time: units at different
+// rates make sets at times that a faulted run may not share (a set of a withheld IMU).
+struct ReferenceRow {
+  std::int64_t t_ns = 0;
+  ftimu::Vec3 euler = ftimu::Vec3::Zero();
+};
+using Reference = std::array<std::vector<ReferenceRow>, kModes>;
 
 struct Trace {  // for the figures: one angle of the healthy, faulty and voted attitude
   std::vector<double> t, healthy, faulty, voted;

@@ -1,6 +1,6 @@
-// A simulated flight as a live source: one FlightStep per sample period, all
-// units synchronised. Pure: no files, no threads, no clocks; every allocation
-// happens in the constructor.
+// A simulated flight as a live source: one FlightStep per step of the scenario's
+// rate; each unit samples on its own clock (ClockParams: by default every step). Pure: no files, no
+// threads, no clocks; every allocation happens in the constructor.
 //
 //   ftimu::sim::Flight flight(scenario);
 //   ftimu::sim::FlightStep step;
@@ -19,6 +19,7 @@
 #include "ftimu/sim/fault.hpp"
 #include "ftimu/sim/imu_model.hpp"
 #include "ftimu/sim/profile.hpp"
+#include "ftimu/sim/rng.hpp"
 #include "ftimu/sim/scenario.hpp"
 #include "ftimu/sim/vehicle.hpp"
 
@@ -57,6 +58,7 @@ class Flight {
   std::int64_t index() const { return k_; }
   const AttitudeProfile& profile() const { return profile_; }
   const ImuModel& imu_model(int unit) const { return imus_[static_cast<std::size_t>(unit)]; }
+  double unit_rate(int unit) const { return sim::unit_rate(scenario_, unit); }  // Hz
   // Time of sample k, ns (exact for any rate: k·10⁹/rate rounded once).
   std::int64_t time_ns(std::int64_t k) const;
 
@@ -73,6 +75,15 @@ class Flight {
   double rotor_phase_ = 0.0;
   double last_rotor_hz_ = 0.0;
   bool has_lever_arm_ = false;  // some unit off the centre of mass (layout)
+  struct UnitClock {
+    std::int64_t divider = 1;     // flight steps per sample
+    std::int64_t first_step = 0;  // the step of its first sample
+    std::int64_t offset_ns = 0;
+    double jitter_ns = 0.0;  // rms
+    double max_jitter_ns = 0.0;
+    Rng rng;
+  };
+  std::vector<UnitClock> clocks_;
   std::int64_t k_ = 0;
   std::int64_t count_ = 0;
 };

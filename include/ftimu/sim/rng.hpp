@@ -24,6 +24,7 @@ inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
 // Stream ids: one range per kind of model, so that streams never collide.
 inline constexpr std::uint64_t kStreamImu = 0x100;      // + unit index (0-based)
 inline constexpr std::uint64_t kStreamFlight = 0x200;   // wind gusts, attitude jitter
+inline constexpr std::uint64_t kStreamClock = 0x300;    // + unit index: stamp jitter
 inline constexpr std::uint64_t kStreamFault = 0x10000;  // + fault index
 
 class Rng {

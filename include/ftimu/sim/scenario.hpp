@@ -25,10 +25,26 @@ struct LayoutParams {
   std::array<Vec3, kMaxImus> position{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
 };
 
+// Each unit's own clock (issue 18, item 8): real units of one vehicle sample at
+// different rates (a 200 Hz board beside a 250 Hz one, a 1 kHz flight controller beside
+// a 100 Hz USB IMU), not in phase, and their stamps carry a constant offset (one
+// driver's latency against another's) and jitter (USB scheduling). The flight runs at
+// the scenario's rate; a unit samples on every (rate / clock.rate)-th step from its
+// phase on, so clock.rate must divide the scenario's rate. Per unit, Vec3 index = unit.
+// Default: every unit at the scenario's rate, in phase, exact stamps.
+struct ClockParams {
+  Vec3 rate = Vec3::Zero();   // Hz; 0: the scenario's rate
+  Vec3 phase = Vec3::Zero();  // s: the first sample's time (rounded down to a flight step)
+  Vec3 offset =
+      Vec3::Zero();  // s, >= 0: added to every stamp (relative offsets: give the other unit +x)
+  Vec3 jitter = Vec3::Zero();  // s rms of each stamp's noise (kept below 0.4 of the unit's period)
+};
+
 struct Scenario {
   std::uint64_t seed = 1;
-  int imus = 2;            // 2 or 3 (1 allowed for tests of a single filter)
-  double rate = 200.0;     // Hz, all units, synchronised
+  int imus = 2;         // 2 or 3 (1 allowed for tests of a single filter)
+  double rate = 200.0;  // Hz: the flight's steps, and every unit's rate unless `clock` says
+
   double duration = -1.0;  // s; < 0: the profile's nominal duration
   ProfileSpec profile;
   EarthParams earth;
@@ -36,6 +52,7 @@ struct Scenario {
   WindParams wind;
   VibrationParams vibration;
   LayoutParams layout;
+  ClockParams clock;
   ImuParams imu;  // the same part on every unit; the units differ by their draws
   std::vector<FaultSpec> faults;
 };
@@ -66,5 +83,8 @@ std::vector<ParamField> vehicle_fields(VehicleParams& p);
 std::vector<ParamField> vibration_fields(VibrationParams& p);
 std::vector<ParamField> imu_fields(ImuParams& p);
 std::vector<ParamField> layout_fields(LayoutParams& p);
+std::vector<ParamField> clock_fields(ClockParams& p);
+// Unit u's sample rate (clock.rate, or the scenario's), Hz.
+double unit_rate(const Scenario& s, int unit);
 
 }  // namespace ftimu::sim

@@ -50,7 +50,7 @@ ImuSet FaultTolerantVoter::usable_imus() const {
   ImuSet m;
   for (int i = 0; i < imu_count_; ++i) {
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    if (c.present && c.usable) m.insert(i);
+    if (c.current && c.usable) m.insert(i);
   }
   return m;
 }
@@ -84,24 +84,31 @@ bool FaultTolerantVoter::readmittable(int i) const {
   return agrees_with(i, healthy_imus() & usable_imus(), config_.output.readmit_attitude, false);
 }
 
+// Each link is judged against its own rate: the pairer counts the samples an IMU
+// missed by its own period (AlignedFrames::missed), so a 200 Hz IMU beside a 250 Hz
+// one, absent from one set in five, misses nothing. The share of missed samples is a
+// time average over link.window, updated where the IMU has a frame or a miss.
 void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
   const LinkFdirConfig& L = config_.link;
-  const double period =
-      out_state_.last_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - out_state_.last_t_ns)) : 0.0;
-  const double g = period / (L.window + period);
   for (int i = 0; i < imu_count_; ++i) {
     detail::LinkAutomaton& k = links_[static_cast<std::size_t>(i)];
     const bool present = frames.frame[static_cast<std::size_t>(i)] != nullptr;
+    const int missed = frames.missed[static_cast<std::size_t>(i)];
     if (k.last_seen_ns < 0) k.last_seen_ns = t_ns_;  // the timeout runs from the first set
     if (present) k.last_seen_ns = t_ns_;
-    k.missed_avg += g * ((present ? 0.0 : 1.0) - k.missed_avg);
+    if (present || missed > 0) {
+      const double span = k.avg_t_ns >= 0 ? std::max(0.0, ns_to_seconds(t_ns_ - k.avg_t_ns)) : 0.0;
+      const double share = missed / (missed + (present ? 1.0 : 0.0));
+      k.missed_avg += span / (L.window + span) * (share - k.missed_avg);
+      k.avg_t_ns = t_ns_;
+    }
     const bool timed_out = t_ns_ - k.last_seen_ns >= seconds_to_ns(L.timeout);
     const bool lossy = k.missed_avg > L.missed_fraction;
     const MonitorState from = k.state;
     MonitorState to = from;
     switch (from) {
       case MonitorState::kNormal:
-        if (!present) to = MonitorState::kAlert;
+        if (missed > 0) to = MonitorState::kAlert;
         break;
       case MonitorState::kAlert:
         if (timed_out || lossy)
@@ -143,12 +150,24 @@ void FaultTolerantVoter::update_links(const AlignedFrames& frames) {
 // not isolated, of filters that run. A faulty gyro not yet isolated moves every IMU's
 // terms alike, so it parts no pair of accelerometers by more than the lever arm between
 // them times its error.
+// Only from sets that are one instant of every IMU: with IMUs at different rates a set
+// holds the fast IMU's frame alone or every IMU's, and a mean over the present ones
+// stepped between them by half their difference (scale factors at a high rate) every
+// few sets; the ω̇ of that step moved the lever-arm terms (200 Hz beside 1 kHz: 0.6 m/s²
+// accelerometer alerts in the simulator's aggressive flights). A slower IMU between its
+// samples is absent without a missed sample: then the terms hold. At one rate for all
+// an absent IMU has missed one, and the mean of the others serves.
 void FaultTolerantVoter::update_body_rate(const AlignedFrames& frames) {
   const ImuSet isolated = automata_[static_cast<std::size_t>(Sensor::kGyro)].faulty;
   Vec3 sum = Vec3::Zero();
   int n = 0;
   for (int i = 0; i < imu_count_; ++i) {
-    const ImuFrame* f = frames.frame[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    const detail::ImuChannel& c = ch_[k];
+    const ImuFrame* f = frames.frame[k];
+    const bool between = f == nullptr && frames.missed[k] == 0 && c.last_t_ns >= 0 &&
+                         !c.missed_since_frame && c.frame.estimate.initialized;
+    if (between && !isolated.contains(i)) return lever_.hold();
     if (f == nullptr || !f->estimate.initialized || isolated.contains(i)) continue;
     sum += f->sample.gyro;
     ++n;
@@ -246,7 +265,8 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   update_body_rate(frames);
   update_witness_use();
   for (int i = 0; i < imu_count_; ++i)
-    update_channel(i, frames.frame[static_cast<std::size_t>(i)], t_ns_);
+    update_channel(i, frames.frame[static_cast<std::size_t>(i)],
+                   frames.missed[static_cast<std::size_t>(i)], t_ns_);
   if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
   update_links(frames);
   if (mode_ != VoteMode::kSingle) {

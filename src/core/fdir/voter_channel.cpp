@@ -27,9 +27,11 @@ Vec3 residual_of(const detail::ResidualPath& r, Sensor s) {
 
 }  // namespace
 
-void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, std::int64_t t_ns) {
+void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, std::int64_t t_ns) {
   detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
   c.present = f != nullptr;
+  c.missed_since_frame = !c.present && (c.missed_since_frame || missed > 0 || c.last_t_ns < 0);
+  c.current = c.present || !c.missed_since_frame;
   c.filter_reset_now = false;
   if (!f) {
     c.usable = c.usable && (t_ns - c.last_t_ns) < seconds_to_ns(config_.link.timeout);
@@ -169,47 +171,67 @@ void FaultTolerantVoter::update_biases() {
 // IMU i, which that automaton keeps comparing, so its offset must stay on the same
 // footing as the others' (otherwise an accelerometer fault on one IMU would shift
 // the gyro offsets of the others against its own).
+//
+// Each learning step weighs the time since the IMU's previous one (learned_t_ns): the
+// magnetometers (100 Hz beside 200 Hz frames) and IMUs at different rates are compared
+// only in some sets, and a gain of one frame period per update learned their offsets 2×
+// (the magnetometers) to 5× (a 250 Hz IMU's magnetometer beside 200 Hz ones) slower than
+// offset_time_constant: the motors' fields at take-off then raised the magnetometer
+// automaton (the simulator's aggressive flights at 200 + 250 Hz). After a break in the
+// learning (an Alert, the IMU out of the comparison) the step is one frame period.
 void FaultTolerantVoter::update_offsets() {
   const ImuSet base = usable_imus() & link_healthy_imus();
   for (int z = 0; z < 3; ++z) {
-    const Sensor s = static_cast<Sensor>(z);
-    const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(z)];
-    if (a.state != MonitorState::kNormal) continue;
-    const ImuSet m = base - a.faulty;
-    int n = 0;
-    Vec3 mean = Vec3::Zero();
-    bool complete = true;
-    for (int i = 0; i < imu_count_; ++i) {
-      if (!m.contains(i)) continue;
-      const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      Vec3 reading;
-      // The magnetometer's offsets learn only from sets where every one is new.
-      if (has_new_sample(s, i) && detail::comparable_reading(c, s, reading))
-        mean += reading;
-      else
-        complete = false;
-      ++n;
-    }
-    if (n < 2 || !complete) continue;
-    mean /= n;
-    for (int i = 0; i < imu_count_; ++i) {
-      if (!m.contains(i)) continue;
-      detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-      const double g = std::min(
-          1.0, c.dt / std::min(config_.offset_time_constant, std::max(c.offset_age + c.dt, c.dt)));
-      Vec3 reading = Vec3::Zero();
-      detail::comparable_reading(c, s, reading);  // every one has it: `complete` above
-      detail::SensorTrack& k = c.track(s);
-      // The magnetometer may start later than the offsets' learning: its operating
-      // point starts at its first reading, not at zero.
-      if (s == Sensor::kMag && k.op.isZero()) k.op = reading;
-      k.offset += g * ((reading - mean) - k.offset);
-      k.op += g * (reading - k.op);
-    }
+    learn_offsets(static_cast<Sensor>(z), base);
   }
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    if (base.contains(i) && c.present) c.offset_age += c.dt;
+  }
+}
+
+void FaultTolerantVoter::learn_offsets(Sensor s, ImuSet base) {
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  const ImuSet m = a.state == MonitorState::kNormal ? base - a.faulty : ImuSet{};
+  // A break: the automaton left Normal, or the IMU left the compared set. A set whose
+  // readings are not all new (a slower sensor between its samples) is none.
   for (int i = 0; i < imu_count_; ++i)
-    if (base.contains(i))
-      ch_[static_cast<std::size_t>(i)].offset_age += ch_[static_cast<std::size_t>(i)].dt;
+    if (!m.contains(i)) ch_[static_cast<std::size_t>(i)].track(s).learned_t_ns = -1;
+  int n = 0;
+  Vec3 mean = Vec3::Zero();
+  bool complete = true;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!m.contains(i)) continue;
+    const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    Vec3 reading;
+    // The magnetometer's offsets learn only from sets where every one is new.
+    if (has_new_sample(s, i) && detail::comparable_reading(c, s, reading))
+      mean += reading;
+    else
+      complete = false;
+    ++n;
+  }
+  if (n < 2 || !complete) return;
+  mean /= n;
+  for (int i = 0; i < imu_count_; ++i) {
+    if (!m.contains(i)) continue;
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    detail::SensorTrack& k = c.track(s);
+    const double dt =
+        k.learned_t_ns >= 0
+            ? std::clamp(ns_to_seconds(c.frame.sample.t_ns - k.learned_t_ns), 0.0, 1.0)
+            : c.dt;
+    k.learned_t_ns = c.frame.sample.t_ns;
+    const double g =
+        std::min(1.0, dt / std::min(config_.offset_time_constant, std::max(c.offset_age + dt, dt)));
+    Vec3 reading = Vec3::Zero();
+    detail::comparable_reading(c, s, reading);  // every one has it: `complete` above
+    // The magnetometer may start later than the offsets' learning: its operating
+    // point starts at its first reading, not at zero.
+    if (s == Sensor::kMag && k.op.isZero()) k.op = reading;
+    k.offset += g * ((reading - mean) - k.offset);
+    k.op += g * (reading - k.op);
+  }
 }
 
 // When a vehicle that stood still starts to move, its motors have started: their
@@ -248,8 +270,11 @@ double FaultTolerantVoter::departure(Sensor s, int i) const {
   return 0.0;
 }
 
+// In this set: a held frame of a slower stream (ImuChannel::current) is compared, but
+// brings nothing new to learn from or to recompute a disagreement with.
 bool FaultTolerantVoter::has_new_sample(Sensor s, int i) const {
-  return s != Sensor::kMag || ch_[static_cast<std::size_t>(i)].frame.sample.mag_valid;
+  const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+  return c.present && (s != Sensor::kMag || c.frame.sample.mag_valid);
 }
 
 double FaultTolerantVoter::relative_threshold(Sensor s) const {
@@ -309,7 +334,7 @@ void FaultTolerantVoter::learn_residual_spreads(Sensor s, ImuSet imus) {
   for (int i = 0; i < imu_count_; ++i) {
     if (!imus.contains(i)) continue;
     const detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    fresh = fresh && c.res_valid;
+    fresh = fresh && c.present && c.res_valid;
     if (s != Sensor::kAccel)
       fresh = fresh && c.frame.sample.mag_valid && c.mag_res_valid && c.gyro_pred_valid;
   }

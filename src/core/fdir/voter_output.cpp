@@ -48,6 +48,9 @@ void FaultTolerantVoter::learn_alignment() {
   const ImuSet u = usable_imus();
   const ImuSet h = healthy_imus() & u;
   if (h.size() < 2 || h != u) return;
+  // Only from sets where every one has a new frame: attitudes of one instant.
+  for (int i = 0; i < imu_count_; ++i)
+    if (h.contains(i) && !ch_[static_cast<std::size_t>(i)].present) return;
   for (const auto& a : automata_)
     if (a.state != MonitorState::kNormal) return;
   // Nor while a filter waits to rejoin (voter_rejoin.cpp): its error would be learned as

@@ -389,11 +389,18 @@ void Daemon::check_stream_rates(std::int64_t now) {
                         frames > rate_frames_[i];
     if (judged) {
       const double hz = static_cast<double>(frames - rate_frames_[i]) / seconds;
+      // Each IMU is paired and its link judged by its own rate (stream_period.hpp), so a
+      // slower board is only named; a faster one outpaces the voter's wake-ups.
       const bool off = hz < 0.8 * nominal || hz > 1.25 * nominal;
-      if (off && !rate_off_[i])
+      if (off && !rate_off_[i] && hz > nominal)
         logger_->warn(
-            "imu {} streams at {:.0f} Hz, daemon.sample_rate is {:.0f} Hz: set it to the IMU's "
-            "rate (pairing and the voter's timing are in its periods)",
+            "imu {} streams at {:.0f} Hz, daemon.sample_rate is {:.0f} Hz: set it to the fastest "
+            "IMU's rate (the voter wakes twice per its period)",
+            i + 1, hz, nominal);
+      else if (off && !rate_off_[i])
+        logger_->info(
+            "imu {} streams at {:.0f} Hz, below daemon.sample_rate ({:.0f} Hz): paired at its "
+            "own rate",
             i + 1, hz, nominal);
       else if (!off && rate_off_[i])
         logger_->info("imu {} streams at {:.0f} Hz again, as daemon.sample_rate", i + 1, hz);

@@ -168,9 +168,14 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
   ImuFilterSet filters(n, o.config.filter, o.config.fdir.reconfiguration);
-  // The pairing tolerance is in sample periods: the logs' own (docs/CONVENTIONS.md).
-  const double period = median_sample_period(o.imu_paths.front());
-  FramePairer pairer(n, o.config.pairing, period > 0.0 ? period : 1.0);  // < 2 rows: none to pair
+  // The pairing tolerance is in sample periods: each log's own (docs/CONVENTIONS.md), so
+  // logs at different rates pair; the pairer then follows each stream's own stamps.
+  std::array<double, kMaxImus> periods{};
+  for (int i = 0; i < n; ++i) {
+    const double period = median_sample_period(o.imu_paths[static_cast<std::size_t>(i)]);
+    periods[static_cast<std::size_t>(i)] = period > 0.0 ? period : 1.0;  // < 2 rows: none to pair
+  }
+  FramePairer pairer(n, o.config.pairing, std::span<const double>(periods.data(), n));
   FaultTolerantVoter voter(n, o.mode, o.config.fdir);
   ReplaySummary summary;
   StatusTimeline timeline(summary);

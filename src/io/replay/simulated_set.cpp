@@ -9,7 +9,9 @@ SimulatedOutcome run_simulated_set(const sim::Scenario& scenario, const Config& 
   sim::Flight flight(scenario);
   const int n = flight.imu_count();
   ImuFilterSet filters(n, config.filter, config.fdir.reconfiguration);
-  FramePairer pairer(n, config.pairing, 1.0 / flight.scenario().rate);
+  std::array<double, kMaxImus> periods{};
+  for (int i = 0; i < n; ++i) periods[static_cast<std::size_t>(i)] = 1.0 / flight.unit_rate(i);
+  FramePairer pairer(n, config.pairing, std::span<const double>(periods.data(), n));
   FaultTolerantVoter voter(n, run.mode, config.fdir);
   sim::FlightStep step;
   while (flight.next(step)) {

@@ -66,6 +66,8 @@ class Reader {
         read_fields(v, key, sim::imu_fields(s_.imu));
       } else if (key == "layout") {
         read_fields(v, key, sim::layout_fields(s_.layout));
+      } else if (key == "clock") {
+        read_fields(v, key, sim::clock_fields(s_.clock));
       } else if (key == "wind") {
         read_wind(v);
       } else if (key == "faults") {
@@ -73,7 +75,7 @@ class Reader {
       } else {
         unknown(kv.first, "",
                 "seed, imus, rate, duration, profile, earth, vehicle, wind, "
-                "vibration, imu, layout, faults");
+                "vibration, imu, layout, clock, faults");
       }
     }
   }
@@ -473,6 +475,7 @@ std::string sim_scenario_to_yaml(const sim::Scenario& in) {
   write_fields(o, "vibration", sim::vibration_fields(s.vibration));
   write_fields(o, "imu", sim::imu_fields(s.imu));
   write_fields(o, "layout", sim::layout_fields(s.layout));
+  write_fields(o, "clock", sim::clock_fields(s.clock));
   if (s.faults.empty()) {
     o << "faults: []\n";
   } else {

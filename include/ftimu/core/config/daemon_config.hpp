@@ -142,9 +142,11 @@ constexpr std::span<const SettingChoice<ImuProtocol>> setting_choices(ImuProtoco
     "UDP destinations of the output datagram (docs/PROTOCOL.md, one per voted sample).",           \
     {DaemonEndpointConfig{}})                                                                      \
   X(double, sample_rate, "Hz", in_closed(1.0, 10000.0), kRestart,                                  \
-    "nominal IMU rate, set it to the boards' rate: pairing's tolerance and wait are in its "       \
-    "periods. The voter wakes at least twice per period, so a set waiting for a silent IMU "       \
-    "is released by pairing.max_wait_periods and output stays at full rate", 200.0)                \
+    "the fastest IMU's rate: each IMU's period starts from it and is then learned from its "       \
+    "stamps (boards at different rates pair, each by its own). The voter wakes at least twice "    \
+    "per period, so a set waiting for a silent IMU is released by pairing.max_wait_periods and "   \
+    "output stays at full rate",                                                                   \
+    200.0)                                                                                         \
   X(double, link_timeout, "s", in_closed(0.001, 10.0), kRestart,                                   \
     "an IMU with no good frame for this long is reported not healthy (datagram, status, "          \
     "readiness); at least fdir.link.timeout, the voter's own stall fault", 0.1)                    \

@@ -45,6 +45,10 @@ class LeverArmEstimator {
   // The body rate of this set: `rate` the mean of the trusted gyros (rad/s), at
   // `t_ns`. Without a trusted gyro (`valid` false) the motion terms hold.
   void update_rate(const Vec3& rate, bool valid, std::int64_t t_ns, const LeverArmConfig& cfg);
+  // A set that is not one instant of every IMU (a slower IMU between its samples): the
+  // motion terms hold, nothing is learned, and the next update spans the time since the
+  // last one.
+  void hold() { dt_ = 0.0; }
 
   // IMU i's accelerometer moved to the common point (m/s²).
   Vec3 compensate(int i, const Vec3& accel) const;

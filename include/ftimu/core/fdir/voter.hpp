@@ -37,6 +37,7 @@
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/lever_arm.hpp"
 #include "ftimu/core/fdir/mag_scale.hpp"
+#include "ftimu/core/fdir/stream_period.hpp"
 #include "ftimu/core/fdir/vote_mode.hpp"
 #include "ftimu/core/fdir/voter_detail.hpp"
 
@@ -48,24 +49,43 @@ namespace ftimu {
 struct AlignedFrames {
   std::int64_t t_ns = 0;
   std::array<const ImuFrame*, kMaxImus> frame{};
+  // Samples IMU i missed since its previous set, by its own period: the link
+  // automaton's input. At one rate for all, 1 where frame[i] is null and 0 where it is
+  // not; a slower IMU is absent from the sets of a faster one without missing any.
+  std::array<std::uint8_t, kMaxImus> missed{};
 };
 
 // Pairs the IMUs' frames by time: frames closer than half a sample period belong
-// to one set (the IMUs' clocks jitter and drift against each other over USB). A
-// set is emitted as soon as every IMU has contributed, or at the latest when
-// `now_ns` is past its time by the configured wait, so a silent IMU never stalls
-// the output. Fixed capacity, no allocation after construction.
+// to one set (the IMUs' clocks jitter and drift against each other over USB). IMUs
+// at different rates (200 and 250 Hz, 200 Hz and 1 kHz) are paired each by its own
+// period, learned from its stamps (stream_period.hpp): two frames join when they are
+// within half the shorter of their periods, so a frame joins the one nearest it of a
+// faster stream, and a set waits only for the IMUs whose next frame is due within its
+// window (a 1 kHz frame does not wait 4 ms for the 200 Hz one). A set is emitted as
+// soon as every IMU due has contributed, or at the latest when `now_ns` is past its
+// time by the configured wait, so a silent IMU never stalls the output. Fixed
+// capacity, no allocation after construction.
 class FramePairer {
  public:
-  // `sample_period_s`: the IMUs' nominal sample period, the unit of `config`.
+  // `sample_period_s`: the IMUs' nominal sample period, the unit of `config` until each
+  // IMU's own period is learned; `periods_s`: one per IMU.
   FramePairer(int imu_count, const PairingConfig& config, double sample_period_s);
+  FramePairer(int imu_count, const PairingConfig& config, std::span<const double> periods_s);
   void set_config(const PairingConfig& config);
   // False (and counted) when the frame is too old to pair or the buffer is full.
   bool push(const ImuFrame& frame);
   bool pop(std::int64_t now_ns, AlignedFrames& out);
   std::uint64_t dropped() const;
+  // IMU i's sample period as learned from its stamps (the nominal one until then), ns.
+  std::int64_t period_ns(int imu) const;
 
   static constexpr int kCapacity = 32;  // frames per IMU (160 ms at 200 Hz)
+  // A frame's stamp comes at most this share of its period before its expected time
+  // (stamps are the boards' sample times, read_stamps.hpp: they jitter little). Within
+  // it a set waits for a slower IMU's frame that may join it; a larger share makes the
+  // sets of a faster IMU wait for frames that then do not join (0.25: 3 ms at 200 Hz
+  // beside 250 Hz).
+  static constexpr double kEarlyShare = 0.1;
 
  private:
   struct Ring {
@@ -73,16 +93,28 @@ class FramePairer {
     int head = 0;
     int size = 0;
   };
+  // The window within which frames of IMUs i and j join one set.
+  std::int64_t tolerance_ns(int i, int j) const;
+  // Whether IMU i, with no frame waiting, may still send one within the window of the
+  // set that IMU `anchor` opens at t0.
+  bool due(int i, int anchor, std::int64_t t0) const;
+  // IMU i's expected stamps that passed without a frame, up to this set (`head`: its
+  // next waiting frame, INT64_MIN for none); advances its expected stamp.
+  std::uint8_t count_missed(int i, int anchor, std::int64_t t0, std::int64_t head);
+
   int imu_count_;
   PairingConfig config_;
-  double period_s_;
-  std::int64_t tol_ns_ = 0;
-  std::int64_t wait_ns_ = 0;
+  std::array<std::int64_t, kMaxImus> nominal_ns_{};
+  std::array<detail::StreamPeriod, kMaxImus> clock_{};
   std::array<Ring, kMaxImus> rings_{};
   std::array<ImuFrame, kMaxImus> current_{};  // the frames of the last popped set
   std::int64_t last_emitted_ns_ = INT64_MIN;
+  int last_anchor_ = 0;             // the IMU that opened the last set
   std::uint32_t last_members_ = 0;  // bit i: IMU i had a frame in the last set
   std::array<std::int64_t, kMaxImus> newest_ns_{INT64_MIN, INT64_MIN, INT64_MIN};
+  // The stamp each IMU's next frame is expected at (its last paired frame plus its
+  // period, advanced by a period per missed sample); INT64_MIN before its first set.
+  std::array<std::int64_t, kMaxImus> expected_ns_{INT64_MIN, INT64_MIN, INT64_MIN};
   std::uint64_t dropped_ = 0;
 };
 
@@ -132,7 +164,7 @@ class FaultTolerantVoter {
   // Every learned field of save_learning(), in one order, to `ar` (voter_learning.cpp).
   template <class Self, class Archive>
   static void visit_learning(Self& v, Archive& ar);
-  void update_channel(int i, const ImuFrame* f, std::int64_t t_ns);
+  void update_channel(int i, const ImuFrame* f, int missed, std::int64_t t_ns);
   void update_accel_residuals(detail::ImuChannel& c,
                               const std::array<double, detail::kPaths>& gain);
   void update_mag_residuals(detail::ImuChannel& c, const std::array<double, detail::kPaths>& gain);
@@ -142,6 +174,7 @@ class FaultTolerantVoter {
   void learn_mag_scales();
   bool pairs_agree(Sensor s, ImuSet imus) const;  // every pair within δ_Z2
   void update_offsets();
+  void learn_offsets(Sensor s, ImuSet base);
   void restart_offsets_on_motion();
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)

@@ -61,6 +61,10 @@ struct SensorTrack {
   // The reading at which that offset was learned (same low-pass): the part-tolerance
   // term of eqs. 24-29 grows with the departure from it.
   Vec3 op = Vec3::Zero();
+  // This IMU's stamp of the sample the offset last learned from, while learning goes on
+  // without a break (-1 after one): a sensor compared only in some sets (the 100 Hz
+  // magnetometers, IMUs at different rates) learns by the time between its updates.
+  std::int64_t learned_t_ns = -1;
   StuckDetector stuck_detector;
   bool stuck = false;  // frozen or zero (direct evidence)
 };
@@ -68,8 +72,13 @@ struct SensorTrack {
 // What the voter derives from one IMU's frames over time.
 struct ImuChannel {
   bool present = false;  // this IMU has a frame in the current set
-  bool usable = false;   // filter initialised, frame present
-  ImuFrame frame;        // the latest frame (copy: the pairer's buffer moves on)
+  // Present, or absent without a missed sample since its last frame (a slower stream
+  // between two of its samples, AlignedFrames::missed): its latest frame is current and
+  // is compared, held. At one rate for all, current is present.
+  bool current = false;
+  bool missed_since_frame = false;
+  bool usable = false;  // filter initialised, frame current
+  ImuFrame frame;       // the latest frame (copy: the pairer's buffer moves on)
   // Its accelerometer moved to the IMUs' common point (lever_arm.hpp): what the
   // accelerometer automaton compares.
   Vec3 accel = Vec3::Zero();
@@ -186,7 +195,8 @@ struct SensorAutomaton : AutomatonMemory {
 struct LinkAutomaton {
   MonitorState state = MonitorState::kNormal;
   std::int64_t last_seen_ns = -1;
-  double missed_avg = 0.0;
+  double missed_avg = 0.0;     // share of this IMU's own samples missed (AlignedFrames::missed)
+  std::int64_t avg_t_ns = -1;  // set time of the average's last update
   Persistence recover;
 };
 
