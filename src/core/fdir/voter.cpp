@@ -165,8 +165,7 @@ void FaultTolerantVoter::update_body_rate(const AlignedFrames& frames) {
     const auto k = static_cast<std::size_t>(i);
     const detail::ImuChannel& c = ch_[k];
     const ImuFrame* f = frames.frame[k];
-    const bool between = f == nullptr && frames.missed[k] == 0 && c.last_t_ns >= 0 &&
-                         !c.missed_since_frame && c.frame.estimate.initialized;
+    const bool between = detail::held(c, f, frames.missed[k]) && c.frame.estimate.initialized;
     if (between && !isolated.contains(i)) return lever_.hold();
     if (f == nullptr || !f->estimate.initialized || isolated.contains(i)) continue;
     sum += f->sample.gyro;

@@ -30,8 +30,7 @@ Vec3 residual_of(const detail::ResidualPath& r, Sensor s) {
 void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, std::int64_t t_ns) {
   detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
   c.present = f != nullptr;
-  c.missed_since_frame = !c.present && (c.missed_since_frame || missed > 0 || c.last_t_ns < 0);
-  c.current = c.present || !c.missed_since_frame;
+  c.current = c.present || detail::held(c, f, missed);
   c.filter_reset_now = false;
   if (!f) {
     c.usable = c.usable && (t_ns - c.last_t_ns) < seconds_to_ns(config_.link.timeout);

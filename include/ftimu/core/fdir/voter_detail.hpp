@@ -76,7 +76,6 @@ struct ImuChannel {
   // between two of its samples, AlignedFrames::missed): its latest frame is current and
   // is compared, held. At one rate for all, current is present.
   bool current = false;
-  bool missed_since_frame = false;
   bool usable = false;  // filter initialised, frame current
   ImuFrame frame;       // the latest frame (copy: the pairer's buffer moves on)
   // Its accelerometer moved to the IMUs' common point (lever_arm.hpp): what the
@@ -159,6 +158,13 @@ inline bool comparable_reading(const ImuChannel& c, Sensor s, Vec3& z) {
   if (s != Sensor::kMag || !(c.field_norm > 0.0)) return false;
   z = c.mag;
   return true;
+}
+
+// IMU c, with frame `f` (null: absent) and `missed` samples in this set, is held: absent
+// without a missed sample since its last frame (a slower stream between its samples).
+// Read before update_channel, `c.current` is the previous set's.
+inline bool held(const ImuChannel& c, const ImuFrame* f, int missed) {
+  return f == nullptr && missed == 0 && c.last_t_ns >= 0 && c.current;
 }
 
 // One pair of IMUs as one automaton compares them (eqs. 24-29): the difference of
