@@ -215,6 +215,13 @@ fdir:
                               # the angular acceleration.
     max_offset: 0.5           # m, > 0: prior sigma and bound of a learned position (an IMU farther
                               # from the others than this is not on one rigid body).
+  # Each IMU's clock lag, learned in flight and removed (docs/FDIR.md).
+  clock_lag:
+    time_constant: 30.0       # s, >= 0: memory of each IMU's learned clock lag relative to the
+                              # others'; each IMU is compared at its own sample nearest one common
+                              # instant (0: at their latest samples).
+    max_lag: 0.02             # s, [0.001, 0.025]: prior sigma and bound of a learned lag (stamps
+                              # farther apart are not one vehicle's instant).
   # Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).
   mag_scale:
     time_constant: 60.0       # s, >= 0: memory of each magnetometer's learned scale relative to the

@@ -21,6 +21,7 @@ struct Clocks {
 
 struct Outcome {
   int link_events = 0;            // transitions of the link automata
+  std::array<double, 2> lag{};    // s, each unit's learned clock lag at the end
   int alerts = 0;                 // Normal → Alert of A, G, M
   std::uint8_t first_faulty = 0;  // faulty mask at the first declaration
   double t_declared = -1.0;
@@ -36,8 +37,19 @@ struct Airframe {
   std::array<Vec3, 2> position{Vec3::Zero(), Vec3::Zero()};
 };
 
+// The aggressive profile with ftimu-bench-fdir's layout of its fault-free flight `seed`
+// (tools/ftimu-bench-fdir: each unit within ±0.12 m per axis).
+Airframe benchmark_airframe(std::uint64_t seed) {
+  Airframe frame{sim::ProfileKind::aggressive, {}};
+  sim::Rng rng(sim::mix_seed(seed, 0x300));
+  for (Vec3& r : frame.position)
+    for (int a = 0; a < 3; ++a) r[a] = rng.uniform(-0.12, 0.12);
+  return frame;
+}
+
 Outcome fly(std::uint64_t seed, const Clocks& c, const std::string& fault = "",
-            double duration = 30.0, double settle = 8.0, const Airframe& frame = {}) {
+            double duration = 30.0, double settle = 8.0, const Airframe& frame = {},
+            const Config& config = {}) {
   sim::Scenario s;
   s.seed = seed;
   s.imus = 2;
@@ -56,6 +68,7 @@ Outcome fly(std::uint64_t seed, const Clocks& c, const std::string& fault = "",
   run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter& voter,
                     const sim::TruthState& truth) {
     ++o.sets;
+    o.lag = {voter.clock_lag(0), voter.clock_lag(1)};
     for (const MonitorEvent& e : voter.events()) {
       if (e.sensor == Sensor::kLink) ++o.link_events;
       if (e.sensor != Sensor::kLink && e.to == MonitorState::kAlert) ++o.alerts;
@@ -68,7 +81,7 @@ Outcome fly(std::uint64_t seed, const Clocks& c, const std::string& fault = "",
     if (ns_to_seconds(truth.t_ns) >= settle && v.status != OutputStatus::kNoValidOutput)
       o.max_error = std::max(o.max_error, angle_between(v.q, truth.q));
   };
-  io::run_simulated_set(s, Config{}, run);
+  io::run_simulated_set(s, config, run);
   return o;
 }
 
@@ -123,16 +136,36 @@ TEST_CASE("mixed rates: a 1 kHz unit beside a 200 Hz one in aggressive flight ra
   // held between the instants of both).
   for (std::uint64_t seed : {101000u, 101004u, 101025u}) {
     INFO("seed " << seed);
-    // The benchmark's layout of these seeds (tools/ftimu-bench-fdir: ±0.12 m per axis).
-    Airframe frame{sim::ProfileKind::aggressive, {}};
-    sim::Rng rng(sim::mix_seed(seed, 0x300));
-    for (Vec3& r : frame.position)
-      for (int a = 0; a < 3; ++a) r[a] = rng.uniform(-0.12, 0.12);
+    const Airframe frame = benchmark_airframe(seed);
     const Outcome o = fly(seed, k200and1000, "", -1.0, 8.0, frame);
     report("200 Hz + 1 kHz, aggressive", o);
     CHECK(o.link_events == 0);
     CHECK(o.alerts == 0);
     CHECK(o.first_faulty == 0);
+  }
+}
+
+TEST_CASE("mixed rates: a unit stamped 10 ms late in aggressive flight raises nothing",
+          "[mixed_rates]") {
+  // The airframe's vibration is common to boards mounted together; read 10 ms apart the
+  // two units differed by what 10 ms of it makes, and its aliases near 0 Hz alerted the
+  // accelerometer automaton and isolated a healthy unit (ftimu-bench-fdir --offsets
+  // 0,0.01,0: 21 false alarms in 900 fault-free flight·modes; these two seeds are two of
+  // them). The lag is learned from the gyros and each unit compared at its own sample of
+  // the common instant (clock_lag.hpp, reading_history.hpp).
+  Config without;
+  without.fdir.clock_lag.time_constant = 0.0;
+  for (std::uint64_t seed : {101025u, 101040u}) {
+    INFO("seed " << seed);
+    const Airframe frame = benchmark_airframe(seed);
+    const Outcome o = fly(seed, k200plus10ms, "", -1.0, 8.0, frame);
+    report("200 Hz, +10 ms, aggressive", o);
+    CHECK(o.alerts == 0);
+    CHECK(o.first_faulty == 0);
+    CHECK(o.lag[1] - o.lag[0] == Approx(0.010).margin(0.001));
+    const Outcome before = fly(seed, k200plus10ms, "", -1.0, 8.0, frame, without);
+    report("the same, lag not removed", before);
+    CHECK(before.alerts > 0);
   }
 }
 

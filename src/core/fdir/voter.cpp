@@ -202,6 +202,25 @@ void FaultTolerantVoter::learn_lever_arms() {
   lever_.learn(accel, m, config_.lever_arm);
 }
 
+// The lags are learned from the gyros the gyro automaton compares, while it is Normal and
+// its disagreement is within δ_G2 (as the lever arms are from the accelerometers): a
+// gyro fault growing towards the alert threshold is not learned as a clock. The
+// automaton's own disagreement of this step, not pairs_agree again: that cost 0.1 µs a
+// set. From the sets that are one instant of every IMU only, those the lever arm's
+// motion terms follow (its dt is 0 between them).
+void FaultTolerantVoter::learn_clock_lags() {
+  if (!(config_.clock_lag.time_constant > 0.0)) return lag_.reset();
+  const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(Sensor::kGyro)];
+  const ImuSet m = (usable_imus() & link_healthy_imus()) - a.faulty;
+  for (int i = 0; i < imu_count_; ++i)
+    if (!m.contains(i) || ch_[static_cast<std::size_t>(i)].filter_reset_now) lag_.forget(i);
+  if (a.state != MonitorState::kNormal || a.disagreement > config_.gyro.clear_threshold) return;
+  std::array<Vec3, kMaxImus> gyro{};
+  for (int i = 0; i < imu_count_; ++i)
+    gyro[static_cast<std::size_t>(i)] = ch_[static_cast<std::size_t>(i)].frame.sample.gyro;
+  lag_.learn(gyro, m, lever_.dt(), config_.clock_lag);
+}
+
 // The magnetometers' relative scales are learned while the magnetometer automaton is
 // Normal and every pair agrees within δ_M2, from the IMUs with a new sample. The offset
 // and operating point of each magnetometer move by the change of its compared reading,
@@ -230,15 +249,24 @@ void FaultTolerantVoter::learn_mag_scales() {
     raw[static_cast<std::size_t>(i)] = c.frame.sample.mag / c.field_norm;
     norm[static_cast<std::size_t>(i)] = c.field_norm;
   }
+  std::array<double, kMaxImus> before{};
+  for (int i = 0; i < imu_count_; ++i) before[static_cast<std::size_t>(i)] = mag_scale_.gain(i);
   mag_scale_.learn(raw, norm, m, dt, config_.mag_scale);
   for (int i = 0; i < imu_count_; ++i) {
     if (!m.contains(i)) continue;
     detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
-    const Vec3 now = raw[static_cast<std::size_t>(i)] / mag_scale_.gain(i);
+    c.mag = raw[static_cast<std::size_t>(i)] / mag_scale_.gain(i);
+    Vec3& z = c.compared[static_cast<std::size_t>(Sensor::kMag)];
+    const Vec3 was = z;
+    if (c.lag_frames > 0) {
+      c.history.scale_mag(before[static_cast<std::size_t>(i)] / mag_scale_.gain(i));
+      c.history.at(Sensor::kMag, c.lag_frames, z);
+    } else {
+      z = c.mag;
+    }
     detail::SensorTrack& k = c.track(Sensor::kMag);
-    k.offset += now - c.mag;
-    k.op += now - c.mag;
-    c.mag = now;
+    k.offset += z - was;
+    k.op += z - was;
   }
 }
 
@@ -266,6 +294,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   for (int i = 0; i < imu_count_; ++i)
     update_channel(i, frames.frame[static_cast<std::size_t>(i)],
                    frames.missed[static_cast<std::size_t>(i)], t_ns_);
+  align_readings();
   if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
   update_links(frames);
   if (mode_ != VoteMode::kSingle) {
@@ -280,6 +309,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
     restart_offsets_on_motion();
     update_offsets();
     learn_lever_arms();
+    learn_clock_lags();
     learn_mag_scales();
     update_biases();
     learn_alignment();

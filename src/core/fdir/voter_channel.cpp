@@ -58,6 +58,7 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, st
     c.probe.stop();
     c.align_before_reset = c.align_valid || c.align_before_reset;
     c.align_valid = false;
+    c.history.clear();
   }
   const ImuSample& s = f->sample;
   c.accel = config_.lever_arm.time_constant > 0.0 ? lever_.compensate(i, s.accel) : s.accel;
@@ -76,7 +77,9 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, st
   if (e.mag_reference.norm() != c.field_norm) mag_scale_.forget(i);
   c.field_norm = e.mag_reference.norm();
   const double mag_gain = config_.mag_scale.time_constant > 0.0 ? mag_scale_.gain(i) : 1.0;
-  if (s.mag_valid && c.field_norm > 0.0) c.mag = s.mag / (c.field_norm * mag_gain);
+  const bool new_mag = s.mag_valid && c.field_norm > 0.0;
+  if (new_mag) c.mag = s.mag / (c.field_norm * mag_gain);
+  c.history.push(s.t_ns, c.accel, s.gyro, new_mag ? &c.mag : nullptr);
   if (!c.bias_ref_valid) {
     c.bias_ref = e.bias;
     c.bias_ref_valid = true;
@@ -96,6 +99,34 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, st
   }
   if (s.mag_valid && c.field_norm > 0.0 && s.mag.allFinite()) update_mag_residuals(c, gain);
   c.mag_norm_bad.update(c.mag_norm_dev > M.norm_fault_threshold, s.t_ns, M.norm_fault_window);
+}
+
+// Each IMU compared at one instant (clock_lag.hpp): every one read back from its latest
+// frame by the lag it is ahead of the most-lagged one, at its own sample nearest that
+// instant (reading_history.hpp). Unless that is surely a period or more (none learned,
+// the compensation off, sub-period lags as the ANSFL DOTs have) these are the latest
+// readings themselves.
+void FaultTolerantVoter::align_readings() {
+  int most = -1;  // the most-lagged usable IMU
+  for (int i = 0; i < imu_count_; ++i)
+    if (ch_[static_cast<std::size_t>(i)].usable && (most < 0 || lag_.lag(i) > lag_.lag(most)))
+      most = i;
+  for (int i = 0; i < imu_count_; ++i) {
+    detail::ImuChannel& c = ch_[static_cast<std::size_t>(i)];
+    c.lag_frames = 0;
+    if (c.usable && most >= 0) {
+      // How far it is ahead of the most-lagged one, and that less twice its σ: a frame
+      // other than the latest is read only once the lag is known to be a period or more.
+      const double ahead = lag_.lag(most) - lag_.lag(i);
+      const double sigma = std::hypot(lag_.lag_sigma(most), lag_.lag_sigma(i));
+      c.lag_frames = c.history.frame_for(c.last_t_ns - seconds_to_ns(ahead),
+                                         seconds_to_ns(std::max(0.0, ahead - 2.0 * sigma)));
+    }
+    c.compared = {c.accel, c.frame.sample.gyro, c.mag};
+    if (c.lag_frames == 0) continue;
+    for (Sensor z : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag})
+      c.history.at(z, c.lag_frames, c.compared[static_cast<std::size_t>(z)]);
+  }
 }
 
 // Accelerometer: raw measurement against the a-priori prediction C_BE(q⁻)g — not

@@ -6,7 +6,7 @@
 // spreads spread.time_constant (tens of seconds) while the automata judge on priors.
 // Not the automata's states (Normal after a restart: a fault isolated before is found
 // again by the same evidence) and not the alignments (restore_alignment), nor the lever
-// arms and magnetometer scales, which their estimators learn again in flight.
+// arms, clock lags and magnetometer scales, which their estimators learn again in flight.
 //
 // One field list (visit_learning) serves both ways; the bytes are this build's own, as
 // the warm state file is (its header rejects another build's).

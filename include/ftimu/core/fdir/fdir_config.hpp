@@ -68,6 +68,19 @@ namespace ftimu {
     "prior sigma and bound of a learned position (an IMU farther from the others than this "      \
     "is not on one rigid body)", 0.5)
 
+// Each IMU's clock lag (clock_lag.hpp): learned in flight from the gyros; each IMU is
+// compared at its own sample nearest one common instant (reading_history.hpp).
+#define FTIMU_CLOCK_LAG_SETTINGS(X)                                                                \
+  X(double, time_constant, "s", kNonNegative, kLive,                                               \
+    "memory of each IMU's learned clock lag relative to the others'; each IMU is compared at "   \
+    "its own sample nearest one common instant (0: at their latest samples)",                     \
+    30.0)                                                                                          \
+  /* At most 25 ms: two IMUs are read up to 2 max_lag apart from 64 frames of history       \
+     (reading_history.hpp), 64 ms at 1 kHz less a 100 Hz magnetometer's interval. */            \
+  X(double, max_lag, "s", in_closed(0.001, 0.025), kLive,                                          \
+    "prior sigma and bound of a learned lag (stamps farther apart are not one vehicle's "         \
+    "instant)", 0.02)
+
 // Each magnetometer's scale relative to the others (mag_scale.hpp), learned in flight
 // from how the readings change: the magnetometers are compared as m / (|M_E| g_i).
 #define FTIMU_MAG_SCALE_SETTINGS(X)                                                                \
@@ -175,6 +188,8 @@ namespace ftimu {
     "Thresholds from the vehicle's own data (docs/FDIR.md, \"Real flights\").")                    \
   X(LeverArmConfig, lever_arm, "", kAnyValue, kLive,                                              \
     "The IMUs' positions relative to each other, learned in flight (docs/FDIR.md).")             \
+  X(ClockLagConfig, clock_lag, "", kAnyValue, kLive,                                              \
+    "Each IMU's clock lag, learned in flight and removed (docs/FDIR.md).")                        \
   X(MagScaleConfig, mag_scale, "", kAnyValue, kLive,                                              \
     "Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).")        \
   X(IntermittentConfig, intermittent, "", kAnyValue, kLive,                                        \
@@ -206,6 +221,12 @@ struct LeverArmConfig {
   bool operator==(const LeverArmConfig&) const = default;
 };
 FTIMU_SETTINGS(LeverArmConfig, FTIMU_LEVER_ARM_SETTINGS)
+
+struct ClockLagConfig {
+  FTIMU_CLOCK_LAG_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const ClockLagConfig&) const = default;
+};
+FTIMU_SETTINGS(ClockLagConfig, FTIMU_CLOCK_LAG_SETTINGS)
 
 struct MagScaleConfig {
   FTIMU_MAG_SCALE_SETTINGS(FTIMU_SETTING_FIELD)

@@ -64,6 +64,8 @@ class LeverArmEstimator {
   const Vec3& position(int i) const { return unit_[static_cast<std::size_t>(i)].r; }
   const Vec3& rate() const { return rate_lp_; }
   const Vec3& angular_accel() const { return rate_dot_; }
+  // s the last update_rate spanned (0: the terms held, nothing to learn from).
+  double dt() const { return dt_; }
 
  private:
   struct Unit {

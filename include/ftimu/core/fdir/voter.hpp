@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <span>
 
+#include "ftimu/core/fdir/clock_lag.hpp"
 #include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/lever_arm.hpp"
@@ -142,6 +143,9 @@ class FaultTolerantVoter {
   }
   // IMU i's learned position from the centroid of the others (m, lever_arm.hpp).
   const Vec3& lever_arm(int imu) const { return lever_.position(imu); }
+  // IMU i's learned clock lag from the centroid of the others (s, clock_lag.hpp; > 0: its
+  // stamps are late).
+  double clock_lag(int imu) const { return lag_.lag(imu); }
   // IMU i's magnetometer scale against the others' (mag_scale.hpp).
   double mag_scale(int imu) const { return mag_scale_.gain(imu); }
   // The learned rotation from IMU i's filter attitude to the blend; false while none is
@@ -171,6 +175,8 @@ class FaultTolerantVoter {
   void update_links(const AlignedFrames& frames);
   void update_body_rate(const AlignedFrames& frames);  // the lever arm's motion terms
   void learn_lever_arms();
+  void learn_clock_lags();
+  void align_readings();  // ImuChannel::compared at the set's common instant
   void learn_mag_scales();
   bool pairs_agree(Sensor s, ImuSet imus) const;  // every pair within δ_Z2
   void update_offsets();
@@ -262,6 +268,7 @@ class FaultTolerantVoter {
   std::array<detail::SensorAutomaton, 3> automata_{};  // accel, gyro, mag
   std::array<detail::LinkAutomaton, kMaxImus> links_{};
   detail::LeverArmEstimator lever_;
+  detail::ClockLagEstimator lag_;
   detail::MagScaleEstimator mag_scale_;
   std::int64_t mag_learned_ns_ = -1;  // the set the scales last learned from
   detail::OutputState out_state_;

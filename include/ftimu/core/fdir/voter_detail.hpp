@@ -9,6 +9,7 @@
 #include "ftimu/core/fdir/fdir_config.hpp"
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/healthy_spread.hpp"
+#include "ftimu/core/fdir/reading_history.hpp"
 #include "ftimu/core/fdir/stuck_detector.hpp"
 #include "ftimu/core/fdir/velocity_witness.hpp"
 
@@ -78,8 +79,7 @@ struct ImuChannel {
   bool current = false;
   bool usable = false;  // filter initialised, frame current
   ImuFrame frame;       // the latest frame (copy: the pairer's buffer moves on)
-  // Its accelerometer moved to the IMUs' common point (lever_arm.hpp): what the
-  // accelerometer automaton compares.
+  // Its accelerometer moved to the IMUs' common point (lever_arm.hpp).
   Vec3 accel = Vec3::Zero();
   std::int64_t last_t_ns = -1;
   double dt = 0.0;  // s since this IMU's previous frame
@@ -90,9 +90,15 @@ struct ImuChannel {
   Vec3 bias_ref = Vec3::Zero();
   bool bias_ref_valid = false;
   double field_norm = 0.0;  // |M_E| of this IMU's filter (magnetometer units)
-  // Its latest magnetometer reading over field_norm and its learned relative scale:
-  // what the automata compare (mag_scale.hpp).
+  // Its latest magnetometer reading over field_norm and its learned relative scale
+  // (mag_scale.hpp).
   Vec3 mag = Vec3::Zero();
+  // accel, the gyro and mag of its recent frames, and what the automata compare: those
+  // of the frame `lag_frames` back from its latest, its sample nearest the set's common
+  // instant (clock_lag.hpp; 0: the latest readings themselves), indexed by Sensor.
+  ReadingHistory history;
+  std::array<Vec3, 3> compared{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  int lag_frames = 0;
 
   std::array<SensorTrack, 3> sensors{};  // indexed by Sensor (kAccel, kGyro, kMag)
   SensorTrack& track(Sensor s) { return sensors[static_cast<std::size_t>(s)]; }
@@ -141,22 +147,12 @@ struct ImuChannel {
   bool rejoining = false;
 };
 
-// Sensor `s` of the channel's latest sample in the units the voter compares it in;
-// false for a magnetometer whose filter does not know |M_E| yet.
+// Sensor `s` of the channel in the units the voter compares it in, at the set's common
+// instant (ImuChannel::compared); false for a magnetometer whose filter does not know
+// |M_E| yet.
 inline bool comparable_reading(const ImuChannel& c, Sensor s, Vec3& z) {
-  switch (s) {
-    case Sensor::kAccel:
-      z = c.accel;
-      return true;
-    case Sensor::kGyro:
-      z = c.frame.sample.gyro;
-      return true;
-    case Sensor::kMag:
-    case Sensor::kLink:
-      break;
-  }
-  if (s != Sensor::kMag || !(c.field_norm > 0.0)) return false;
-  z = c.mag;
+  if (s == Sensor::kLink || (s == Sensor::kMag && !(c.field_norm > 0.0))) return false;
+  z = c.compared[static_cast<std::size_t>(s)];
   return true;
 }
 
