@@ -236,6 +236,18 @@ fdir:
                               # constant) that make the gyro's own evidence of a fault: isolated at
                               # once.
     window: 2.0               # s, > 0: time constant of that count.
+  # What the IMUs read at rest against what healthy parts read (docs/FDIR.md).
+  preflight:
+    window: 1.0               # s, (0, 60]: the rest the check needs before it judges; its means are
+                              # running means over the rest so far, then low-passes with this time
+                              # constant.
+    accel: 1.5                # m/s^2, >= 0: at rest, the largest departure of an accelerometer's
+                              # norm from gravity, and the largest difference of two accelerometers
+                              # (0: not checked).
+    gyro: 0.4                 # rad/s, >= 0: at rest, the largest gyro reading (its turn-on bias; 0:
+                              # not checked).
+    mag_angle: 0.785          # rad, [0, pi]: at rest, the largest angle between two magnetometers'
+                              # fields (45 deg; 0: not checked).
   # A fault costs one sensor, not the attitude (docs/FDIR.md, "Reconfiguration").
   reconfiguration:
     enabled: true             # true | false: the filter of an IMU whose accelerometer or

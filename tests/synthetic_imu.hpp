@@ -33,8 +33,7 @@ struct StaticImu {
 };
 
 // A StaticImu's first `rows` samples as an IMU log (docs/CONVENTIONS.md), t to microseconds.
-inline std::string static_imu_log(int rows) {
-  StaticImu imu;
+inline std::string static_imu_log(StaticImu imu, int rows) {
   std::string text = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";
   char line[256];
   for (int i = 0; i < rows; ++i) {
@@ -45,6 +44,9 @@ inline std::string static_imu_log(int rows) {
     text += line;
   }
   return text;
+}
+inline std::string static_imu_log(int rows) {
+  return static_imu_log(StaticImu{}, rows);
 }
 
 }  // namespace ftimu::test

@@ -23,8 +23,12 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Gyro thresholds far above any fault: the automaton never alerts.
-const char* kBlindGyro = "fdir:\n  gyro:\n    alert_threshold: 50\n    clear_threshold: 25\n";
+// Gyro thresholds far above any fault, the preflight check's too (the simulated vehicle
+// stands for 5 s, and the fault at 2.5 s is beyond any part's turn-on bias): the
+// automaton never alerts.
+const char* kBlindGyro =
+    "fdir:\n  gyro:\n    alert_threshold: 50\n    clear_threshold: 25\n  preflight:\n    gyro: "
+    "0\n";
 // A 0.5 rad/s gyro bias on IMU 2 at 2.5 s: the defaults isolate it within 0.2 s.
 const char* kFault = "imu=2,sensor=gyro,axis=x,type=bias,t=2.5,value=0.5";
 
@@ -90,7 +94,9 @@ TEST_CASE("ftimud: SIGHUP with a good file changes the thresholds in flight", "[
 
 TEST_CASE("ftimud: SIGHUP with a bad file keeps the running thresholds and says why", "[ftimud]") {
   // The bad file would blind the gyro automaton, but one bad key refuses all of it.
-  const Flight f = fly("", std::string(kBlindGyro) + "    alert_windw: 0.1\n");
+  const Flight f = fly("",
+                       "fdir:\n  gyro:\n    alert_threshold: 50\n    clear_threshold: 25\n"
+                       "    alert_windw: 0.1\n");
   INFO(f.log);
   CHECK(f.exit_code == 0);
   CHECK(f.datagrams > 600);

@@ -205,3 +205,23 @@ TEST_CASE("ftimu-replay --quiet: nothing on stderr, the same outputs byte for by
   CHECK(csv == slurp(dir.file("quiet.csv")));
   CHECK(slurp(dir.file("talking.jsonl")) == slurp(dir.file("quiet.jsonl")));
 }
+
+TEST_CASE("ftimu-replay --events marks the transitions the preflight check made",
+          "[replay_tool][preflight]") {
+  // Two boards standing still, IMU 2's gyro reading 0.6 rad/s: beyond any part's turn-on
+  // bias (fdir.preflight.gyro 0.4), isolated once the automata start, and said so.
+  TempDir dir;
+  ftimu::test::StaticImu bad;
+  bad.gyro_bias = ftimu::Vec3(0.6, 0.0, 0.0);
+  bad.rng.seed(8);
+  const std::string imu1 = dir.write("imu1.csv", ftimu::test::static_imu_log(1200));
+  const std::string imu2 = dir.write("imu2.csv", ftimu::test::static_imu_log(bad, 1200));
+  const Run r = replay({"--mode", "duplex", "--imu", imu1, "--imu", imu2, "--out",
+                        dir.file("out.csv"), "--events", dir.file("events.jsonl")});
+  REQUIRE(r.status == 0);
+  const std::string events = slurp(dir.file("events.jsonl"));
+  CHECK_THAT(events, Catch::Contains("\"sensor\": \"gyro\", \"from\": \"alert\", \"to\": "
+                                     "\"fault\", \"imu\": 2, \"isolated\": [2], \"cause\": "
+                                     "\"preflight\"}"));
+  CHECK_THAT(r.err, Catch::Contains("gyro on IMU 2"));
+}

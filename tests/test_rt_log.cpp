@@ -72,6 +72,13 @@ TEST_CASE("rt log: the housekeeping text names what happened", "[rt_log]") {
   r.b = 0 << 8 | 1;
   r.imu = 0;
   CHECK(format(r) == "automaton link of imu 2: normal -> alert");
+  // A transition the preflight check made says so (EventCause << 16).
+  r.a = 0 | 1 << 16;
+  r.b = (1 << 8) | 2;
+  r.imu = 2;
+  CHECK(format(r) ==
+        "automaton accel: alert -> fault (imu 2): preflight check, at rest a part "
+        "reads beyond its type's tolerance");
   r.code = RtLogCode::kLinkOpenFailed;
   r.imu = 0;
   r.a = 2;

@@ -20,12 +20,10 @@
 // the fault-free run's RMS over the same span (simulated flights); the largest error;
 // the share of the sets whose heading runs on the gyros alone.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ftimu/core/fdir/voter.hpp"
@@ -196,29 +194,15 @@ std::string table(const char* title, const std::vector<Job>& jobs, const std::ve
   return s;
 }
 
-void run_pool(int threads, std::size_t count, const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      for (std::size_t j; (j = next++) < count;) work(j);
-    });
-  for (auto& t : pool) t.join();
-}
-
 int body(cli::Args& args) {
   io::FlightBenchOptions opt;
-  int n_sim = 10;
-  std::uint64_t seed = 4000;
-  while (args.next()) {
-    if (opt.take(args)) continue;
-    if (args.is("--flights"))
-      n_sim = static_cast<int>(args.integer(0, 10000));
-    else if (args.is("--seed"))
-      seed = static_cast<std::uint64_t>(args.integer(0, 1LL << 40));
-    else
-      args.unknown();
-  }
+  io::SimFlightOptions sim;
+  sim.flights = 10;
+  sim.seed = 4000;
+  while (args.next())
+    if (!opt.take(args) && !sim.take(args)) args.unknown();
+  const int n_sim = sim.flights;
+  const std::uint64_t seed = sim.seed;
   const Config config = opt.config();
   Config off = config;
   off.fdir.reconfiguration.enabled = false;
@@ -230,9 +214,9 @@ int body(cli::Args& args) {
     for (int k = 0; k < static_cast<int>(classes.size()); ++k)
       for (bool on : {false, true}) sim_jobs.push_back({f, {0, 1}, k, on});
   std::vector<Tally> sim_clean(static_cast<std::size_t>(n_sim)), sim_out(sim_jobs.size());
-  run_pool(opt.threads, static_cast<std::size_t>(n_sim),
-           [&](std::size_t f) { sim_clean[f] = fly_sim(seed + f, nullptr, config); });
-  run_pool(opt.threads, sim_jobs.size(), [&](std::size_t j) {
+  io::run_jobs(opt.threads, static_cast<std::size_t>(n_sim),
+               [&](std::size_t f) { sim_clean[f] = fly_sim(seed + f, nullptr, config); });
+  io::run_jobs(opt.threads, sim_jobs.size(), [&](std::size_t j) {
     const Job& job = sim_jobs[j];
     sim_out[j] =
         fly_sim(seed + static_cast<std::uint64_t>(job.source),
@@ -269,7 +253,7 @@ int body(cli::Args& args) {
       pairs.push_back({f, m, -1, true});
   std::vector<std::vector<Voted>> refs(pairs.size());
   std::vector<Tally> unused(pairs.size());
-  run_pool(opt.threads, pairs.size(), [&](std::size_t p) {
+  io::run_jobs(opt.threads, pairs.size(), [&](std::size_t p) {
     unused[p] = fly_recorded(flights[static_cast<std::size_t>(pairs[p].source)], pairs[p].members,
                              nullptr, config, refs[p]);
   });
@@ -278,7 +262,7 @@ int body(cli::Args& args) {
       for (bool on : {false, true})
         rec_jobs.push_back({p, pairs[static_cast<std::size_t>(p)].members, k, on});
   std::vector<Tally> rec_out(rec_jobs.size());
-  run_pool(opt.threads, rec_jobs.size(), [&](std::size_t j) {
+  io::run_jobs(opt.threads, rec_jobs.size(), [&](std::size_t j) {
     const Job& job = rec_jobs[j];
     const Job& pair = pairs[static_cast<std::size_t>(job.source)];
     rec_out[j] =

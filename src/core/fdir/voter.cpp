@@ -39,10 +39,12 @@ void FaultTolerantVoter::emit(Sensor s, MonitorState from, MonitorState to, int 
   e.faulty = faulty;
 }
 
-void FaultTolerantVoter::emit(Sensor s, const detail::Decision& d) {
+void FaultTolerantVoter::emit(Sensor s, const detail::Decision& d, EventCause cause) {
   for (int k = 0; k < d.count; ++k) {
     const detail::Decision::Transition& x = d.transitions[static_cast<std::size_t>(k)];
+    const int before = event_count_;
     emit(s, x.from, x.to, x.imu, x.faulty);
+    if (event_count_ > before) events_[static_cast<std::size_t>(before)].cause = cause;
   }
 }
 
@@ -297,6 +299,7 @@ const VotedAttitude& FaultTolerantVoter::step(const AlignedFrames& frames) {
   align_readings();
   if (started_ns_ < 0 && usable_imus().size() == imu_count_) started_ns_ = t_ns_;
   update_links(frames);
+  if (mode_ != VoteMode::kSingle && mode_ != VoteMode::kTriplex) update_preflight();
   if (mode_ != VoteMode::kSingle) {
     for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
       if (mode_ == VoteMode::kTriplex) {

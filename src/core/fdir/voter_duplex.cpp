@@ -161,8 +161,8 @@ void FaultTolerantVoter::add_velocity_witness(ImuSet active,
 // Per-IMU evidence that needs no second IMU: exact repeats (frozen, zero) and, for
 // the magnetometer, the field norm (eq. 30). `fresh`: every candidate has a new
 // sample of `s` (the magnetometer's is slower).
-ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet active,
-                                           bool& fresh) const {
+ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet active, bool& fresh,
+                                           ImuSet& preflight) {
   const detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
   ImuSet stuck, norm, spiking;
   fresh = true;
@@ -189,7 +189,8 @@ ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet activ
   // about which one is wrong. Without this, with IMU 2 out, a common anomaly isolated
   // IMU 1 too and the blame moved from one unit to the other (issue 18, item 7).
   if ((active - norm).empty()) norm -= active;
-  return stuck | norm | spiking;
+  preflight = preflight_evidence(s, usable, active);
+  return stuck | norm | spiking | preflight;
 }
 
 // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
@@ -363,7 +364,8 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
   e.active = usable - a.faulty;
   const int n_active = e.active.size();
   bool fresh = true;
-  e.direct = direct_evidence(s, usable, e.active, fresh);
+  ImuSet preflight;
+  e.direct = direct_evidence(s, usable, e.active, fresh, preflight);
 
   // Eqs. 24-29: the largest pairwise distance of the offset-free readings, less the
   // part tolerance that grows with the reading (pair_disagreement).
@@ -388,11 +390,13 @@ void FaultTolerantVoter::step_duplex_like(Sensor s) {
     return;
   }
   e.vouched = vouched(s, e.active, by_model, models, e.all_high);
+  if (undecided_at_rest(s, e)) return;
   readmission_guards(s, usable, e);
   const detail::AutomatonTiming timing{config_.undecidable_after, config_.undecidable_retry};
   const detail::Decision d = detail::next(a, e, cfg, timing, t_ns_);
   if (d.restart_isolation) restart_isolation(s, e.active);
-  emit(s, d);
+  emit(s, d, preflight.empty() ? EventCause::kMonitor : EventCause::kPreflight);
+  if (!preflight.empty()) apply_preflight(s, e.active, preflight, d);
 }
 
 }  // namespace ftimu

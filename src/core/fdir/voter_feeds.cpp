@@ -24,12 +24,7 @@
 namespace ftimu {
 namespace {
 
-constexpr std::size_t at(int i) {
-  return static_cast<std::size_t>(i);
-}
-constexpr std::size_t at(Sensor s) {
-  return static_cast<std::size_t>(s);
-}
+using detail::at;
 
 // The IMU whose sensor a feed names (i itself for its own), or a negative number for none.
 int source_of(std::int8_t from, int i) {
@@ -83,7 +78,7 @@ void FaultTolerantVoter::plan_feeds() {
     const FilterFeeds f{feed_for(Sensor::kAccel, i, c.feeds.accel),
                         feed_for(Sensor::kMag, i, c.feeds.mag), seed_for(i, c.feeds.seed)};
     // Seeded, the filter starts in the frame of its old alignment at its next sample.
-    if (f.seed.generation != c.feeds.seed.generation) c.align_valid = true;
+    if (f.seed.generation != c.feeds.seed.generation) c.align_valid = true, c.reseed = false;
     if (c.align_valid) c.align_before_reset = false;
     c.feeds = f;
     out_.feeds[at(i)] = f;
@@ -94,12 +89,12 @@ void FaultTolerantVoter::plan_feeds() {
 // frame while other filters made the last output, went on through this set (not
 // re-initialised themselves: after both links were lost the last output is as old as
 // the gap, and a seed from it is no better than a levelling, only not flagged
-// `aligning`), and its alignment was learned before; else the seed it has. Off with the
-// reconfiguration.
+// `aligning`), and its alignment was learned before; or when the voter asks for one
+// (ImuChannel::reseed); else the seed it has. Off with the reconfiguration.
 FilterSeed FaultTolerantVoter::seed_for(int i, const FilterSeed& current) const {
   const detail::ImuChannel& c = ch_[at(i)];
-  if (!config_.reconfiguration.enabled || !c.filter_reset_now || !c.align_before_reset ||
-      !out_state_.valid)
+  if (!config_.reconfiguration.enabled || !out_state_.valid ||
+      !(c.reseed || (c.filter_reset_now && c.align_before_reset)))
     return current;
   // The others' attitudes as this step has them, each mapped to the blend: the output's
   // target. Not the published output, which carries the bumpless offset of the switch

@@ -12,13 +12,7 @@
 #include "ftimu/core/fdir/voter.hpp"
 
 namespace ftimu {
-namespace {
-
-constexpr std::size_t at(int i) {
-  return static_cast<std::size_t>(i);
-}
-
-}  // namespace
+using detail::at;
 
 // `candidates` (output_set of `healthy`) less the filters still rejoining. A filter comes
 // back when it becomes healthy (in `healthy`, filter_healthy_imus(), its filter

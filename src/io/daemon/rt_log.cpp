@@ -62,12 +62,16 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
       return imu + " warm state not resumed: " + a +
              " ms old at the first sample (daemon.state.max_age), levelling afresh";
     case RtLogCode::kTransition: {
-      // a: the sensor, and for a link automaton the IMU whose link it watches (<< 8).
-      const std::int64_t unit = r.a >> 8;
+      // a: the sensor, for a link automaton the IMU whose link it watches (<< 8), and
+      // the cause (<< 16, EventCause).
+      const std::int64_t unit = r.a >> 8 & 0xFF;
       std::string who = std::string("automaton ") + sensor_name(r.a & 0xFF);
       if (unit != 0) who += " of imu " + std::to_string(unit);
+      const bool preflight = (r.a >> 16 & 0xFF) == 1;
       return who + ": " + state_text(r.b >> 8) + " -> " + state_text(r.b & 0xFF) +
-             (r.imu ? " (imu " + std::to_string(r.imu) + ")" : "");
+             (r.imu ? " (imu " + std::to_string(r.imu) + ")" : "") +
+             (preflight ? ": preflight check, at rest a part reads beyond its type's tolerance"
+                        : "");
     }
     case RtLogCode::kUdpDropped:
       return "udp output " + a + ": socket buffer full, " + std::to_string(r.b) +

@@ -286,8 +286,11 @@ void VoterLoop::run() {
         // level for those; every transition into or out of a fault stays a warning.
         const bool routine =
             e.sensor == Sensor::kLink && is_normal_or_alert(e.from) && is_normal_or_alert(e.to);
+        static_assert(static_cast<int>(EventCause::kPreflight) == 1,
+                      "rt_log.cpp reads cause 1 as the preflight check");
         log_.post(RtLogCode::kTransition, routine ? RtLogLevel::kDebug : RtLogLevel::kWarn, e.imu,
-                  static_cast<std::int64_t>(e.sensor) | static_cast<std::int64_t>(e.unit) << 8,
+                  static_cast<std::int64_t>(e.sensor) | static_cast<std::int64_t>(e.unit) << 8 |
+                      static_cast<std::int64_t>(e.cause) << 16,
                   (static_cast<std::int64_t>(e.from) << 8) | static_cast<std::int64_t>(e.to));
       }
       if (voter_.events_dropped() != events_dropped_) {

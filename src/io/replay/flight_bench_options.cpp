@@ -1,9 +1,11 @@
 #include "ftimu/io/replay/flight_bench_options.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
@@ -43,6 +45,26 @@ void FlightBenchOptions::write_report(const std::string& text, const char* tool,
 
 Config FlightBenchOptions::config() const {
   return config_path.empty() ? Config{} : load_config(config_path);
+}
+
+bool SimFlightOptions::take(cli::Args& args) {
+  if (args.is("--flights"))
+    flights = static_cast<int>(args.integer(0, 10000));
+  else if (args.is("--seed"))
+    seed = static_cast<std::uint64_t>(args.integer(0, 1LL << 40));
+  else
+    return false;
+  return true;
+}
+
+void run_jobs(int threads, std::size_t count, const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (std::size_t j; (j = next++) < count;) work(j);
+    });
+  for (auto& t : pool) t.join();
 }
 
 }  // namespace ftimu::io

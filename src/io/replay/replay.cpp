@@ -151,7 +151,13 @@ std::string event_json(const MonitorEvent& e) {
     len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "%s%d", sep, i + 1);
     sep = ", ";
   }
-  std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "]}");
+  len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "]");
+  // Beyond the contract's keys, and only where it applies: lines of the automata's own
+  // comparison stay as they were.
+  if (e.cause == EventCause::kPreflight)
+    len += std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len),
+                         ", \"cause\": \"preflight\"");
+  std::snprintf(buf + len, sizeof buf - static_cast<std::size_t>(len), "}");
   return buf;
 }
 

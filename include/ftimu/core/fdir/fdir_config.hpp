@@ -102,6 +102,35 @@ namespace ftimu {
     5.0)                                                                                           \
   X(double, window, "s", kPositive, kLive, "time constant of that count", 2.0)
 
+// The preflight consistency check (preflight_check.hpp): what each IMU reads while the
+// vehicle stands still, against what a healthy part of its type reads there and what two
+// such parts can differ by. Beyond a bound, a static difference is a fault (or, when
+// nothing tells which part is wrong, the automaton is Undecidable and the output
+// degraded), never learned away as an offset. The bounds are for uncalibrated MEMS parts
+// (datasheet tolerances, docs/FDIR.md "Preflight consistency"), so a healthy vehicle is
+// never refused; with calibrated parts they can be narrowed (PX4 arms within 0.7 m/s^2).
+#define FTIMU_PREFLIGHT_SETTINGS(X)                                                                \
+  X(double, window, "s", in_left_open(0.0, 60.0), kLive,                                           \
+    "the rest the check needs before it judges; its means are running means over the rest "        \
+    "so far, then low-passes with this time constant",                                             \
+    1.0)                                                                                           \
+  /* Zero-g offset of an uncalibrated part up to 80 mg (MPU-9250 z axis) and 3 % of scale:         \
+     1.1 m/s^2 of norm; two such parts +-60 mg apart on an axis and mounted 2 deg apart:           \
+     1.5 m/s^2. A board rotation mis-set by 90 deg is 14 m/s^2 off. */                             \
+  X(double, accel, "m/s^2", kNonNegative, kLive,                                                   \
+    "at rest, the largest departure of an accelerometer's norm from gravity, and the largest "     \
+    "difference of two accelerometers (0: not checked)",                                           \
+    1.5)                                                                                           \
+  /* Zero-rate offset up to +-20 deg/s (MPU-6050; +-5 MPU-9250, +-1 BMI088): 0.35 rad/s. */        \
+  X(double, gyro, "rad/s", kNonNegative, kLive,                                                    \
+    "at rest, the largest gyro reading (its turn-on bias; 0: not checked)", 0.4)                   \
+  /* Two healthy DOTs of the ANSFL flights, one poorly calibrated: up to 37 deg apart. At 60       \
+     deg of dip a board upside down is 120 deg off, a yaw mis-set by 180 deg 60, by 90 deg 41      \
+     (90 at the equator). Not a norm: each IMU's magnetometer may read in its own unit. */         \
+  X(double, mag_angle, "rad", in_closed(0.0, kSettingPi), kLive,                                   \
+    "at rest, the largest angle between two magnetometers' fields (45 deg; 0: not checked)",       \
+    0.785)
+
 // Sensor-level reconfiguration (sensor_feed.hpp): an isolated accelerometer or
 // magnetometer costs its IMU that sensor, not its filter.
 #define FTIMU_RECONFIGURATION_SETTINGS(X)                                                          \
@@ -194,6 +223,8 @@ namespace ftimu {
     "Each magnetometer's scale relative to the others, learned in flight (docs/FDIR.md).")        \
   X(IntermittentConfig, intermittent, "", kAnyValue, kLive,                                        \
     "A run of gyro spikes is a fault of that gyro (docs/FDIR.md).")                                \
+  X(PreflightConfig, preflight, "", kAnyValue, kLive,                                              \
+    "What the IMUs read at rest against what healthy parts read (docs/FDIR.md).")                 \
   X(ReconfigurationConfig, reconfiguration, "", kAnyValue, kLive,                                  \
     "A fault costs one sensor, not the attitude (docs/FDIR.md, \"Reconfiguration\").")              \
   X(LinkFdirConfig, link, "", kAnyValue, kLive,                                                    \
@@ -239,6 +270,12 @@ struct IntermittentConfig {
   bool operator==(const IntermittentConfig&) const = default;
 };
 FTIMU_SETTINGS(IntermittentConfig, FTIMU_INTERMITTENT_SETTINGS)
+
+struct PreflightConfig {
+  FTIMU_PREFLIGHT_SETTINGS(FTIMU_SETTING_FIELD)
+  bool operator==(const PreflightConfig&) const = default;
+};
+FTIMU_SETTINGS(PreflightConfig, FTIMU_PREFLIGHT_SETTINGS)
 
 struct ReconfigurationConfig {
   FTIMU_RECONFIGURATION_SETTINGS(FTIMU_SETTING_FIELD)

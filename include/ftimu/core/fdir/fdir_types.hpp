@@ -65,6 +65,10 @@ inline bool step_frame(SampleGate& gate, AttitudeFilter& filter, const ImuSample
 }
 
 // One transition of one automaton (the `--events` JSON Lines of CONVENTIONS.md).
+// What made a transition, where the automata's comparison was not all of it: the
+// preflight check at rest (preflight_check.hpp). `--events` says "cause": "preflight".
+enum class EventCause : std::uint8_t { kMonitor = 0, kPreflight = 1 };
+
 struct MonitorEvent {
   std::int64_t t_ns = 0;
   Sensor sensor = Sensor::kAccel;
@@ -73,6 +77,7 @@ struct MonitorEvent {
   std::uint8_t imu = 0;   // 1-based IMU that the transition names, 0 where it names none
   std::uint8_t unit = 0;  // link automaton only: 1-based IMU whose link it watches (0 for A, G, M)
   ImuSet faulty;          // the IMUs the automaton has isolated after the transition
+  EventCause cause = EventCause::kMonitor;
 };
 
 enum class OutputStatus : std::uint8_t {

@@ -38,6 +38,7 @@
 #include "ftimu/core/fdir/fdir_types.hpp"
 #include "ftimu/core/fdir/lever_arm.hpp"
 #include "ftimu/core/fdir/mag_scale.hpp"
+#include "ftimu/core/fdir/preflight_check.hpp"
 #include "ftimu/core/fdir/stream_period.hpp"
 #include "ftimu/core/fdir/vote_mode.hpp"
 #include "ftimu/core/fdir/voter_detail.hpp"
@@ -146,6 +147,16 @@ class FaultTolerantVoter {
   // IMU i's learned clock lag from the centroid of the others (s, clock_lag.hpp; > 0: its
   // stamps are late).
   double clock_lag(int imu) const { return lag_.lag(imu); }
+  // When the automata start (the start-up window after the first set with every filter
+  // initialised), ns; -1 before that set.
+  std::int64_t automata_start_ns() const {
+    return started_ns_ < 0 ? -1 : started_ns_ + seconds_to_ns(config_.startup_time);
+  }
+  // The preflight check's verdict on `s` at this step (preflight_check.hpp; none while
+  // the vehicle moves).
+  const detail::PreflightVerdict& preflight(Sensor s) const {
+    return preflight_verdict_[static_cast<std::size_t>(s)];
+  }
   // IMU i's magnetometer scale against the others' (mag_scale.hpp).
   double mag_scale(int imu) const { return mag_scale_.gain(imu); }
   // The learned rotation from IMU i's filter attitude to the blend; false while none is
@@ -178,6 +189,14 @@ class FaultTolerantVoter {
   void learn_clock_lags();
   void align_readings();  // ImuChannel::compared at the set's common instant
   void learn_mag_scales();
+  // The preflight check (voter_preflight.cpp).
+  void update_preflight();
+  ImuSet preflight_evidence(Sensor s, ImuSet usable, ImuSet active);
+  void unlearn_static_difference(Sensor s, ImuSet parts, ImuSet reference);
+  void apply_preflight(Sensor s, ImuSet active, ImuSet evidence, const detail::Decision& d);
+  void realign_without(int faulty);  // the healthy filters aligned to their own mean
+  // True when this step of `s` ends here (SensorAutomaton::undecided_at_rest).
+  bool undecided_at_rest(Sensor s, detail::Evidence& e);
   bool pairs_agree(Sensor s, ImuSet imus) const;  // every pair within δ_Z2
   void update_offsets();
   void learn_offsets(Sensor s, ImuSet base);
@@ -185,7 +204,8 @@ class FaultTolerantVoter {
   void update_residuals();
   void step_duplex_like(Sensor s);  // duplex and triplex-ukf (isolation on the UKFs)
   // The evidence providers of step_duplex_like (voter_duplex.cpp).
-  ImuSet direct_evidence(Sensor s, ImuSet usable, ImuSet active, bool& fresh) const;
+  // `preflight`: the part of it the preflight check gave (voter_preflight.cpp).
+  ImuSet direct_evidence(Sensor s, ImuSet usable, ImuSet active, bool& fresh, ImuSet& preflight);
   void learn_while_agreeing(Sensor s, const detail::Evidence& e);
   void readmission_guards(Sensor s, ImuSet usable, detail::Evidence& e) const;
   void update_pairs(Sensor s, ImuSet usable);        // pairwise differences, low-passed
@@ -243,7 +263,8 @@ class FaultTolerantVoter {
   // `unit`: the link automaton's IMU (1-based), 0 for A, G, M. Beyond
   // kMaxEventsPerStep in one step an event is counted in events_dropped(), not kept.
   void emit(Sensor s, MonitorState from, MonitorState to, int imu, ImuSet faulty, int unit = 0);
-  void emit(Sensor s, const detail::Decision& d);  // every transition of `d`
+  // Every transition of `d`, each marked with `cause`.
+  void emit(Sensor s, const detail::Decision& d, EventCause cause = EventCause::kMonitor);
   bool readmittable(int i) const;
   Vec3 sensor_reading(Sensor s, int i) const;  // offset-free reading, sensor units
   // False for a magnetometer without a sample of its own this step (it runs slower).
@@ -270,6 +291,10 @@ class FaultTolerantVoter {
   detail::LeverArmEstimator lever_;
   detail::ClockLagEstimator lag_;
   detail::MagScaleEstimator mag_scale_;
+  detail::PreflightCheck preflight_;
+  bool preflight_started_ = false;  // preflight_ holds samples of this rest
+  double preflight_gravity_ = 0.0;  // the filters' |g| at rest this set; 0: not at rest
+  std::array<detail::PreflightVerdict, 3> preflight_verdict_{};  // accel, gyro, mag
   std::int64_t mag_learned_ns_ = -1;  // the set the scales last learned from
   detail::OutputState out_state_;
   std::int64_t heading_unaided_ns_ = -1;  // heading on the gyros alone since (-1: aided)

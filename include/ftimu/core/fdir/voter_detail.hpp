@@ -15,6 +15,14 @@
 
 namespace ftimu::detail {
 
+// An IMU or a sensor as the index of the voter's per-IMU and per-sensor arrays.
+constexpr std::size_t at(int imu) {
+  return static_cast<std::size_t>(imu);
+}
+constexpr std::size_t at(Sensor s) {
+  return static_cast<std::size_t>(s);
+}
+
 // The thresholds of automaton `s` (accelerometer, gyro or magnetometer).
 inline const SensorFdirConfig& sensor_config(const FdirConfig& c, Sensor s) {
   return s == Sensor::kAccel  ? c.accel
@@ -145,6 +153,9 @@ struct ImuChannel {
   // whether, having come back, it waits to agree with the output (voter_rejoin.cpp).
   bool candidate = false;
   bool rejoining = false;
+  // The voter restarts this filter from the others' attitude at the next plan_feeds
+  // (a part the preflight check convicted: voter_preflight.cpp).
+  bool reseed = false;
 };
 
 // Sensor `s` of the channel in the units the voter compares it in, at the set's common
@@ -190,6 +201,9 @@ struct SensorAutomaton : AutomatonMemory {
   // The gyro's only: IMUs without a magnetometer that the two others outvote, left out
   // while the velocity witness has not yet decided (update_outvoted_gyros).
   ImuSet outvoted;
+  // Undecidable on the preflight check's pair it could not tell apart (voter_preflight.cpp):
+  // the isolation test does not choose between them, and the vehicle's first move ends it.
+  bool undecided_at_rest = false;
   std::array<PairState, kPairs> pairs{};
 };
 

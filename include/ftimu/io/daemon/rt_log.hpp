@@ -19,21 +19,21 @@ enum class RtLogLevel : std::uint8_t { kDebug, kInfo, kWarn, kError };
 
 // What happened; rt_log.cpp holds the one text per code.
 enum class RtLogCode : std::uint16_t {
-  kThreadStarted,     // a: 1 reader, 2 voter
-  kRealtimeFailed,    // imu, a: errno of the scheduling/affinity call, b: 1 reader, 2 voter
-  kTuningApplied,     // imu, a: reload generation (a thread applied reloaded tunings)
-  kLinkOpened,        // imu
-  kLinkOpenFailed,    // imu, a: errno, b: next retry in ms
-  kLinkLost,          // imu, a: errno (0: end of file / hang-up)
-  kLinkSilent,        // imu, a: ms without a good frame (since the last one or the open)
-  kLinkResumed,       // imu: frames again after silence
-  kFrameRingFull,     // imu, a: frames dropped so far
-  kStampClamped,      // imu, a: times so far (several frames in one read)
-  kFilterReset,       // imu, a: initialisations so far
-  kTransition,        // imu (1-based, of `to`), a: sensor, b: from << 8 | to
-  kUdpDropped,        // a: endpoint index, b: datagrams dropped so far (buffer full)
-  kUdpError,          // a: endpoint index, b: errno
-  kIdleOutput,        // a: ms since the last voted sample
+  kThreadStarted,   // a: 1 reader, 2 voter
+  kRealtimeFailed,  // imu, a: errno of the scheduling/affinity call, b: 1 reader, 2 voter
+  kTuningApplied,   // imu, a: reload generation (a thread applied reloaded tunings)
+  kLinkOpened,      // imu
+  kLinkOpenFailed,  // imu, a: errno, b: next retry in ms
+  kLinkLost,        // imu, a: errno (0: end of file / hang-up)
+  kLinkSilent,      // imu, a: ms without a good frame (since the last one or the open)
+  kLinkResumed,     // imu: frames again after silence
+  kFrameRingFull,   // imu, a: frames dropped so far
+  kStampClamped,    // imu, a: times so far (several frames in one read)
+  kFilterReset,     // imu, a: initialisations so far
+  kTransition,  // imu (1-based, of `to`), a: sensor | unit << 8 | cause << 16, b: from << 8 | to
+  kUdpDropped,  // a: endpoint index, b: datagrams dropped so far (buffer full)
+  kUdpError,    // a: endpoint index, b: errno
+  kIdleOutput,  // a: ms since the last voted sample
   kMavlinkDropped,    // a: MAVLink frames dropped so far (buffer full)
   kMavlinkError,      // a: errno
   kEventsDropped,     // a: automaton transitions not kept so far (more in one step than held)

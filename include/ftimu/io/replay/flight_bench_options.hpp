@@ -3,6 +3,9 @@
 // threads. One parser, so the two tools read them alike.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <string>
 
 #include "ftimu/core/config/config.hpp"
@@ -26,5 +29,17 @@ struct FlightBenchOptions {
   // what `tool` wrote there (`what`: "312 runs of 13 flights"); throws when it cannot.
   void write_report(const std::string& text, const char* tool, const std::string& what) const;
 };
+
+// The simulated flights a benchmark flies besides (ftimu-bench-availability,
+// ftimu-bench-preflight): how many, and the first seed.
+struct SimFlightOptions {
+  int flights = 10;
+  std::uint64_t seed = 0;
+  // Takes --flights N or --seed S (its value too); false for any other option.
+  bool take(cli::Args& args);
+};
+
+// work(0) .. work(count - 1) on `threads` threads, each job taken by the next free one.
+void run_jobs(int threads, std::size_t count, const std::function<void(std::size_t)>& work);
 
 }  // namespace ftimu::io
