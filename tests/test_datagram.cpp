@@ -154,6 +154,7 @@ Datagram sample_v2() {
   d.condition.no_output_since_ns = -1;
   d.condition.aligning = true;
   d.condition.aligning_since_ns = 900'000'000'000LL;
+  d.condition.mag_disturbed = true;
   return d;
 }
 
@@ -179,7 +180,7 @@ TEST_CASE("version 2 carries version 1's fields and the output's condition", "[d
   const Buffer v1 = encoded(d);
   CHECK(std::memcmp(b.data() + 8, v1.data() + 8, 252) == 0);
   // The condition block at the offsets of PROTOCOL.md §1.8.
-  CHECK(b[260] == 3);     // heading not aided, aligning
+  CHECK(b[260] == 7);     // heading not aided, aligning, magnetometers disturbed
   CHECK(b[261] == 0x02);  // IMU 1: accelerometer from IMU 2, its own magnetometer
   CHECK(b[262] == 0xF0);  // IMU 2: its own accelerometer, no magnetometer
   CHECK(b[263] == 0x10);  // IMU 3: its own accelerometer, IMU 1's magnetometer
@@ -213,7 +214,7 @@ TEST_CASE("version 2: a sensor source out of range is refused, reserved bits are
   CHECK_FALSE(decode_datagram(b, &e));
   CHECK(e == DatagramError::bad_field);
   b = encoded_v2(sample_v2());
-  b[260] |= 0xFC;  // flags of a later addition to version 2
+  b[260] |= 0xF8;  // flags of a later addition to version 2
   b[289] = 7;      // a reserved byte
   refresh_crc_v2(b);
   const auto d = decode_datagram(b);

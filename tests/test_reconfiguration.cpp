@@ -120,3 +120,47 @@ TEST_CASE("a fault-free flight feeds every filter from its own sensors, heading 
   CHECK(r.last.heading_unaided_since_ns == -1);
   CHECK(r.last.no_output_since_ns == -1);
 }
+
+TEST_CASE(
+    "a field anomaly both magnetometers see isolates nobody, and the heading runs on the "
+    "gyros, flagged, while it lasts",
+    "[reconfiguration]") {
+  // Flying past steel (issue 18, item 6): the same 0.5 |M_E| on every axis of both
+  // magnetometers for 3 s. The comparison of the two sees nothing; each filter rejects
+  // the field (its norm and dip off the learned one), so neither heading follows it.
+  sim::Scenario s;
+  s.seed = 4242;
+  s.imus = 2;
+  s.duration = 40.0;
+  for (const char* f : {"imu=1,sensor=mag,axis=all,type=bias,t=20,value=0.5,t_end=23",
+                        "imu=2,sensor=mag,axis=all,type=bias,t=20,value=0.5,t_end=23"})
+    s.faults.push_back(sim::parse_fault(f));
+  Config config;
+  int events = 0;
+  long during = 0, disturbed = 0, unaided = 0, after = 0, flagged_after = 0;
+  double heading_err = 0.0;
+  io::SimulatedRun run;
+  run.observe = [&](const AlignedFrames&, const VotedAttitude& v, const FaultTolerantVoter& voter,
+                    const sim::TruthState& truth) {
+    events += static_cast<int>(voter.events().size());
+    const double t = ns_to_seconds(v.t_ns);
+    if (t >= 20.2 && t < 23.0) {
+      ++during;
+      disturbed += v.mag_disturbed;
+      unaided += !v.heading_aided;
+      heading_err = std::max(heading_err, angle_between(v.q, truth.q));
+    }
+    if (t >= 24.0) {
+      ++after;
+      flagged_after += v.mag_disturbed || !v.heading_aided;
+    }
+  };
+  io::run_simulated_set(s, config, run);
+  CHECK(events == 0);
+  REQUIRE(during > 0);
+  CHECK(disturbed == during);
+  CHECK(unaided == during);
+  CHECK(flagged_after == 0);
+  CHECK(after > 0);
+  CHECK(heading_err < 0.1);
+}

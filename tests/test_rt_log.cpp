@@ -72,6 +72,14 @@ TEST_CASE("rt log: the housekeeping text names what happened", "[rt_log]") {
   r.b = 0 << 8 | 1;
   r.imu = 0;
   CHECK(format(r) == "automaton link of imu 2: normal -> alert");
+  r.code = RtLogCode::kMagDisturbed;
+  r.imu = 0;
+  r.a = 1;
+  CHECK_THAT(format(r), Catch::StartsWith("magnetometers disturbed: every filter of the output "
+                                          "rejects its field"));
+  r.a = 0;
+  CHECK(format(r) == "magnetometers' field back: heading aided");
+  r.code = RtLogCode::kTransition;
   // A transition the preflight check made says so (EventCause << 16).
   r.a = 0 | 1 << 16;
   r.b = (1 << 8) | 2;

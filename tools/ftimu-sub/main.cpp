@@ -75,7 +75,7 @@ void print_csv_header() {
   // Version 2's condition (empty fields for a version 1 datagram).
   std::printf(",version,heading_unaided,heading_unaided_since,no_output_since");
   for (int i = 1; i <= 3; ++i) std::printf(",imu%d_accel_source,imu%d_mag_source", i, i);
-  std::printf(",aligning,aligning_since\n");
+  std::printf(",aligning,aligning_since,mag_disturbed\n");
 }
 
 // A sensor source as the CSV and the display write it: own, imu N, none.
@@ -100,7 +100,7 @@ void print_csv(const ftimu::Datagram& d) {
                 h.last_sample_age_ns < 0 ? -1.0 : h.last_sample_age_ns * 1e-9);
   std::printf(",%u", d.version);
   if (d.version < 2) {
-    std::printf(",,,,,,,,,,,\n");
+    std::printf(",,,,,,,,,,,,\n");
     return;
   }
   const ftimu::DatagramCondition& c = d.condition;
@@ -110,7 +110,8 @@ void print_csv(const ftimu::Datagram& d) {
   for (std::size_t i = 0; i < 3; ++i)
     std::printf(",%s,%s", source_text(c.accel_source[i]).c_str(),
                 source_text(c.mag_source[i]).c_str());
-  std::printf(",%d,%.6f\n", c.aligning ? 1 : 0, since(c.aligning_since_ns));
+  std::printf(",%d,%.6f,%d\n", c.aligning ? 1 : 0, since(c.aligning_since_ns),
+              c.mag_disturbed ? 1 : 0);
 }
 
 // What changed between two datagrams, as event lines for the display.
@@ -145,6 +146,8 @@ void diff_events(const ftimu::Datagram& a, const ftimu::Datagram& b, double t,
     add("heading", p.heading_unaided ? "gyros" : "aided", c.heading_unaided ? "gyros" : "aided");
   if (p.aligning != c.aligning)
     add("tilt", p.aligning ? "aligning" : "aligned", c.aligning ? "aligning" : "aligned");
+  if (p.mag_disturbed != c.mag_disturbed)
+    add("field", p.mag_disturbed ? "disturbed" : "clean", c.mag_disturbed ? "disturbed" : "clean");
   for (std::size_t i = 0; i < 3; ++i) {
     char what[24];
     std::snprintf(what, sizeof what, "imu %zu accel", i + 1);
@@ -187,8 +190,9 @@ void draw(const ftimu::Datagram& d, double rate, const ftimu::client::Subscriber
   s += buf;
   const bool v2 = d.version >= 2;
   if (v2 && d.condition.heading_unaided) {
-    std::snprintf(buf, sizeof buf,
-                  "heading   ON THE GYROS (no healthy magnetometer) since %.3f s\n\n",
+    std::snprintf(buf, sizeof buf, "heading   ON THE GYROS (%s) since %.3f s\n\n",
+                  d.condition.mag_disturbed ? "every magnetometer's field disturbed"
+                                            : "no healthy magnetometer",
                   d.condition.heading_unaided_since_ns * 1e-9);
     s += buf;
   }

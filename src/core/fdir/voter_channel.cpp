@@ -50,7 +50,9 @@ void FaultTolerantVoter::update_channel(int i, const ImuFrame* f, int missed, st
   if (f->estimate.gyro_spike) c.spike_load += 1.0;
   const AttitudeEstimate& e = f->estimate;
   c.usable = e.initialized;
+  if (e.mag_use != MagUse::kAbsent) c.last_mag_use = e.mag_use;
   if (!c.usable || c.filter_reset_now) {
+    c.last_mag_use = e.mag_use;
     // A re-initialised filter starts from scratch: so do its residuals. Its alignment is
     // kept aside: a seed restores the filter into it (voter_feeds.cpp).
     c.res_valid = c.mag_res_valid = c.gyro_pred_valid = false;

@@ -164,14 +164,20 @@ ImuSet FaultTolerantVoter::filter_healthy_imus() const {
 }
 
 // The heading is aided while a filter of the output (weight > 0) fuses a healthy
-// magnetometer, its own or another IMU's; else it runs on the gyros, since when.
+// magnetometer, its own or another IMU's, and does not reject its field as disturbed;
+// else it runs on the gyros, since when. Every such filter rejecting its field is a
+// disturbance that all the magnetometers see alike (issue 18, item 6: flying past steel),
+// which no comparison between them shows and no isolation answers: mag_disturbed.
 void FaultTolerantVoter::update_heading_aided(const std::array<double, kMaxImus>& w) {
   const ImuSet mag_ok = link_healthy_imus() - automata_[at(Sensor::kMag)].faulty;
-  bool aided = false;
+  bool aided = false, fed = false;
   for (int i = 0; i < imu_count_; ++i) {
     if (!(w[at(i)] > 0.0)) continue;
     const int m = source_of(ch_[at(i)].frame.fed.mag, i);
-    aided = aided || (m >= 0 && mag_ok.contains(m) && ch_[at(m)].field_norm > 0.0);
+    if (m < 0 || !mag_ok.contains(m) || !(ch_[at(m)].field_norm > 0.0)) continue;
+    fed = true;
+    // A filter that rejects the field it is fed runs its heading on its gyro meanwhile.
+    aided = aided || ch_[at(i)].last_mag_use != MagUse::kRejected;
   }
   if (aided)
     heading_unaided_ns_ = -1;
@@ -179,6 +185,7 @@ void FaultTolerantVoter::update_heading_aided(const std::array<double, kMaxImus>
     heading_unaided_ns_ = t_ns_;
   out_.heading_aided = aided;
   out_.heading_unaided_since_ns = heading_unaided_ns_;
+  out_.mag_disturbed = fed && !aided;
 }
 
 }  // namespace ftimu

@@ -110,6 +110,11 @@ std::string format(const RtLogRecord& r, const std::vector<std::string>& devices
     case RtLogCode::kRejoin:
       return imu + (r.a ? " filter: back, out of the output until it agrees with it"
                         : " filter: agrees with the output, rejoined it");
+    case RtLogCode::kMagDisturbed:
+      return r.a ? "magnetometers disturbed: every filter of the output rejects its field "
+                   "(norm or dip off the learned one; nobody isolated for it), heading on the "
+                   "gyros"
+                 : "magnetometers' field back: heading aided";
     case RtLogCode::kEventsDropped:
       return "fault monitor: " + a +
              " transitions not logged so far (more in one step than it holds); the datagram's "

@@ -128,6 +128,7 @@ void VoterLoop::fill_condition(const VotedAttitude& v) {
   c.no_output_since_ns = v.no_output_since_ns;
   c.aligning = v.aligning;
   c.aligning_since_ns = v.aligning_since_ns;
+  c.mag_disturbed = v.mag_disturbed;
 }
 
 void VoterLoop::publish(const VotedAttitude* v, std::int64_t now) {
@@ -212,6 +213,10 @@ void VoterLoop::publish_feeds(const VotedAttitude& v) {
       log_.post(RtLogCode::kRejoin, RtLogLevel::kInfo, static_cast<std::uint8_t>(i), waits);
   }
   logged_rejoining_ = v.rejoining;
+  if (v.mag_disturbed != logged_mag_disturbed_)
+    log_.post(RtLogCode::kMagDisturbed, v.mag_disturbed ? RtLogLevel::kWarn : RtLogLevel::kInfo, 0,
+              v.mag_disturbed);
+  logged_mag_disturbed_ = v.mag_disturbed;
 }
 
 void VoterLoop::publish_mavlink(std::int64_t now) {

@@ -116,6 +116,11 @@ struct VotedAttitude {
   // on the gyros alone (tilt still aided), since the sample time below (-1 while aided).
   bool heading_aided = false;
   std::int64_t heading_unaided_since_ns = -1;
+  // Every filter of the output that is fed a healthy magnetometer rejects its field as
+  // disturbed (its norm or dip off the field it learned: flying past steel, a common
+  // anomaly that no comparison of the magnetometers shows): the heading runs on the
+  // gyros meanwhile, heading_aided false.
+  bool mag_disturbed = false;
   std::int64_t no_output_since_ns = -1;  // status kNoValidOutput since this sample time
   // A filter of the output has not shown its tilt right since it levelled itself on one
   // sample (tilt_check.hpp: started in flight with no healthy IMU to seed it and no saved

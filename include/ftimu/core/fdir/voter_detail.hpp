@@ -156,6 +156,9 @@ struct ImuChannel {
   // The voter restarts this filter from the others' attitude at the next plan_feeds
   // (a part the preflight check convicted: voter_preflight.cpp).
   bool reseed = false;
+  // How its filter used the last magnetometer sample it had (fused, rejected as
+  // disturbed, learned); kAbsent until one, and after a restart.
+  MagUse last_mag_use = MagUse::kAbsent;
 };
 
 // Sensor `s` of the channel in the units the voter compares it in, at the set's common

@@ -41,6 +41,9 @@ struct DatagramCondition {
   std::int64_t heading_unaided_since_ns = -1;  // sample time it began; −1 while aided
   std::int64_t no_output_since_ns = -1;        // sample time "no valid output" began; −1
   bool aligning = false;  // no filter of the output has its tilt shown yet (flags bit 1)
+  // Every filter of the output fed a healthy magnetometer rejects its field as disturbed;
+  // heading_unaided too (flags bit 2).
+  bool mag_disturbed = false;
   std::int64_t aligning_since_ns = -1;  // sample time it began; −1 while aligned
   bool operator==(const DatagramCondition&) const = default;
 };
@@ -149,7 +152,8 @@ inline std::size_t encode(const Datagram& d, std::uint16_t version, std::span<st
   if (version == 2) {
     const DatagramCondition& c = d.condition;
     std::uint8_t* x = p + Datagram::kConditionOffset;
-    x[0] = static_cast<std::uint8_t>((c.heading_unaided ? 1u : 0u) | (c.aligning ? 2u : 0u));
+    x[0] = static_cast<std::uint8_t>((c.heading_unaided ? 1u : 0u) | (c.aligning ? 2u : 0u) |
+                                     (c.mag_disturbed ? 4u : 0u));
     for (std::size_t k = 0; k < Datagram::kMaxImus; ++k)
       x[1 + k] = static_cast<std::uint8_t>((c.accel_source[k] & 0x0F) | (c.mag_source[k] << 4));
     le::put_i64(x + 4, c.heading_unaided_since_ns);
@@ -248,6 +252,7 @@ inline std::optional<Datagram> decode_datagram(std::span<const std::uint8_t> in,
     c.heading_unaided_since_ns = le::get_i64(x + 4);
     c.no_output_since_ns = le::get_i64(x + 12);
     c.aligning = (x[0] & 2u) != 0;
+    c.mag_disturbed = (x[0] & 4u) != 0;
     c.aligning_since_ns = le::get_i64(x + 20);
   }
   return d;

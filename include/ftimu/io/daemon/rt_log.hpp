@@ -43,6 +43,7 @@ enum class RtLogCode : std::uint16_t {
   kRejoin,            // imu: whose filter; a: 1 come back and waiting to agree, 0 rejoined
   kFilterResumed,     // imu, a: ms from the saved state to the first sample (warm restart)
   kFilterNotResumed,  // imu, a: the same, too old (or a state the filter refused)
+  kMagDisturbed,      // a: 1 every magnetometer of the output rejects its field, 0 no more
 };
 
 struct RtLogRecord {

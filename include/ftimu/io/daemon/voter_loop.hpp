@@ -92,6 +92,7 @@ class VoterLoop {
   FeedExchange& feeds_;
   std::array<FilterFeeds, kMaxImus> logged_feeds_{};  // the feeds last logged
   ImuSet logged_rejoining_;                           // the filters last logged waiting
+  bool logged_mag_disturbed_ = false;                 // VotedAttitude::mag_disturbed, last logged
   void publish_feeds(const VotedAttitude& v);
   void fill_condition(const VotedAttitude& v);
   ImuFrame scratch_;
