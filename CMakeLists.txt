@@ -163,7 +163,7 @@ if(FTIMU_TESTS)
     FTIMU_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # The executables the suite spawns (tests/process.hpp tool_path): building the
   # suite alone, as the sanitizer builds of tools/test do, must build them too.
-  add_dependencies(ftimu_tests ftimud ftimu-replay ftimu-sim ftimu-sub ftimu-eval)
+  add_dependencies(ftimu_tests ftimud ftimu-replay ftimu-sim ftimu-sub ftimu-eval ftimu-tune)
   # The end-to-end tests run the daemon in real time and measure its timing: they
   # run one at a time, with no other test competing for the two cores of CI.
   # `--warn NoTests`: a ctest entry whose name no longer selects its Catch test (a ';'

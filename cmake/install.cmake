@@ -52,7 +52,8 @@ set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
 Kalman filter per IMU, detects and isolates a faulty IMU and publishes the
 voted attitude over UDP. It is installed as a hardened systemd service
 (ftimud.service), with udev rules for the serial adapters. Also ships
-ftimu-sub, ftimu-imu-emu, ftimu-replay, ftimu-sim, ftimu-eval and ftimu-config.")
+ftimu-sub, ftimu-imu-emu, ftimu-replay, ftimu-sim, ftimu-eval, ftimu-tune and
+ftimu-config.")
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # Library dependencies from the binaries (dpkg-shlibdeps, package dpkg-dev).

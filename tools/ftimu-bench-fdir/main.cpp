@@ -30,6 +30,7 @@
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/sim/paper_faults.hpp"
 #include "ftimu/sim/recorded_unit.hpp"
 #include "ftimu/sim/rng.hpp"
 #include "pipeline.hpp"
@@ -39,101 +40,9 @@ using bench::kModes;
 
 namespace {
 
-struct Row {
-  const char* sensor;
-  const char* axis;
-  const char* type;  // bias, drift (slow/fast by value), zero, frozen
-  const char* label;
-  double value;
-  double paper_td, paper_emax;
-  const char* paper_angle;
-};
-
-// Tables I and II of the paper, with the magnitudes of docs/PAPER-NOTES.md (accel in g,
-// gyro rad/s, mag in |M_E|; slopes per second). The paper's M_y and M_z "fast"
-// drifts read 0.2/s (sic); we inject 1.0/s as for the other sensors.
-const std::vector<Row> kRows = [] {
-  struct P {
-    double td, e;
-    const char* ang;
-  };
-  const char* sensors[9][2] = {{"accel", "x"}, {"accel", "y"}, {"accel", "z"},
-                               {"gyro", "x"},  {"gyro", "y"},  {"gyro", "z"},
-                               {"mag", "x"},   {"mag", "y"},   {"mag", "z"}};
-  const char* names[9] = {"a_x", "a_y", "a_z", "Ω_p", "Ω_q", "Ω_r", "M_x", "M_y", "M_z"};
-  const P paper[9][5] = {{{0.092, 0.066, "θ"},
-                          {0.610, 0.055, "θ"},
-                          {0.205, 0.062, "θ"},
-                          {0.076, 0.122, "θ"},
-                          {0.313, 0.086, "θ"}},
-                         {{0.094, 0.073, "φ"},
-                          {1.071, 0.125, "θ"},
-                          {0.209, 0.070, "φ"},
-                          {0.184, 0.152, "φ"},
-                          {0.243, 0.073, "φ"}},
-                         {{0.077, 0.007, "θ"},
-                          {0.421, 0.007, "ψ"},
-                          {0.167, 0.007, "θ"},
-                          {0.060, 0.020, "θ"},
-                          {0.437, 0.005, "θ"}},
-                         {{0.267, 0.048, "φ"},
-                          {2.787, 0.012, "θ"},
-                          {0.999, 0.019, "φ"},
-                          {1.285, 0.037, "φ"},
-                          {0.566, 0.040, "φ"}},
-                         {{0.245, 0.048, "θ"},
-                          {2.643, 0.012, "θ"},
-                          {0.954, 0.020, "θ"},
-                          {0.846, 0.034, "θ"},
-                          {0.963, 0.034, "θ"}},
-                         {{0.336, 0.154, "ψ"},
-                          {2.075, 0.026, "ψ"},
-                          {0.918, 0.071, "ψ"},
-                          {0.587, 0.109, "ψ"},
-                          {0.888, 0.124, "ψ"}},
-                         {{0.107, 0.010, "θ"},
-                          {0.734, 0.013, "ψ"},
-                          {0.234, 0.011, "θ"},
-                          {1.339, 0.188, "ψ"},
-                          {0.365, 0.008, "θ"}},
-                         {{0.098, 0.043, "ψ"},
-                          {0.650, 0.060, "ψ"},
-                          {0.650, 0.047, "ψ"},
-                          {0.231, 0.040, "ψ"},
-                          {0.435, 0.044, "ψ"}},
-                         {{0.153, 0.009, "θ"},
-                          {0.802, 0.010, "θ"},
-                          {0.256, 0.009, "θ"},
-                          {0.075, 0.028, "θ"},
-                          {0.570, 0.006, "θ"}}};
-  std::vector<Row> rows;
-  for (int s = 0; s < 9; ++s) {
-    const bool gyro = s >= 3 && s < 6;
-    const double bias = gyro ? 1.74 : 0.2;
-    const char* types[5] = {"bias", "drift", "drift", "zero", "frozen"};
-    const char* labels[5] = {"bias", "slow drift", "fast drift", "zero", "frozen"};
-    const double values[5] = {bias, 0.2, 1.0, 0.0, 0.0};
-    for (int f = 0; f < 5; ++f)
-      rows.push_back({sensors[s][0], sensors[s][1], types[f], labels[f], values[f], paper[s][f].td,
-                      paper[s][f].e, paper[s][f].ang});
-    (void)names;
-  }
-  return rows;
-}();
-
-const char* kSensorNames[9] = {"a_x", "a_y", "a_z", "Ω_p", "Ω_q", "Ω_r", "M_x", "M_y", "M_z"};
+using Row = sim::PaperFaultRow;
+const std::span<const Row> kRows = sim::paper_fault_rows();
 const char* kAngles[3] = {"φ", "θ", "ψ"};
-
-sim::FaultSpec fault_of(const Row& r, int imu, double t) {
-  sim::FaultSpec f;
-  f.imu = imu;
-  f.sensor = *choice_value<Sensor>(r.sensor);
-  f.axis = *sim::fault_axis_from_string(r.axis);
-  f.type = *sim::fault_type_from_string(r.type);
-  f.t_start = t;
-  f.value = r.value;
-  return f;
-}
 
 // The units' clocks (--rates, --offsets, --jitter; sim ClockParams): by default every
 // unit at 200 Hz, in phase, exact stamps, as the paper's tables.
@@ -458,7 +367,7 @@ int run(ftimu::cli::Args& args) {
         spec.t_fault = fault_time(k, flights);
         const int imu = 1 + k % 2;
         spec.faulty_mask = static_cast<std::uint8_t>(1u << (imu - 1));
-        spec.scenario.faults.push_back(fault_of(kRows[r], imu, spec.t_fault));
+        spec.scenario.faults.push_back(sim::paper_fault(kRows[r], imu, spec.t_fault));
         single[r][static_cast<std::size_t>(k)] =
             bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr,
                               &ideal[static_cast<std::size_t>(k)]);
@@ -469,8 +378,8 @@ int run(ftimu::cli::Args& args) {
         spec.scenario = scenario(sim::ProfileKind::paper, seed0 + static_cast<std::uint64_t>(k));
         spec.t_fault = fault_time(k, doubles);
         spec.faulty_mask = 0x3;
-        spec.scenario.faults.push_back(fault_of(kRows[r], 1, spec.t_fault));
-        spec.scenario.faults.push_back(fault_of(kRows[r], 2, spec.t_fault));
+        spec.scenario.faults.push_back(sim::paper_fault(kRows[r], 1, spec.t_fault));
+        spec.scenario.faults.push_back(sim::paper_fault(kRows[r], 2, spec.t_fault));
         dbl[r][static_cast<std::size_t>(k)] =
             bench::run_flight(spec, config, &refs[static_cast<std::size_t>(k)], nullptr, nullptr);
       });
@@ -496,7 +405,7 @@ int run(ftimu::cli::Args& args) {
         spec.faulty_mask = 0x2;
         spec.trace_angle = figs[f].angle;
         spec.scenario.faults.push_back(
-            fault_of(kRows[static_cast<std::size_t>(figs[f].row)], 2, spec.t_fault));
+            sim::paper_fault(kRows[static_cast<std::size_t>(figs[f].row)], 2, spec.t_fault));
         bench::run_flight(spec, config, nullptr, nullptr, &traces[static_cast<std::size_t>(f)]);
       });
   }
@@ -571,11 +480,11 @@ int run(ftimu::cli::Args& args) {
         line, sizeof line,
         "| %s | %s %s | %.3f | %s | %s | %.3f (%s) | %s (%s) | %s | %s | %s | %d/%d | %d/%d | %s "
         "|\n",
-        kSensorNames[r / 5], row.label, row.value != 0.0 ? fmt("%g", row.value).c_str() : "",
-        row.paper_td, fmt("%.3f", a.td_mean()).c_str(), fmt("%.3f", a.td_max).c_str(),
-        row.paper_emax, row.paper_angle, fmt("%.3f", a.e_mean()).c_str(), a.angle(),
-        fmt("%.3f", a.e_max).c_str(), fmt("%.3f", a.ideal_mean()).c_str(),
-        fmt("%.3f", a.err_max).c_str(), a.detected, a.n, a.isolated, a.n,
+        row.symbol, row.label, row.value != 0.0 ? fmt("%g", row.value).c_str() : "", row.paper_td,
+        fmt("%.3f", a.td_mean()).c_str(), fmt("%.3f", a.td_max).c_str(), row.paper_emax,
+        row.paper_angle, fmt("%.3f", a.e_mean()).c_str(), a.angle(), fmt("%.3f", a.e_max).c_str(),
+        fmt("%.3f", a.ideal_mean()).c_str(), fmt("%.3f", a.err_max).c_str(), a.detected, a.n,
+        a.isolated, a.n,
         ok_td && ok_e ? "yes" : (ok_td ? "t_d only" : (ok_e ? "e_max only" : "no")));
     add(line);
   }
@@ -595,7 +504,7 @@ int run(ftimu::cli::Args& args) {
     const Agg& u = aggs[r][2];
     std::snprintf(
         line, sizeof line, "| %s | %s | %d/%d | %d/%d | %s | %s | %d/%d | %d/%d | %s | %s |\n",
-        kSensorNames[r / 5], kRows[r].label, t.detected, t.n, t.isolated, t.n,
+        kRows[r].symbol, kRows[r].label, t.detected, t.n, t.isolated, t.n,
         fmt("%.3f", t.td_mean()).c_str(), fmt("%.3f", t.e_mean()).c_str(), u.detected, u.n,
         u.isolated, u.n, fmt("%.3f", u.td_mean()).c_str(), fmt("%.3f", u.e_mean()).c_str());
     add(line);
@@ -626,7 +535,7 @@ int run(ftimu::cli::Args& args) {
     dbl_hw_ok += ok_t;
     dbl_n += static_cast<int>(dbl[r].size());
     std::snprintf(line, sizeof line, "| %s | %s | %d/%zu | %s | %s | %d/%zu | %d |\n",
-                  kSensorNames[r / 5], kRows[r].label, ok_u, dbl[r].size(),
+                  kRows[r].symbol, kRows[r].label, ok_u, dbl[r].size(),
                   fmt("%.3f", n_iso ? tsum / n_iso : NAN).c_str(), fmt("%.3f", emax).c_str(), ok_t,
                   dbl[r].size(), wrong_t);
     add(line);

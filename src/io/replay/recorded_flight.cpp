@@ -12,21 +12,38 @@ namespace ftimu::io {
 namespace fs = std::filesystem;
 
 RecordedFlight load_recorded_flight(const std::string& dir, const std::string& name) {
-  RecordedFlight f;
-  f.name = name;
+  std::vector<std::string> paths;
   for (int i = 1;; ++i) {
     const fs::path p = fs::path(dir) / ("imu" + std::to_string(i) + ".csv.gz");
     if (!fs::exists(p)) break;
-    ImuLogReader reader(p.string(), ImuLogReader::RepeatedTime::kDrop);
+    paths.push_back(p.string());
+  }
+  if (paths.size() < 2) throw InputError(dir, 0, "no imu1.csv.gz and imu2.csv.gz here");
+  return load_recorded_flight_files(paths, name);
+}
+
+RecordedFlight load_recorded_flight_files(const std::vector<std::string>& paths,
+                                          const std::string& name) {
+  if (paths.size() < 2)
+    throw InputError(paths.empty() ? name : paths.front(), 0,
+                     "a flight needs two IMU logs or more");
+  RecordedFlight f;
+  f.name = name;
+  for (const std::string& path : paths) {
+    ImuLogReader reader(path, ImuLogReader::RepeatedTime::kDrop);
     std::vector<ImuSample> v;
     ImuSample s;
     double t = 0.0;
     while (reader.next(s, t)) v.push_back(s);
-    if (v.size() < 2) throw InputError(p.string(), 0, "fewer than two samples");
+    if (v.size() < 2) throw InputError(path, 0, "fewer than two samples");
+    double norm = 0.0;
+    std::size_t fields = 0;
+    for (const ImuSample& x : v)
+      if (x.mag_valid && x.mag.allFinite()) norm += x.mag.norm(), ++fields;
+    f.field_norm.push_back(fields > 0 && norm > 0.0 ? norm / static_cast<double>(fields) : 1.0);
     f.imus.push_back(std::move(v));
     f.dropped_repeats += reader.dropped_repeats();
   }
-  if (f.imus.size() < 2) throw InputError(dir, 0, "no imu1.csv.gz and imu2.csv.gz here");
   const auto& first = f.imus.front();
   f.t0 = ns_to_seconds(first.front().t_ns);
   f.t1 = ns_to_seconds(first.back().t_ns);
@@ -79,9 +96,12 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
   std::vector<sim::FaultInjector> injectors;
   ImuSet injected;
   for (const sim::FaultSpec& f : run.faults) injected.insert(f.imu - 1);
-  for (int m = 0; m < n; ++m)
-    injectors.emplace_back(run.faults, m, 7 + static_cast<std::uint64_t>(m), kStandardGravity, 1.0,
-                           fl.rate_hz, 0.0, 0.0, 0.0);
+  for (int m = 0; m < n; ++m) {
+    const auto imu = static_cast<std::size_t>(run.members[static_cast<std::size_t>(m)]);
+    const double field = imu < fl.field_norm.size() ? fl.field_norm[imu] : 1.0;
+    injectors.emplace_back(run.faults, m, 7 + static_cast<std::uint64_t>(m), kStandardGravity,
+                           field, fl.rate_hz, 0.0, 0.0, 0.0);
+  }
   SetOutcome o;
   bool started = false;
   auto drain = [&](std::int64_t now) {
@@ -115,7 +135,7 @@ SetOutcome run_recorded_set(const RecordedFlight& fl, const SetRun& run, const C
       const auto& log = fl.imus[static_cast<std::size_t>(run.members[km])];
       if (k[km] < log.size()) t = std::min(t, log[k[km]].t_ns);
     }
-    if (t == INT64_MAX) break;
+    if (t == INT64_MAX || ns_to_seconds(t) - run.t_fault > run.stop_after) break;
     for (int m = 0; m < n; ++m) {
       const auto km = static_cast<std::size_t>(m);
       const auto& log = fl.imus[static_cast<std::size_t>(run.members[km])];

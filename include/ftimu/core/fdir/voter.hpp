@@ -142,6 +142,13 @@ class FaultTolerantVoter {
   double isolation_statistic(Sensor s, int imu) const {
     return automata_[static_cast<int>(s)].statistic[static_cast<std::size_t>(imu)];
   }
+  // The healthy spread (rms per axis) the monitor learned of the difference of IMUs i < j
+  // of `s` (healthy_spread.hpp; 0 where nothing is learned).
+  Vec3 pair_spread(Sensor s, int i, int j) const {
+    return automata_[static_cast<int>(s)]
+        .pairs[static_cast<std::size_t>(detail::pair_index(i, j))]
+        .raw.sigma();
+  }
   // IMU i's learned position from the centroid of the others (m, lever_arm.hpp).
   const Vec3& lever_arm(int imu) const { return lever_.position(imu); }
   // IMU i's learned clock lag from the centroid of the others (s, clock_lag.hpp; > 0: its

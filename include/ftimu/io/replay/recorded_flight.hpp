@@ -23,10 +23,18 @@ struct RecordedFlight {
   double rate_hz = 0.0;
   double t0 = 0.0, t1 = 0.0;        // s, span of the first log
   std::size_t dropped_repeats = 0;  // rows dropped for a repeated time stamp
+  // Per IMU, the mean norm of its magnetometer readings (in the log's own unit, µT,
+  // gauss or a.u.: CONVENTIONS.md): |M_E|, the unit of an injected magnetometer fault.
+  // 1 for an IMU without a magnetometer, and for every IMU when empty.
+  std::vector<double> field_norm;
 };
 
 // Reads `dir`/imu1.csv.gz, imu2.csv.gz, ... (at least two); throws InputError.
 RecordedFlight load_recorded_flight(const std::string& dir, const std::string& name);
+// The same from IMU logs named one by one (plain .csv or .csv.gz, CONVENTIONS.md), two
+// or more of one flight on one clock; throws InputError.
+RecordedFlight load_recorded_flight_files(const std::vector<std::string>& paths,
+                                          const std::string& name);
 
 // Every folder under `root` (recursively, in name order) that holds imu1.csv.gz and
 // imu2.csv.gz, each named by its last two path components ("horizontal/path_1").
@@ -51,6 +59,7 @@ struct SetRun {
   std::vector<int> members;            // 0-based IMUs of the flight; 2: duplex, 3: triplex-ukf
   std::vector<sim::FaultSpec> faults;  // `imu` is 1-based within `members`
   double t_fault = 1e300;              // s: the time the outcome's times count from
+  double stop_after = 1e300;           // s after t_fault: the logs are read no further
   // The voter to run; none: set_vote_mode(members.size()).
   std::optional<VoteMode> mode;
   // Called after every voter step (diagnostics).
