@@ -3,6 +3,7 @@
 // Xsens DOTs on a DJI Phantom 4, CC BY 4.0). Small grids keep each case to seconds.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -178,4 +179,45 @@ TEST_CASE("thresholds below the base are replayed for the curve but written only
     if (at_half[k] < at_one[k] * (1.0 - 1e-3)) CHECK(lowered.sensors[k].scale == 0.5);
     if (at_one[k] <= at_half[k] * (1.0 + 1e-3)) CHECK(lowered.sensors[k].scale == 1.0);
   }
+}
+
+TEST_CASE("the curve holds the paper's rows at every scale, the base's as the report's own",
+          "[tune]") {
+  const auto fl = flights({"horizontal/path_1"});
+  io::TuneOptions o = small_search();
+  o.detection = true;
+  o.curve = true;
+  const io::TuneResult r = io::tune_thresholds(fl, Config{}, o);
+  REQUIRE(r.curve.size() == 2);
+  for (const io::CurvePoint& p : r.curve) REQUIRE(p.rows.size() == 45);
+  // At scale 1 (the base factor too) the rows are the base column of the detection table.
+  const io::CurvePoint& at_base = r.curve[0].scale == 1.0 ? r.curve[0] : r.curve[1];
+  REQUIRE(at_base.scale == 1.0);
+  for (std::size_t i = 0; i < 45; ++i) {
+    INFO(r.detection[i].row->symbol << " " << r.detection[i].row->label);
+    CHECK(at_base.rows[i].isolated == r.detection[i].isolated[0]);
+    CHECK(at_base.rows[i].td_mean == r.detection[i].td_mean[0]);
+  }
+  // Each point's rates are the search's at that scale.
+  for (const io::CurvePoint& p : r.curve)
+    for (const io::SearchPoint& s : r.search)
+      if (s.factor_scale == 1.0 && s.scale == p.scale) CHECK(p.predicted == s.predicted);
+  const std::string csv = io::tune_curve_csv(r);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 45);
+  CHECK(csv.rfind("scale,sensor,symbol,fault,value,alarms_per_hour,", 0) == 0);
+}
+
+TEST_CASE("ftimu-tune writes the section, the report and the curve it is asked for", "[tune]") {
+  TempDir dir;
+  const Run r = tune_tool({"--max-scale", "1", "--no-detection", "--threads", "2", "--out",
+                           dir.file("fdir.yaml"), "--report", dir.file("tune.md"), "--curve",
+                           dir.file("curve.csv"), flight_dir("horizontal/path_1")});
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.err, Catch::Contains("ftimu-tune: accel alert_threshold") &&
+                        Catch::Contains("spread.factor"));
+  const Config tuned = io::load_config(dir.file("fdir.yaml"));
+  CHECK(tuned.filter == Config{}.filter);
+  CHECK_THAT(slurp(dir.file("tune.md")), Catch::Contains("# ftimu-tune report"));
+  const std::string csv = slurp(dir.file("curve.csv"));
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 45);  // one scale: 1
 }

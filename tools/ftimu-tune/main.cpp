@@ -39,6 +39,9 @@ constexpr const char* kUsage =
     "  --alarms-per-hour R    false alarms per hour of one vote's flight (default 0.01)\n"
     "  --out FILE             the tuned fdir: section (default: standard output)\n"
     "  --report FILE          the markdown report (default: none)\n"
+    "  --curve FILE           the paper's 45 rows at every threshold scale tried (base\n"
+    "                         factor), CSV: detection time against false-alarm rate\n"
+    "                         (tools/plot_tune_curve.py draws it)\n"
     "  --threads N            replays at once (default: every hardware thread)\n"
     "  --block S              seconds per block of the block maxima (default 5)\n"
     "  --max-scale K          thresholds tried within [1/K, K] x the base, in steps of\n"
@@ -92,7 +95,7 @@ void write_text(const std::string& path, const std::string& text) {
 int body(cli::Args& args) {
   io::TuneOptions opt;
   opt.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::string config_path, out_path, report_path;
+  std::string config_path, out_path, report_path, curve_path;
   std::vector<std::string> flight_args;
   while (args.next()) {
     if (args.is("--config"))
@@ -103,7 +106,10 @@ int body(cli::Args& args) {
       out_path = args.value();
     else if (args.is("--report"))
       report_path = args.value();
-    else if (args.is("--threads"))
+    else if (args.is("--curve")) {
+      curve_path = args.value();
+      opt.curve = true;
+    } else if (args.is("--threads"))
       opt.threads = static_cast<int>(args.integer(1, 256));
     else if (args.is("--block"))
       opt.block_s = args.number(0.1, 600.0);
@@ -131,6 +137,7 @@ int body(cli::Args& args) {
   std::vector<cli::PathOption> outputs;
   if (!out_path.empty()) outputs.push_back({"--out", out_path});
   if (!report_path.empty()) outputs.push_back({"--report", report_path});
+  if (!curve_path.empty()) outputs.push_back({"--curve", curve_path});
   cli::refuse_shared_paths(outputs, inputs);
 
   const io::TuneResult result = io::tune_thresholds(flights, base, opt);
@@ -152,6 +159,7 @@ int body(cli::Args& args) {
   else
     write_text(out_path, yaml);
   if (!report_path.empty()) write_text(report_path, io::tune_report(result, opt));
+  if (!curve_path.empty()) write_text(curve_path, io::tune_curve_csv(result));
   for (const io::SensorTuning& t : result.sensors)
     std::fprintf(stderr, "ftimu-tune: %s alert_threshold %.4g -> %.4g (x%.3g)%s\n",
                  to_string(t.sensor), t.base_alert, t.alert, t.scale,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ftimu/io/replay/flight_bench_options.hpp"
@@ -145,18 +146,19 @@ void summarise_spread(const std::vector<Vec3>& spreads, SensorTuning& t) {
   }
 }
 
-std::vector<RowDetection> detection_times(std::span<const RecordedFlight> flights,
-                                          const Config& base, const Config& tuned,
-                                          const TuneOptions& o) {
+// The paper's 45 rows at each of `settings`: each row's fault injected into IMU 2's
+// copy of pair 1-2 of every flight at fault_at; [setting][row].
+std::vector<std::vector<RowOutcome>> detect_rows(std::span<const RecordedFlight> flights,
+                                                 std::span<const Config> settings,
+                                                 const TuneOptions& o) {
   const auto rows = sim::paper_fault_rows();
   struct DetectionJob {
-    std::size_t row, flight;
-    int setting;
+    std::size_t row, flight, setting;
   };
   std::vector<DetectionJob> jobs;
   for (std::size_t r = 0; r < rows.size(); ++r)
     for (std::size_t f = 0; f < flights.size(); ++f)
-      for (int setting = 0; setting < 2; ++setting) jobs.push_back({r, f, setting});
+      for (std::size_t c = 0; c < settings.size(); ++c) jobs.push_back({r, f, c});
   std::vector<SetOutcome> outcomes(jobs.size());
   run_jobs(o.threads, jobs.size(), [&](std::size_t i) {
     const DetectionJob& j = jobs[i];
@@ -166,24 +168,63 @@ std::vector<RowDetection> detection_times(std::span<const RecordedFlight> flight
     r.t_fault = fl.t0 + o.fault_at * (fl.t1 - fl.t0);
     r.stop_after = o.detection_limit;
     r.faults.push_back(sim::paper_fault(rows[j.row], 2, r.t_fault));
-    outcomes[i] = run_recorded_set(fl, r, j.setting == 0 ? base : tuned);
+    outcomes[i] = run_recorded_set(fl, r, settings[j.setting]);
   });
-  std::vector<RowDetection> out(rows.size());
-  for (std::size_t r = 0; r < rows.size(); ++r) out[r].row = &rows[r];
+  std::vector<std::vector<RowOutcome>> out(settings.size(), std::vector<RowOutcome>(rows.size()));
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    RowDetection& d = out[jobs[i].row];
-    const auto s = static_cast<std::size_t>(jobs[i].setting);
+    RowOutcome& d = out[jobs[i].setting][jobs[i].row];
     const SetOutcome& so = outcomes[i];
-    if (s == 0) ++d.runs;
-    if (so.wrong) ++d.wrong[s];
+    ++d.runs;
+    if (so.wrong) ++d.wrong;
     if (!so.wrong && so.t_isolated >= 0.0 && so.t_isolated <= o.detection_limit) {
-      ++d.isolated[s];
-      d.td_mean[s] += so.t_isolated;
+      ++d.isolated;
+      d.td_mean += so.t_isolated;
     }
   }
-  for (RowDetection& d : out)
-    for (std::size_t s = 0; s < 2; ++s)
-      if (d.isolated[s] > 0) d.td_mean[s] /= d.isolated[s];
+  for (auto& setting : out)
+    for (RowOutcome& d : setting)
+      if (d.isolated > 0) d.td_mean /= d.isolated;
+  return out;
+}
+
+std::vector<RowDetection> detection_times(std::span<const RecordedFlight> flights,
+                                          const Config& base, const Config& tuned,
+                                          const TuneOptions& o) {
+  const std::array<Config, 2> settings = {base, tuned};
+  const auto by_setting = detect_rows(flights, settings, o);
+  const auto rows = sim::paper_fault_rows();
+  std::vector<RowDetection> out(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    RowDetection& d = out[r];
+    d.row = &rows[r];
+    d.runs = by_setting[0][r].runs;
+    for (std::size_t s = 0; s < 2; ++s) {
+      d.isolated[s] = by_setting[s][r].isolated;
+      d.td_mean[s] = by_setting[s][r].td_mean;
+      d.wrong[s] = by_setting[s][r].wrong;
+    }
+  }
+  return out;
+}
+
+// The detection time against false-alarm rate of each row (TuneOptions::curve): every
+// threshold scale at the base factor, its predicted rate from the search.
+std::vector<CurvePoint> detection_curve(std::span<const RecordedFlight> flights, const Config& base,
+                                        const std::vector<SearchPoint>& search,
+                                        const TuneOptions& o) {
+  std::vector<Config> settings;
+  std::vector<CurvePoint> out;
+  for (double scale : o.threshold_scales) {
+    settings.push_back(scaled(base, {scale, scale, scale}));
+    CurvePoint p;
+    p.scale = scale;
+    p.predicted.fill(std::numeric_limits<double>::quiet_NaN());
+    for (const SearchPoint& sp : search)
+      if (sp.factor_scale == 1.0 && sp.scale == scale) p.predicted = sp.predicted;
+    out.push_back(p);
+  }
+  const auto by_setting = detect_rows(flights, settings, o);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].rows = by_setting[i];
   return out;
 }
 
@@ -378,6 +419,7 @@ TuneResult tune_thresholds(std::span<const RecordedFlight> flights, const Config
   result.undecidable[1] = pass.undecidable;
   result.no_output[1] = pass.no_output;
   if (o.detection) result.detection = detection_times(flights, base, result.tuned, o);
+  if (o.curve) result.curve = detection_curve(flights, base, result.search, o);
   return result;
 }
 

@@ -180,4 +180,19 @@ std::string tune_report(const TuneResult& r, const TuneOptions& o) {
   return s;
 }
 
+std::string tune_curve_csv(const TuneResult& r) {
+  std::string s =
+      "scale,sensor,symbol,fault,value,alarms_per_hour,runs,isolated,td_mean,wrong,paper_td\n";
+  const auto rows = sim::paper_fault_rows();
+  for (const CurvePoint& p : r.curve)
+    for (std::size_t i = 0; i < rows.size() && i < p.rows.size(); ++i) {
+      const RowOutcome& o = p.rows[i];
+      const double rate = p.predicted[static_cast<std::size_t>(rows[i].sensor)];
+      s += printf_text("%.6g,%s,%s,%s,%g,%.6g,%d,%d,%.6g,%d,%.3f\n", p.scale,
+                       to_string(rows[i].sensor), rows[i].symbol, rows[i].label, rows[i].value,
+                       rate, o.runs, o.isolated, o.td_mean, o.wrong, rows[i].paper_td);
+    }
+  return s;
+}
+
 }  // namespace ftimu::io

@@ -60,6 +60,9 @@ struct TuneOptions {
   bool detection = true;        // the paper's 45 rows injected, at base and tuned thresholds
   double fault_at = 0.5;        // where in each flight they start (fraction of its span)
   double detection_limit = 10;  // s after the fault a run stops; an isolation counts within
+  // The paper's 45 rows at every threshold scale (at the base factor): the detection time
+  // against false-alarm rate of each (issue 18, item 3), TuneResult::curve.
+  bool curve = false;
 };
 
 // One set size's figures of one automaton at one setting.
@@ -86,6 +89,14 @@ struct SensorTuning {
   Vec3 spread_median = Vec3::Zero(), spread_max = Vec3::Zero();
 };
 
+// One of the paper's rows at one setting.
+struct RowOutcome {
+  int runs = 0;
+  int isolated = 0;      // on the right IMU within the limit, no healthy IMU declared
+  double td_mean = 0.0;  // s, mean over those isolated
+  int wrong = 0;         // runs where a healthy IMU was declared faulty
+};
+
 struct RowDetection {
   const sim::PaperFaultRow* row = nullptr;
   int runs = 0;
@@ -103,6 +114,13 @@ struct SearchPoint {
   std::array<double, 3> delay{};      // s, probe_delays()
 };
 
+// The paper's rows at one threshold scale of the curve (the base factor).
+struct CurvePoint {
+  double scale = 1.0;
+  std::array<double, 3> predicted{};  // alarms per hour per automaton (the search's)
+  std::vector<RowOutcome> rows;       // sim::paper_fault_rows() order
+};
+
 struct TuneResult {
   Config tuned;
   std::array<SensorTuning, 3> sensors;  // accel, gyro, mag
@@ -114,7 +132,12 @@ struct TuneResult {
   std::array<long, 2> no_output{};
   std::vector<RowDetection> detection;  // empty without TuneOptions::detection
   std::vector<SearchPoint> search;
+  std::vector<CurvePoint> curve;  // empty without TuneOptions::curve
 };
+
+// TuneResult::curve as CSV: one line per threshold scale and row (the columns are named
+// in its header), for tools/plot_tune_curve.py.
+std::string tune_curve_csv(const TuneResult& result);
 
 // Throws std::runtime_error when the flights are too short to fit (fewer than 10 blocks
 // of a set size judged), std::invalid_argument for options out of their range.
