@@ -75,7 +75,7 @@ TEST_CASE(
   CHECK(r.no_output[1] == 0);
   // The paper's 45 rows, each on pair 1-2 of the flight at both settings.
   REQUIRE(r.detection.size() == 45);
-  for (const io::RowDetection& d : r.detection) CHECK(d.runs == 1);
+  for (const io::RowDetection& d : r.detection) CHECK(d.at[0].runs == 1);
 
   const std::string yaml = io::tuned_fdir_yaml(r, "# tuned\n");
   CHECK(yaml.rfind("# tuned\n", 0) == 0);
@@ -195,8 +195,8 @@ TEST_CASE("the curve holds the paper's rows at every scale, the base's as the re
   REQUIRE(at_base.scale == 1.0);
   for (std::size_t i = 0; i < 45; ++i) {
     INFO(r.detection[i].row->symbol << " " << r.detection[i].row->label);
-    CHECK(at_base.rows[i].isolated == r.detection[i].isolated[0]);
-    CHECK(at_base.rows[i].td_mean == r.detection[i].td_mean[0]);
+    CHECK(at_base.rows[i].isolated == r.detection[i].at[0].isolated);
+    CHECK(at_base.rows[i].td_mean == r.detection[i].at[0].td_mean);
   }
   // Each point's rates are the search's at that scale.
   for (const io::CurvePoint& p : r.curve)

@@ -142,7 +142,9 @@ int body(cli::Args& args) {
 
   const io::TuneResult result = io::tune_thresholds(flights, base, opt);
   std::string header = "# The fault monitor's detection thresholds tuned by ftimu-tune for ";
-  header += std::to_string(opt.per_hour);
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", opt.per_hour);
+  header += rate;
   header += " false alarms per hour\n# from ";
   header += std::to_string(flights.size());
   header += " fault-free flight(s):";

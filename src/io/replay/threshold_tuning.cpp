@@ -195,14 +195,8 @@ std::vector<RowDetection> detection_times(std::span<const RecordedFlight> flight
   const auto rows = sim::paper_fault_rows();
   std::vector<RowDetection> out(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    RowDetection& d = out[r];
-    d.row = &rows[r];
-    d.runs = by_setting[0][r].runs;
-    for (std::size_t s = 0; s < 2; ++s) {
-      d.isolated[s] = by_setting[s][r].isolated;
-      d.td_mean[s] = by_setting[s][r].td_mean;
-      d.wrong[s] = by_setting[s][r].wrong;
-    }
+    out[r].row = &rows[r];
+    out[r].at = {by_setting[0][r], by_setting[1][r]};
   }
   return out;
 }

@@ -167,14 +167,15 @@ std::string tune_report(const TuneResult& r, const TuneOptions& o) {
          "healthy declared base → tuned |\n";
     s += "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const RowDetection& d : r.detection) {
-      auto td = [&](int k) {
-        return d.isolated[k] > 0 ? printf_text("%.3f", d.td_mean[k]) : std::string("-");
+      auto td = [](const RowOutcome& x) {
+        return x.isolated > 0 ? printf_text("%.3f", x.td_mean) : std::string("-");
       };
+      const RowOutcome &base = d.at[0], &tuned = d.at[1];
       s += printf_text("| %s | %s%s | %.3f | %d/%d | %s | %d/%d | %s | %d → %d |\n", d.row->symbol,
                        d.row->label,
                        d.row->value != 0.0 ? printf_text(" %g", d.row->value).c_str() : "",
-                       d.row->paper_td, d.isolated[0], d.runs, td(0).c_str(), d.isolated[1], d.runs,
-                       td(1).c_str(), d.wrong[0], d.wrong[1]);
+                       d.row->paper_td, base.isolated, base.runs, td(base).c_str(), tuned.isolated,
+                       tuned.runs, td(tuned).c_str(), base.wrong, tuned.wrong);
     }
   }
   return s;

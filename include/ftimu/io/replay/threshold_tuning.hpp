@@ -99,10 +99,7 @@ struct RowOutcome {
 
 struct RowDetection {
   const sim::PaperFaultRow* row = nullptr;
-  int runs = 0;
-  std::array<int, 2> isolated{};    // [0] base, [1] tuned: on the right IMU within the limit
-  std::array<double, 2> td_mean{};  // s, mean over those isolated
-  std::array<int, 2> wrong{};       // runs where a healthy IMU was declared faulty
+  std::array<RowOutcome, 2> at;  // [0] the base setting, [1] the tuned one
 };
 
 // One setting the search replayed: per automaton, the false alarms per hour it predicts
