@@ -187,3 +187,44 @@ TEST_CASE("real flight: magnetometers whose hard iron differs are compared in on
   }
   CHECK(faults_off >= 1);
 }
+
+TEST_CASE("real flight: a biased accelerometer never gets a healthy one of its triple isolated",
+          "[fdir][data][real]") {
+  // In a bank every unit's accelerometer residual changes alike (the gravity model fails
+  // on a multirotor), here by up to −10 m/s². A 2 m/s² bias of the opposite sign made
+  // the faulty unit's change the smallest: before the two rules of vouched() (the one
+  // outvoted vouches against the two that agree only while its own residual is within
+  // δ_A3; a unit that agrees with an explained one is cleared), the two healthy DOTs
+  // of path_1's triple 123 were isolated on its word (bias on DOT 1's y axis), and on
+  // all 13 ANSFL flights 51 of 468 triple runs declared a healthy unit (1 after).
+  const Config config;
+  int runs = 0, wrong = 0, isolated = 0;
+  for (const char* name : {"horizontal/path_1", "straight-1111"}) {
+    const io::RecordedFlight f = flight(name);
+    const double t_fault = 0.5 * (f.t0 + f.t1);
+    for (const auto& members : io::imu_sets(static_cast<int>(f.imus.size()), 3))
+      for (int faulty = 1; faulty <= 3; ++faulty)
+        for (sim::FaultAxis axis : {sim::FaultAxis::x, sim::FaultAxis::y, sim::FaultAxis::z}) {
+          io::SetRun run;
+          run.members = members;
+          sim::FaultSpec spec;
+          spec.imu = faulty;
+          spec.sensor = Sensor::kAccel;
+          spec.type = sim::FaultType::bias;
+          spec.axis = axis;
+          spec.value = 2.0 / kStandardGravity;  // in g (CONVENTIONS.md)
+          spec.t_start = t_fault;
+          run.faults = {spec};
+          run.t_fault = t_fault;
+          const io::SetOutcome o = io::run_recorded_set(f, run, config);
+          ++runs;
+          wrong += o.wrong;
+          isolated += o.t_isolated >= 0.0;
+        }
+  }
+  INFO(runs << " triple runs: a healthy unit declared in " << wrong
+            << ", the biased one isolated in " << isolated);
+  CHECK(runs == 24 * 3);
+  CHECK(wrong == 0);
+  CHECK(isolated >= runs / 2);
+}

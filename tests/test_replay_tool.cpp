@@ -225,3 +225,38 @@ TEST_CASE("ftimu-replay --events marks the transitions the preflight check made"
                                      "\"preflight\"}"));
   CHECK_THAT(r.err, Catch::Contains("gyro on IMU 2"));
 }
+
+TEST_CASE("ftimu-replay --flights replays every flight, names a bad one and exits 1",
+          "[replay_tool]") {
+  TempDir data, out;
+  for (const char* flight : {"a", "b"}) {
+    TempDir logs;
+    std::filesystem::create_directory(data.file(flight));
+    for (const std::string& log : ftimu::test::write_flight(logs, 2, {}, 4.0))
+      std::filesystem::copy_file(
+          log, std::filesystem::path(data.file(flight)) / std::filesystem::path(log).filename());
+  }
+  const Run good =
+      replay({"--flights", data.file(""), "--out-dir", out.file("run"), "--jobs", "2"});
+  CHECK(good.status == 0);
+  CHECK_THAT(good.err, Catch::Contains("] a: duplex, ") && Catch::Contains("] b: duplex, ") &&
+                           Catch::Contains("2 flights, 2 replayed, 0 failed"));
+  CHECK(std::filesystem::exists(out.file("run/a/attitude.csv")));
+  CHECK(std::filesystem::exists(out.file("run/b/events.jsonl")));
+  CHECK(std::filesystem::exists(out.file("run/summary.csv")));
+
+  data.write("b/imu1.csv", "t,ax,ay,az,gx,gy,gz,mx,my,mz\n0.0,0,0,-9.8,0,0,0,nan,nan,nan\nx\n");
+  const Run bad = replay({"--flights", data.file(""), "--out-dir", out.file("run2"), "--quiet"});
+  CHECK(bad.status == 1);
+  CHECK_THAT(bad.err, Catch::Contains("] b: " + data.file("b/imu1.csv") + ":3: ") &&
+                          Catch::Contains("2 flights, 1 replayed, 1 failed"));
+  CHECK_THAT(bad.err, !Catch::Contains("] a: "));  // --quiet: only what went wrong
+
+  const Run mixed = replay({"--flights", data.file(""), "--out-dir", out.file("run3"), "--imu",
+                            data.file("a/imu1.csv")});
+  CHECK(mixed.status == 64);
+  CHECK_THAT(mixed.err, Catch::Contains("--flights and --out-dir replace --imu"));
+  CHECK(replay({"--flights", data.file("")}).status == 64);
+  CHECK(replay({"--flights", data.file(""), "--out-dir", out.file("r4"), "--imus", "1,1"}).status ==
+        64);
+}

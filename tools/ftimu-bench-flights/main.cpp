@@ -44,10 +44,12 @@ constexpr const char* kUsage =
     "usage: ftimu-bench-flights [--data DIR] [--config FILE] [--report FILE]\n"
     "                           [--threads N] [--fault-at FRACTION] [--limit S]\n"
     "                           [--trace FLIGHT:SET[:FAULT:MEMBER:AXIS]]\n"
-    "                           [--trace-window FROM:TO]\n"
+    "                           [--trace-window FROM:TO] [--list-wrong]\n"
     "Replays every duplex pair and triplex-ukf set of the multi-IMU flights under DIR\n"
     "(default: the data folder's ansfl-mimu/), healthy and with one fault injected into\n"
-    "one IMU's copy, and prints (or writes) the markdown tables of docs/FDIR.md.\n";
+    "one IMU's copy, and prints (or writes) the markdown tables of docs/FDIR.md.\n"
+    "--list-wrong: every faulted run that declared a healthy IMU, on stderr, as the\n"
+    "--trace argument that replays it.\n";
 
 // One fault class of issue 18 (magnitudes in the units of CONVENTIONS.md: accel g,
 // gyro rad/s).
@@ -216,6 +218,7 @@ int body(cli::Args& args) {
   double fault_at = 0.5, limit = 1.0;
   TraceWindow window;
   std::string trace;  // FLIGHT:SET:FAULT:MEMBER:AXIS, e.g. horizontal/path_1:12:0:1:0
+  bool list_wrong = false;
   while (args.next()) {
     if (opt.take(args)) continue;
     if (args.is("--fault-at"))
@@ -224,6 +227,8 @@ int body(cli::Args& args) {
       limit = args.number(0.01, 60.0);
     else if (args.is("--trace"))
       trace = args.value();
+    else if (args.is("--list-wrong"))
+      list_wrong = true;
     else if (args.is("--trace-window")) {
       // s from the fault time (mid-flight when healthy): the statistics printed.
       const std::string w = args.value();
@@ -304,6 +309,16 @@ int body(cli::Args& args) {
     for (auto& t : pool) t.join();
   }
 
+  if (list_wrong)
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      const Job& jb = jobs[j];
+      const Outcome& o = outcomes[j];
+      if (jb.fault < 0 || !o.wrong) continue;
+      std::fprintf(stderr, "wrong: %s:%s:%d:%d:%d (%s) healthy declared at %.3f s, isolated %.3f\n",
+                   flights[static_cast<std::size_t>(jb.flight)].name.c_str(),
+                   set_name(jb.members).c_str(), jb.fault, jb.faulty_member, jb.axis,
+                   kFaults[jb.fault].label, o.t_wrong, o.t_isolated);
+    }
   std::string md;
   char buf[512];
   std::snprintf(buf, sizeof buf,

@@ -70,14 +70,14 @@ void FaultTolerantVoter::restart_isolation(Sensor s, ImuSet imus) {
 // (healthy_spread.hpp): it counts against the thresholds only beyond spread.factor
 // healthy σ of that residual over a test window, so vibration never isolates a unit.
 int FaultTolerantVoter::path_statistics(Sensor s, ImuSet active, int path,
-                                        ModelStatistics& by_model) const {
+                                        ModelStatistics& by_model, bool weighted) const {
   const auto p = static_cast<std::size_t>(path);
   auto residual = [&](int i) -> const detail::ResidualPath& {
     return ch_[static_cast<std::size_t>(i)].res[p];
   };
   std::array<Vec3, kMaxImus> w;  // per-axis weights of each IMU's residual
   for (int i = 0; i < imu_count_; ++i)
-    w[static_cast<std::size_t>(i)] = isolation_weights(s, i, path);
+    w[static_cast<std::size_t>(i)] = weighted ? isolation_weights(s, i, path) : Vec3::Ones();
   std::array<Vec3, kMaxImus> delta;
   delta.fill(Vec3::Zero());
   for (int i = 0; i < imu_count_; ++i) {
@@ -114,7 +114,7 @@ int FaultTolerantVoter::path_statistics(Sensor s, ImuSet active, int path,
     by_model[2] = isolation_statistics(plain, active);
     models = 3;
   }
-  if (s == Sensor::kGyro && path == 0) add_velocity_witness(active, by_model[0]);
+  if (s == Sensor::kGyro && path == 0 && weighted) add_velocity_witness(active, by_model[0]);
   return models;
 }
 
@@ -196,19 +196,17 @@ ImuSet FaultTolerantVoter::direct_evidence(Sensor s, ImuSet usable, ImuSet activ
 // Each IMU's statistic under each model of the sensor (path_statistics): one for gyro
 // and magnetometer, three for the accelerometer. At both time scales where the healthy
 // spread weighs the fast residuals down (a vibrating airframe), the larger of the two
-// counting: a fault shows in either, a healthy IMU is quiet in both. a.statistic: the
+// counting: a fault shows in either, a healthy IMU is quiet in both. `statistic`: the
 // smallest over the models, so an IMU counts against itself only as far as no model
 // explains its reading. Returns the number of models.
-int FaultTolerantVoter::update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model) {
-  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+int FaultTolerantVoter::model_statistics(Sensor s, ImuSet active, bool vibrating, bool weighted,
+                                         ModelStatistics& by_model,
+                                         std::array<double, kMaxImus>& statistic) const {
   by_model = {};
-  const int models = path_statistics(s, active, 0, by_model);
-  bool vibrating = false;  // the spread weighs some candidate's fast residual down
-  for (int i = 0; i < imu_count_; ++i)
-    if (active.contains(i)) vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0;
+  const int models = path_statistics(s, active, 0, by_model, weighted);
   if (vibrating) {
     ModelStatistics slow{};
-    path_statistics(s, active, 1, slow);
+    path_statistics(s, active, 1, slow, weighted);
     for (int m = 0; m < models; ++m)
       for (int i = 0; i < imu_count_; ++i) {
         double& x = by_model[static_cast<std::size_t>(m)][static_cast<std::size_t>(i)];
@@ -217,9 +215,26 @@ int FaultTolerantVoter::update_statistics(Sensor s, ImuSet active, ModelStatisti
   }
   for (int i = 0; i < imu_count_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    a.statistic[k] = by_model[0][k];
+    statistic[k] = by_model[0][k];
     for (int m = 1; m < models; ++m)
-      a.statistic[k] = std::min(a.statistic[k], by_model[static_cast<std::size_t>(m)][k]);
+      statistic[k] = std::min(statistic[k], by_model[static_cast<std::size_t>(m)][k]);
+  }
+  return models;
+}
+
+// a.statistic, and for the accelerometer with three candidates or more the same
+// unweighted: what a verdict against the units that agree needs of the one they
+// outvote (vouched).
+int FaultTolerantVoter::update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model) {
+  detail::SensorAutomaton& a = automata_[static_cast<std::size_t>(s)];
+  bool vibrating = false;  // the spread weighs some candidate's fast residual down
+  for (int i = 0; i < imu_count_; ++i)
+    if (active.contains(i)) vibrating = vibrating || isolation_weights(s, i, 0).minCoeff() < 1.0;
+  const int models = model_statistics(s, active, vibrating, true, by_model, a.statistic);
+  a.unweighted_statistic.fill(0.0);
+  if (s == Sensor::kAccel && active.size() >= 3) {
+    ModelStatistics unweighted;
+    model_statistics(s, active, vibrating, false, unweighted, a.unweighted_statistic);
   }
   return models;
 }
@@ -238,10 +253,41 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
   const SensorFdirConfig& cfg = detail::sensor_config(config_, s);
   ImuSet evidence;
   all_high = active.size() >= 2;
+  // The accelerometer beyond δ_Z1 from each of the others, which are not beyond it
+  // among themselves, if one is (three candidates or more).
+  int odd = -1;
+  if (s == Sensor::kAccel && active.size() >= 3)
+    for (int i = 0; i < imu_count_ && odd < 0; ++i) {
+      if (!active.contains(i)) continue;
+      bool apart = true;
+      for (int j = 0; j < imu_count_ && apart; ++j) {
+        if (j == i || !active.contains(j)) continue;
+        apart = pair_disagreement(s, i, j) > cfg.alert_threshold;
+        for (int k = j + 1; k < imu_count_ && apart; ++k)
+          if (k != i && active.contains(k))
+            apart = pair_disagreement(s, j, k) <= cfg.alert_threshold;
+      }
+      if (apart) odd = i;
+    }
   for (int i = 0; i < imu_count_; ++i) {
     if (!active.contains(i)) continue;
     const auto ki = static_cast<std::size_t>(i);
     const bool unexplained = a.statistic[ki] > cfg.fault_threshold;
+    // Against the vote: one of the accelerometers that agree, on the word of the one
+    // they outvote. Their readings agree, so they would be failing alike (a double
+    // fault), and the one outvoted vouches because its residual did not change. That
+    // holds only where the models hold: in a manoeuvre they fail alike for every unit,
+    // and a fault of the opposite sign then makes the faulty unit's change the smaller
+    // one. On the real four-IMU flights a 2 m/s² bias met a common −10 m/s² residual
+    // change in a bank (−8 for the biased unit), the spread's weights made that the
+    // least of the three statistics, and the two healthy units were isolated. So the
+    // one outvoted vouches against the two only while its residual, unweighted, is
+    // within δ_Z3: the change every unit shares is then small.
+    if (odd >= 0 && i != odd &&
+        !(a.unweighted_statistic[static_cast<std::size_t>(odd)] <= cfg.fault_threshold)) {
+      all_high = all_high && unexplained;
+      continue;
+    }
     if (!unexplained) all_high = false;
     auto none_against = [&](int j) {
       bool none = true;
@@ -251,6 +297,16 @@ ImuSet FaultTolerantVoter::vouched(Sensor s, ImuSet active, const ModelStatistic
       }
       return none;
     };
+    // Two units whose readings agree fail alike or not at all: one of them explained
+    // clears the other. Without this, on the real flights a statistic a little above
+    // δ_Z3 from the vehicle's motion alone convicted a unit that agreed with every other
+    // one (a z bias that the learned spread weighs out of the readings' difference).
+    bool cleared = false;
+    for (int k = 0; k < imu_count_ && unexplained && !cleared; ++k)
+      cleared = k != i && active.contains(k) &&
+                a.statistic[static_cast<std::size_t>(k)] <= cfg.fault_threshold &&
+                pair_disagreement(s, i, k) <= cfg.clear_threshold;
+    if (cleared) continue;
     bool vouching = false;
     for (int j = 0; j < imu_count_ && unexplained && !vouching; ++j) {
       const auto kj = static_cast<std::size_t>(j);

@@ -6,59 +6,35 @@ PrefetchedImuLog::PrefetchedImuLog(const std::string& path)
     : reader_(path), thread_([this] { read_ahead(); }) {}
 
 PrefetchedImuLog::~PrefetchedImuLog() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-  }
-  changed_.notify_all();
+  pipe_.stop();
   thread_.join();
 }
 
 void PrefetchedImuLog::read_ahead() {
-  Chunk chunk;
-  std::exception_ptr error;
-  bool more = true;
-  while (more) {
-    chunk.samples.clear();
-    chunk.t.clear();
+  std::vector<Row> chunk;
+  for (;;) {
     try {
-      ImuSample s;
-      double t = 0.0;
-      while (chunk.samples.size() < kChunkRows && (more = reader_.next(s, t))) {
-        chunk.samples.push_back(s);
-        chunk.t.push_back(t);
-      }
+      Row row;
+      bool more = true;
+      while (chunk.size() < kChunkRows && (more = reader_.next(row.sample, row.t)))
+        chunk.push_back(row);
+      if (!pipe_.put(chunk)) return;  // the consumer is gone
+      if (!more) return pipe_.finish();
     } catch (...) {
-      error = std::current_exception();
-      more = false;
+      // The rows before the bad one first, then its error.
+      if (pipe_.put(chunk)) pipe_.finish(std::current_exception());
+      return;
     }
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return stop_ || ready_.size() < kChunksAhead; });
-    if (stop_) return;
-    if (!chunk.samples.empty()) ready_.push_back(std::move(chunk));
-    chunk = Chunk{};
-    if (!more) finished_ = true, error_ = error;
-    lock.unlock();
-    changed_.notify_all();
   }
 }
 
 bool PrefetchedImuLog::next(ImuSample& sample, double& t_seconds) {
-  if (next_row_ == current_.samples.size()) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return !ready_.empty() || finished_; });
-    if (ready_.empty()) {
-      if (error_) std::rethrow_exception(error_);
-      return false;
-    }
-    current_ = std::move(ready_.front());
-    ready_.pop_front();
+  if (next_row_ == current_.size()) {
+    if (!pipe_.take(current_)) return false;
     next_row_ = 0;
-    lock.unlock();
-    changed_.notify_all();
   }
-  sample = current_.samples[next_row_];
-  t_seconds = current_.t[next_row_];
+  sample = current_[next_row_].sample;
+  t_seconds = current_[next_row_].t;
   ++next_row_;
   return true;
 }

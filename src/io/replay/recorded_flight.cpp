@@ -7,18 +7,14 @@
 #include "ftimu/core/estimation/attitude_filter.hpp"
 #include "ftimu/core/fdir/imu_filter_set.hpp"
 #include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/flight_folders.hpp"
 
 namespace ftimu::io {
 namespace fs = std::filesystem;
 
 RecordedFlight load_recorded_flight(const std::string& dir, const std::string& name) {
-  std::vector<std::string> paths;
-  for (int i = 1;; ++i) {
-    const fs::path p = fs::path(dir) / ("imu" + std::to_string(i) + ".csv.gz");
-    if (!fs::exists(p)) break;
-    paths.push_back(p.string());
-  }
-  if (paths.size() < 2) throw InputError(dir, 0, "no imu1.csv.gz and imu2.csv.gz here");
+  const std::vector<std::string> paths = flight_imu_logs(dir);
+  if (paths.size() < 2) throw InputError(dir, 0, "no imu1.csv.gz and imu2.csv.gz (or .csv) here");
   return load_recorded_flight_files(paths, name);
 }
 
@@ -67,20 +63,12 @@ std::vector<std::vector<int>> imu_sets(int imus, int size) {
 // time steps its filter, then the pairer releases what it can.
 std::vector<RecordedFlight> load_recorded_flights(const std::string& root,
                                                   std::vector<std::string>& skipped) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(root)) throw InputError(root, 0, "not a directory");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_directory() && fs::exists(e.path() / "imu1.csv.gz") &&
-        fs::exists(e.path() / "imu2.csv.gz"))
-      dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  if (dirs.empty()) throw InputError(root, 0, "no flight folder with imu1..imuN.csv.gz");
   std::vector<RecordedFlight> flights;
-  for (const auto& d : dirs) {
+  for (const std::string& dir : find_flight_folders(root, 2)) {
+    const fs::path d(dir);
     try {
-      flights.push_back(load_recorded_flight(
-          d.string(), fs::relative(d, d.parent_path().parent_path()).string()));
+      flights.push_back(
+          load_recorded_flight(dir, fs::relative(d, d.parent_path().parent_path()).string()));
     } catch (const InputError& e) {
       skipped.push_back(e.what());
     }

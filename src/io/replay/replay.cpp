@@ -12,6 +12,7 @@
 #include "ftimu/io/formats/number_text.hpp"
 #include "ftimu/io/formats/setting_text.hpp"
 #include "ftimu/io/replay/prefetched_log.hpp"
+#include "ftimu/io/replay/row_writer.hpp"
 
 namespace ftimu::io {
 
@@ -76,19 +77,37 @@ const std::vector<std::string> kOutputColumns = {
     // beyond the contract: the filter's own view
     "bx", "by", "bz", "accel_nis", "heading_nis", "mag_use", "attitude_sigma"};
 
+// One row of the single mode's output: t and the columns after it (kOutputColumns).
+struct FilterRow {
+  std::int64_t t_ns;
+  double v[18];
+};
+
+void format_filter_row(const FilterRow& r, std::string& line) {
+  // t as every mode writes it (format_seconds), the rest to 9 significant digits.
+  line += format_seconds(r.t_ns);
+  for (int i = 0; i < 18; ++i) {
+    line += ',';
+    if (i == 10 || i == 16)  // faulty, mag_use
+      append_fixed(line, r.v[i], 0);
+    else
+      append_general(line, r.v[i], 9);
+  }
+}
+
 ReplaySummary replay_single(const ReplayOptions& o) {
   PrefetchedImuLog reader(o.imu_paths.front());
   CsvWriter out(o.out_path, kOutputColumns);
   std::unique_ptr<CsvWriter> events;
   if (!o.events_path.empty())
     events = std::make_unique<CsvWriter>(o.events_path, std::vector<std::string>{});
+  BackgroundRowWriter<FilterRow> rows(out, format_filter_row);
   AttitudeFilter filter(o.config.filter);
   SampleGate gate(o.config.filter.ingress);
   ReplaySummary summary;
   StatusTimeline timeline(summary);
   ImuSample s;
   double t = 0.0;
-  double row[19];
   while (reader.next(s, t)) {
     timeline.read(s.t_ns);
     if (gate.check(s) != SampleVerdict::kAccepted) continue;  // as in step_frame
@@ -97,26 +116,16 @@ ReplaySummary replay_single(const ReplayOptions& o) {
     timeline.add(s.t_ns, e.initialized ? OutputStatus::kOk : OutputStatus::kNoValidOutput,
                  e.initialized && !e.aligned);
     if (!e.initialized) continue;
-    row[1] = e.q.w(), row[2] = e.q.x(), row[3] = e.q.y(), row[4] = e.q.z();
     const Vec3 euler = e.euler();
-    row[5] = euler.x(), row[6] = euler.y(), row[7] = euler.z();
-    row[8] = e.rate.x(), row[9] = e.rate.y(), row[10] = e.rate.z();
-    row[11] = 0.0;  // one IMU: nothing to declare faulty against
-    row[12] = e.bias.x(), row[13] = e.bias.y(), row[14] = e.bias.z();
-    row[15] = e.accel_nis, row[16] = e.heading_nis, row[17] = static_cast<double>(e.mag_use);
-    row[18] = e.attitude_sigma;
-    // t as every mode writes it (format_seconds), the rest to 9 significant digits.
-    std::string line = format_seconds(s.t_ns);
-    for (int i = 1; i < 19; ++i) {
-      line += ',';
-      if (i == 11 || i == 17)
-        append_fixed(line, row[i], 0);
-      else
-        append_general(line, row[i], 9);
-    }
-    out.line(line);
+    rows.push({s.t_ns,
+               {e.q.w(), e.q.x(), e.q.y(), e.q.z(), euler.x(), euler.y(), euler.z(), e.rate.x(),
+                e.rate.y(), e.rate.z(),
+                0.0,  // faulty: one IMU, nothing to declare faulty against
+                e.bias.x(), e.bias.y(), e.bias.z(), e.accel_nis, e.heading_nis,
+                static_cast<double>(e.mag_use), e.attitude_sigma}});
     ++summary.rows_out;
   }
+  rows.finish();
   out.commit();
   if (events) {
     // A single IMU has no automata: the events file exists and is empty (JSON Lines).
@@ -131,6 +140,31 @@ const std::vector<std::string> kVotedColumns = {
     // beyond the contract: the voter's own view (the wire codes of monitor_state.hpp)
     "status", "source", "accel_state", "gyro_state", "mag_state", "link_state", "reset_counter",
     "d_accel", "d_gyro", "d_mag"};
+
+// One row of the voted modes' output (kVotedColumns): t, the attitude, Euler angles
+// and rates, the codes, the three disagreements.
+struct VotedRow {
+  std::int64_t t_ns;
+  double v[10];
+  int codes[8];
+  double d[3];
+};
+
+void format_voted_row(const VotedRow& r, std::string& line) {
+  line += format_seconds(r.t_ns);
+  for (double x : r.v) {
+    line += ',';
+    append_general(line, x, 9);
+  }
+  for (int c : r.codes) {
+    line += ',';
+    append_integer(line, c);
+  }
+  for (double x : r.d) {
+    line += ',';
+    append_general(line, x, 6);
+  }
+}
 
 std::string event_json(const MonitorEvent& e) {
   char buf[160];
@@ -193,6 +227,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
     have[static_cast<std::size_t>(i)] =
         readers[static_cast<std::size_t>(i)]->next(head[static_cast<std::size_t>(i)], t);
   }
+  BackgroundRowWriter<VotedRow> rows(out, format_voted_row);
   bool started = false;
   auto drain = [&](std::int64_t now) {
     AlignedFrames set;
@@ -208,26 +243,14 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
       timeline.add(v.t_ns, v.status, v.aligning);
       started = started || v.status != OutputStatus::kNoValidOutput;
       if (!started) continue;
-      std::string line = format_seconds(v.t_ns);
-      const double vals[] = {v.q.w(),     v.q.x(),     v.q.y(),    v.q.z(),    v.euler.x(),
-                             v.euler.y(), v.euler.z(), v.rate.x(), v.rate.y(), v.rate.z()};
-      for (double x : vals) {
-        line += ',';
-        append_general(line, x, 9);
-      }
-      const int codes[] = {
-          v.faulty.bits(),           static_cast<int>(v.status),       static_cast<int>(v.source),
-          state_code(v.automata[0]), state_code(v.automata[1]),        state_code(v.automata[2]),
-          state_code(v.automata[3]), static_cast<int>(v.reset_counter)};
-      for (int c : codes) {
-        line += ',';
-        append_integer(line, c);
-      }
-      for (Sensor s : {Sensor::kAccel, Sensor::kGyro, Sensor::kMag}) {
-        line += ',';
-        append_general(line, voter.disagreement(s), 6);
-      }
-      out.line(line);
+      rows.push({v.t_ns,
+                 {v.q.w(), v.q.x(), v.q.y(), v.q.z(), v.euler.x(), v.euler.y(), v.euler.z(),
+                  v.rate.x(), v.rate.y(), v.rate.z()},
+                 {v.faulty.bits(), static_cast<int>(v.status), static_cast<int>(v.source),
+                  state_code(v.automata[0]), state_code(v.automata[1]), state_code(v.automata[2]),
+                  state_code(v.automata[3]), static_cast<int>(v.reset_counter)},
+                 {voter.disagreement(Sensor::kAccel), voter.disagreement(Sensor::kGyro),
+                  voter.disagreement(Sensor::kMag)}});
       ++summary.rows_out;
     }
   };
@@ -249,6 +272,7 @@ ReplaySummary replay_voted(const ReplayOptions& o) {
     drain(t);
   }
   drain(INT64_MAX / 2);  // end of the logs: every waiting set goes out
+  rows.finish();
   out.commit();
   if (events) events->commit();
   summary.events_dropped = voter.events_dropped();

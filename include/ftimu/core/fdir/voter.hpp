@@ -227,8 +227,11 @@ class FaultTolerantVoter {
   int witness_age_bin(double age) const;
   using ModelStatistics = std::array<std::array<double, kMaxImus>, 3>;
   // Each IMU's isolation statistic of `s` under each model at one time scale, in units
-  // of its healthy spread; returns the number of models.
-  int path_statistics(Sensor s, ImuSet active, int path, ModelStatistics& by_model) const;
+  // of its healthy spread (`weighted`) or as it is; returns the number of models.
+  int path_statistics(Sensor s, ImuSet active, int path, ModelStatistics& by_model,
+                      bool weighted = true) const;
+  int model_statistics(Sensor s, ImuSet active, bool vibrating, bool weighted,
+                       ModelStatistics& by_model, std::array<double, kMaxImus>& statistic) const;
   int update_statistics(Sensor s, ImuSet active, ModelStatistics& by_model);
   // The gyro's accelerometer witness, where a candidate has no magnetometer.
   void add_velocity_witness(ImuSet active, std::array<double, kMaxImus>& gyro) const;

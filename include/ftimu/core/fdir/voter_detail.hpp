@@ -198,6 +198,10 @@ struct SensorAutomaton : AutomatonMemory {
   double disagreement = 0.0;
   bool agreeing = true;                      // disagreement ≤ δ_Z2: baselines may follow
   std::array<double, kMaxImus> statistic{};  // isolation statistic per IMU
+  // Each IMU's isolation statistic without the healthy spread's weights (accelerometer,
+  // three candidates or more): how far its residual changed in m/s², vibration and
+  // the models' failure in a manoeuvre included (vouched).
+  std::array<double, kMaxImus> unweighted_statistic{};
   // IMUs the output leaves out until this automaton decides (update_suspects).
   ImuSet suspects;
   ImuSet stepped;  // the gyro's only: IMUs left out after a gyro step (stepped_gyros)

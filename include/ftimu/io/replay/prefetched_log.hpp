@@ -4,16 +4,13 @@
 // throws its InputError from next() at that row, after every row before it.
 #pragma once
 
-#include <condition_variable>
 #include <cstddef>
-#include <deque>
-#include <exception>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "ftimu/io/formats/csv.hpp"
+#include "ftimu/io/replay/chunk_pipe.hpp"
 
 namespace ftimu::io {
 
@@ -30,10 +27,9 @@ class PrefetchedImuLog {
   bool next(ImuSample& sample, double& t_seconds);
 
  private:
-  // Rows go across in chunks, so the lock is taken once per chunk, not per row.
-  struct Chunk {
-    std::vector<ImuSample> samples;
-    std::vector<double> t;
+  struct Row {
+    ImuSample sample;
+    double t;
   };
   static constexpr std::size_t kChunkRows = 1024;
   static constexpr std::size_t kChunksAhead = 8;  // ≈ 8k rows, a few hundred kB
@@ -41,13 +37,8 @@ class PrefetchedImuLog {
   void read_ahead();
 
   ImuLogReader reader_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::deque<Chunk> ready_;   // guarded by mutex_
-  bool finished_ = false;     // guarded: the reader reached the end or an error
-  bool stop_ = false;         // guarded: the consumer is gone
-  std::exception_ptr error_;  // guarded: what ended the reading, after ready_
-  Chunk current_;             // the consumer's
+  ChunkPipe<Row> pipe_{kChunksAhead};
+  std::vector<Row> current_;  // the consumer's
   std::size_t next_row_ = 0;  // the consumer's, in current_
   std::thread thread_;        // last: starts once the members above exist
 };

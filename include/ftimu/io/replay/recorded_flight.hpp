@@ -29,15 +29,17 @@ struct RecordedFlight {
   std::vector<double> field_norm;
 };
 
-// Reads `dir`/imu1.csv.gz, imu2.csv.gz, ... (at least two); throws InputError.
+// Reads `dir`/imu1.csv.gz, imu2.csv.gz, ... (at least two, each .csv.gz or .csv:
+// flight_folders.hpp); throws InputError.
 RecordedFlight load_recorded_flight(const std::string& dir, const std::string& name);
 // The same from IMU logs named one by one (plain .csv or .csv.gz, CONVENTIONS.md), two
 // or more of one flight on one clock; throws InputError.
 RecordedFlight load_recorded_flight_files(const std::vector<std::string>& paths,
                                           const std::string& name);
 
-// Every folder under `root` (recursively, in name order) that holds imu1.csv.gz and
-// imu2.csv.gz, each named by its last two path components ("horizontal/path_1").
+// Every flight folder of find_flight_folders(root, 2) (`root` itself, or every folder
+// under it with imu1 and imu2), each named by its last two path components
+// ("horizontal/path_1").
 // A folder whose logs break the CSV contract is left out and its error appended to
 // `skipped`; throws InputError when `root` is not a folder or holds no flight.
 std::vector<RecordedFlight> load_recorded_flights(const std::string& root,
