@@ -22,7 +22,6 @@
 #include <mutex>
 #include <numeric>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
@@ -30,6 +29,7 @@
 #include "ftimu/io/formats/config_loader.hpp"
 #include "ftimu/io/formats/csv.hpp"
 #include "ftimu/io/replay/evaluation.hpp"
+#include "ftimu/io/replay/flight_bench_options.hpp"
 #include "ftimu/sim/paper_faults.hpp"
 #include "ftimu/sim/recorded_unit.hpp"
 #include "ftimu/sim/rng.hpp"
@@ -115,30 +115,23 @@ double fault_time(int k, int n) {
   return kTakeOff + (n <= 1 ? 10.0 : 6.0 + 28.0 * k / (n - 1));
 }
 
-// Runs `jobs` on `threads` threads, with a progress bar on stderr.
+// Runs `jobs` on `threads` threads (io::run_jobs), with a progress bar on stderr.
 void run_parallel(std::vector<std::function<void()>>& jobs, int threads, const char* what) {
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex m;
   const bool tty = isatty(2);
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
-      jobs[i]();
-      const std::size_t d = done.fetch_add(1) + 1;
-      std::lock_guard<std::mutex> lock(m);
-      if (tty || d == jobs.size() || d % 50 == 0) {
-        const int w = 40, fill = static_cast<int>(w * d / jobs.size());
-        std::fprintf(stderr, "\r%-12s [%s%s] %zu/%zu", what,
-                     std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                     std::string(static_cast<std::size_t>(w - fill), '.').c_str(), d, jobs.size());
-        if (!tty) std::fputc('\n', stderr);
-      }
+  io::run_jobs(threads, jobs.size(), [&](std::size_t i) {
+    jobs[i]();
+    const std::size_t d = done.fetch_add(1) + 1;
+    std::lock_guard<std::mutex> lock(m);
+    if (tty || d == jobs.size() || d % 50 == 0) {
+      const int w = 40, fill = static_cast<int>(w * d / jobs.size());
+      std::fprintf(stderr, "\r%-12s [%s%s] %zu/%zu", what,
+                   std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                   std::string(static_cast<std::size_t>(w - fill), '.').c_str(), d, jobs.size());
+      if (!tty) std::fputc('\n', stderr);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  });
   if (tty) std::fputc('\n', stderr);
 }
 

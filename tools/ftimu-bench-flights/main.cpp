@@ -18,12 +18,10 @@
 // class puts the same fault on two IMUs of a triple at once (the double fault that
 // triplex-ukf must survive).
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ftimu/core/estimation/attitude_filter.hpp"
@@ -291,23 +289,15 @@ int body(cli::Args& args) {
   // The ideal isolations first (they record the references), then the others.
   std::vector<Outcome> outcomes(jobs.size());
   std::vector<Reference> references(jobs.size());
-  for (bool faulted : {false, true}) {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    for (int t = 0; t < opt.threads; ++t)
-      pool.emplace_back([&] {
-        for (std::size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-          const Job& jb = jobs[j];
-          if ((jb.fault != kIdeal) != faulted) continue;
-          Reference* ref = jb.fault == -1 ? nullptr
-                           : faulted      ? &references[static_cast<std::size_t>(jb.reference)]
-                                          : &references[j];
-          outcomes[j] =
-              run(flights[static_cast<std::size_t>(jb.flight)], jb, config, fault_at, ref);
-        }
-      });
-    for (auto& t : pool) t.join();
-  }
+  for (bool faulted : {false, true})
+    io::run_jobs(opt.threads, jobs.size(), [&](std::size_t j) {
+      const Job& jb = jobs[j];
+      if ((jb.fault != kIdeal) != faulted) return;
+      Reference* ref = jb.fault == -1 ? nullptr
+                       : faulted      ? &references[static_cast<std::size_t>(jb.reference)]
+                                      : &references[j];
+      outcomes[j] = run(flights[static_cast<std::size_t>(jb.flight)], jb, config, fault_at, ref);
+    });
 
   if (list_wrong)
     for (std::size_t j = 0; j < jobs.size(); ++j) {

@@ -18,12 +18,10 @@
 // spikes the guard dropped; runs in which the spiking IMU, or a healthy one, was
 // isolated.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ftimu/core/fdir/voter.hpp"
@@ -234,23 +232,17 @@ int body(cli::Args& args) {
   auto run_all = [&](const std::vector<Job>& list, std::vector<Result>& results,
                      const std::vector<Result>* healthy) {
     results.assign(list.size(), {});
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    for (int t = 0; t < opt.threads; ++t)
-      pool.emplace_back([&] {
-        for (std::size_t j; (j = next++) < list.size();) {
-          const Job& job = list[j];
-          const Result* ref = nullptr;
-          if (healthy)
-            for (std::size_t r = 0; r < refs.size(); ++r)
-              if (refs[r].flight == job.flight && refs[r].members == job.members &&
-                  refs[r].guard == job.guard)
-                ref = &(*healthy)[r];
-          results[j] = run(flights[static_cast<std::size_t>(job.flight)], job, config, rate,
-                           amplitudes, ref);
-        }
-      });
-    for (auto& t : pool) t.join();
+    io::run_jobs(opt.threads, list.size(), [&](std::size_t j) {
+      const Job& job = list[j];
+      const Result* ref = nullptr;
+      if (healthy)
+        for (std::size_t r = 0; r < refs.size(); ++r)
+          if (refs[r].flight == job.flight && refs[r].members == job.members &&
+              refs[r].guard == job.guard)
+            ref = &(*healthy)[r];
+      results[j] =
+          run(flights[static_cast<std::size_t>(job.flight)], job, config, rate, amplitudes, ref);
+    });
   };
   std::vector<Result> healthy, spiked;
   run_all(refs, healthy, nullptr);
